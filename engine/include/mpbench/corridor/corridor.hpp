@@ -1,0 +1,34 @@
+#pragma once
+// Safe flight corridor (paper, section IV-A; Liu et al. 2017): an ordered sequence of
+// overlapping convex polytopes in free space that covers a front-end path.
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mpbench/core/params.hpp"
+#include "mpbench/core/result.hpp"
+#include "mpbench/corridor/polytope.hpp"
+#include "mpbench/map/voxel_map.hpp"
+
+namespace mpb {
+
+struct Corridor {
+  std::vector<Polytope> polytopes;  // polytopes[i] contains path segment i (after merging)
+  std::vector<Eigen::Vector3d> path;  // the (possibly simplified) path the corridor covers
+};
+
+}  // namespace mpb
+
+namespace mpb {
+
+struct CorridorOptions {
+  double box_margin = 1.0;    // m; each polytope is clipped to the segment's box grown by this
+  double obstacle_radius = 0; // m; obstacle points are treated as balls of this radius
+};
+
+// `map` is the inflated planning map; its occupied cell centres are the obstacle points.
+// Fails (invalid_argument) on an empty path or one that leaves the map or crosses an obstacle.
+Result<Corridor> build_corridor(const VoxelMap& map, const std::vector<Eigen::Vector3d>& path,
+                                const CorridorOptions& options = {});
+
+}  // namespace mpb

@@ -1,0 +1,80 @@
+#pragma once
+// The front-end stage (paper, section IV-B): a path from start to goal on the inflated planning
+// map. One small interface, as OMPL's Planner: everything a planner needs arrives in the request.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mpbench/core/robot.hpp"
+#include "mpbench/map/problem.hpp"
+#include "mpbench/map/voxel_map.hpp"
+
+namespace mpb {
+
+enum class FrontEndStatus {
+  solved,
+  timeout,             // the budget ran out before any path reached the goal region
+  no_path,             // the search space is exhausted: no path exists at this resolution
+  expansion_limit,     // a search hit its documented expansion cap
+  start_in_collision,  // start outside the map or in an (inflated) obstacle
+  goal_in_collision,
+  invalid_input,       // NaN, bad parameters
+  crash,               // the planner threw; the message is in `reason`
+};
+std::string_view to_string(FrontEndStatus status);
+
+// Wall-clock by default, as in the paper (0.2 s). With `iterations` set, sampling and search
+// planners stop after that many iterations (samples or expansions) instead of by time, and every
+// planner is then deterministic for its seed.
+struct Budget {
+  double time_ms = 200.0;
+  std::optional<int64_t> iterations;
+};
+
+struct FrontEndRequest {
+  const VoxelMap* map = nullptr;  // the inflated planning map (0.1 m cells, 0.3 m inflation)
+  Problem problem;
+  RobotLimits limits;
+  double goal_threshold = 1.0;  // m; a path ending this close to the goal reaches it
+  Budget budget;
+  uint64_t seed = 1;
+};
+
+// A state of a kinodynamic plan, at time t from the start.
+struct TimedState {
+  double t = 0;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+};
+
+struct FrontEndResult {
+  FrontEndStatus status = FrontEndStatus::crash;
+  std::string reason;                   // human-readable detail of a failure
+  std::vector<Eigen::Vector3d> path;    // waypoints, start first
+  std::vector<TimedState> states;       // kinodynamic planners only: the time-parametrised plan
+  double length_m = 0;
+  double duration_s = 0;  // kinodynamic planners only; 0 for geometric ones
+  double time_ms = 0;
+  int64_t expansions = 0;  // nodes expanded or samples drawn
+
+  bool success() const { return status == FrontEndStatus::solved; }
+};
+
+class FrontEnd {
+ public:
+  virtual ~FrontEnd() = default;
+  virtual FrontEndResult plan(const FrontEndRequest& request) = 0;
+};
+
+// Checks shared by every planner before it starts: map present, finite inputs, start and goal
+// inside the map and free. Returns a finished failure result, or nothing when all is well.
+std::optional<FrontEndResult> check_request(const FrontEndRequest& request);
+
+double path_length(const std::vector<Eigen::Vector3d>& path);
+
+}  // namespace mpb

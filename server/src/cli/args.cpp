@@ -1,0 +1,133 @@
+#include "cli/args.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace mpb::cli {
+
+std::optional<std::string> Args::option(const std::string& name) {
+  const std::string flag = "--" + name, prefix = flag + "=";
+  for (size_t i = 0; i < tokens_.size(); ++i) {
+    if (tokens_[i] == flag) {
+      if (i + 1 >= tokens_.size()) throw UsageError("option " + flag + " needs a value");
+      std::string value = tokens_[i + 1];
+      tokens_.erase(tokens_.begin() + i, tokens_.begin() + i + 2);
+      return value;
+    }
+    if (tokens_[i].rfind(prefix, 0) == 0) {
+      std::string value = tokens_[i].substr(prefix.size());
+      tokens_.erase(tokens_.begin() + i);
+      return value;
+    }
+  }
+  return std::nullopt;
+}
+
+std::string Args::option_or(const std::string& name, const std::string& fallback) {
+  auto v = option(name);
+  return v ? *v : fallback;
+}
+
+std::string Args::required(const std::string& name) {
+  auto v = option(name);
+  if (!v) throw UsageError("missing required option --" + name);
+  return *v;
+}
+
+std::vector<std::string> Args::options(const std::string& name) {
+  std::vector<std::string> out;
+  while (auto v = option(name)) out.push_back(*v);
+  return out;
+}
+
+bool Args::flag(const std::string& name) {
+  for (size_t i = 0; i < tokens_.size(); ++i)
+    if (tokens_[i] == "--" + name) {
+      tokens_.erase(tokens_.begin() + i);
+      return true;
+    }
+  return false;
+}
+
+std::vector<double> parse_numbers(const std::string& text, const std::string& what) {
+  std::vector<double> out;
+  size_t pos = 0;
+  while (pos <= text.size()) {
+    size_t comma = text.find(',', pos);
+    std::string part = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    char* end = nullptr;
+    errno = 0;
+    double v = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0' || errno != 0 || !std::isfinite(v))
+      throw UsageError(what + ": '" + text + "' is not a comma-separated list of numbers");
+    out.push_back(v);
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return out;
+}
+
+std::optional<double> Args::number(const std::string& name) {
+  auto v = option(name);
+  if (!v) return std::nullopt;
+  auto values = parse_numbers(*v, "--" + name);
+  if (values.size() != 1) throw UsageError("--" + name + " takes one number");
+  return values[0];
+}
+
+double Args::number(const std::string& name, double fallback) {
+  auto v = number(name);
+  return v ? *v : fallback;
+}
+
+long long Args::integer(const std::string& name, long long fallback) {
+  auto v = option(name);
+  if (!v) return fallback;
+  char* end = nullptr;
+  errno = 0;
+  long long x = std::strtoll(v->c_str(), &end, 10);
+  if (v->empty() || *end != '\0' || errno != 0)
+    throw UsageError("--" + name + " must be an integer, got '" + *v + "'");
+  return x;
+}
+
+std::vector<double> Args::numbers(const std::string& name, size_t count) {
+  auto v = option(name);
+  if (!v) return {};
+  auto values = parse_numbers(*v, "--" + name);
+  if (values.size() != count)
+    throw UsageError("--" + name + " takes " + std::to_string(count) + " comma-separated numbers");
+  return values;
+}
+
+std::optional<Eigen::Vector3d> Args::vec3(const std::string& name) {
+  auto v = numbers(name, 3);
+  if (v.empty()) return std::nullopt;
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+std::optional<std::string> Args::positional() {
+  for (size_t i = 0; i < tokens_.size(); ++i) {
+    if (tokens_[i].rfind("--", 0) == 0) return std::nullopt;  // options come after positionals
+    std::string value = tokens_[i];
+    tokens_.erase(tokens_.begin() + i);
+    return value;
+  }
+  return std::nullopt;
+}
+
+std::string Args::required_positional(const std::string& what) {
+  auto v = positional();
+  if (!v) throw UsageError("missing " + what);
+  return *v;
+}
+
+void Args::finish() const {
+  if (tokens_.empty()) return;
+  std::string rest;
+  for (const auto& t : tokens_) rest += (rest.empty() ? "" : " ") + t;
+  throw UsageError("unknown or unused arguments: " + rest);
+}
+
+}  // namespace mpb::cli

@@ -1,0 +1,43 @@
+# One GoogleTest executable per area (tests/<area>/*_test.cpp), so an area's tests build alone:
+#   cmake --build build --target mpbench_map_tests && ctest --test-dir build -R '^map\.'
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(MPBENCH_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+
+function(mpbench_test_area area)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(mpbench_${area}_tests ${sources})
+  target_compile_options(mpbench_${area}_tests PRIVATE ${MPBENCH_WARNINGS})
+  target_include_directories(mpbench_${area}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(mpbench_${area}_tests PRIVATE
+    MPBENCH_FIXTURES="${MPBENCH_FIXTURES}" MPBENCH_BINARY="$<TARGET_FILE:mpbench>"
+    MPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(mpbench_${area}_tests PRIVATE ${ARG_DEPS} GTest::gtest_main)
+  add_dependencies(mpbench_${area}_tests mpbench)
+  gtest_discover_tests(mpbench_${area}_tests TEST_PREFIX "${area}." DISCOVERY_TIMEOUT 60
+                       WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endfunction()
+
+mpbench_test_area(core DEPS mpbench_core)
+mpbench_test_area(map DEPS mpbench_map)
+mpbench_test_area(frontend DEPS mpbench_frontend)
+mpbench_test_area(backend DEPS mpbench_backend mpbench_frontend)
+mpbench_test_area(sim DEPS mpbench_sim)
+mpbench_test_area(experiment DEPS mpbench_experiment)
+mpbench_test_area(db DEPS mpbench_db)
+mpbench_test_area(server DEPS mpbench_server)
+
+# Browser end-to-end tests: real headless Chromium driven by playwright-core against a real
+# `mpbench serve`. They need the npm packages installed by scripts/setup.sh.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/web/run.mjs)
+  add_test(NAME web.e2e COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/web/run.mjs
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(web.e2e PROPERTIES
+    ENVIRONMENT "MPBENCH_BINARY=$<TARGET_FILE:mpbench>;MPBENCH_ARTIFACTS=${CMAKE_BINARY_DIR}/test-artifacts"
+    TIMEOUT 900)
+endif()
