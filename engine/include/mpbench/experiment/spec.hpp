@@ -1,0 +1,57 @@
+#pragma once
+// An experiment: map sets x problems x planner pairs, as a JSON spec (docs/experiments.md).
+//   {"name":"smoke","seed":1,
+//    "maps":[{"kind":"maze","count":5,"params":{"p":[0.1,0.5]}},{"kind":"obstacle","count":5},
+//            {"kind":"file","files":["lab.mpmap"]}],
+//    "problems_per_map":1,"frontends":["jps","rrtstar"],"backends":["gcopter","altro"],
+//    "threads":2}
+// A generator parameter given as [lo, hi] is drawn uniformly per map; a scalar is fixed.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mpbench/core/result.hpp"
+#include "mpbench/core/robot.hpp"
+#include "mpbench/frontend/frontend.hpp"
+
+namespace mpb {
+
+struct MapSetSpec {
+  std::string kind;                 // "maze", "obstacle", or "file" (stored .mpmap files)
+  int count = 0;                    // generated maps; for "file" the number of files
+  nlohmann::json params = nlohmann::json::object();  // name -> value or [lo, hi]
+  std::vector<std::string> files;   // kind == "file"
+};
+
+struct ExperimentSpec {
+  std::string name = "experiment";
+  uint64_t seed = 1;
+  std::vector<MapSetSpec> maps;
+  int problems_per_map = 1;
+  std::vector<std::string> frontends;
+  std::vector<std::string> backends;
+  nlohmann::json frontend_params = nlohmann::json::object();  // planner name -> params object
+  nlohmann::json backend_params = nlohmann::json::object();
+  RobotLimits robot;
+  double resolution = 0.1;         // m, planning grid (paper: half the robot radius)
+  double inflation = 0.3;          // m (paper)
+  double goal_threshold = 1.0;     // m (paper)
+  double min_problem_distance = 14.0;  // m between start and goal of sampled problems
+  Budget budget;                   // {"budget_ms":200} or {"budget_iters":N}
+  bool simulate = true;            // fly each trajectory in the simulator
+  int threads = 0;                 // 0: one per core
+
+  int map_count() const;
+  int trial_count() const;  // maps x problems x front-ends x back-ends
+  nlohmann::json to_json() const;  // canonical: every key, defaults filled in
+};
+
+// Unknown keys, wrong types and out-of-range values are errors naming the key
+// ("maps[1].params: unknown parameter 'pp'"). Planner and generator names and parameters are
+// checked against their registries.
+Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j);
+Result<ExperimentSpec> parse_experiment_spec_text(const std::string& text);
+
+}  // namespace mpb
