@@ -10,6 +10,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# ccache, when present, shares object files between build trees (several people, one machine).
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
 option(MPBENCH_BUILD_TESTS "Build the GoogleTest suites and register them with CTest" ON)
 option(MPBENCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MPBENCH_WERROR "Treat warnings as errors" OFF)
