@@ -41,3 +41,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/web/run.mjs)
     ENVIRONMENT "MPBENCH_BINARY=$<TARGET_FILE:mpbench>;MPBENCH_ARTIFACTS=${CMAKE_BINARY_DIR}/test-artifacts"
     TIMEOUT 900)
 endif()
+
+# Pure web modules (figure builders, URL state) under node's built-in test runner.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/web/unit)
+  add_test(NAME web.unit COMMAND node --test ${CMAKE_CURRENT_SOURCE_DIR}/web/unit/
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
