@@ -75,8 +75,7 @@ Result<ParamValues> resolve_params(const ParamSpecs& specs, const nlohmann::json
                               (known.empty() ? " (it takes none)" : " (known: " + known + ")"));
     }
     if (!spec->choices.empty()) {
-      if (!value.is_string())
-        return invalid_argument(where + ": '" + key + "' must be a string");
+      if (!value.is_string()) return invalid_argument(where + ": '" + key + "' must be a string");
       auto it = std::find(spec->choices.begin(), spec->choices.end(), value.get<std::string>());
       if (it == spec->choices.end()) {
         std::string options;
@@ -87,8 +86,7 @@ Result<ParamValues> resolve_params(const ParamSpecs& specs, const nlohmann::json
       out.values_[spec->name] = static_cast<double>(it - spec->choices.begin());
       continue;
     }
-    if (!value.is_number())
-      return invalid_argument(where + ": '" + key + "' must be a number");
+    if (!value.is_number()) return invalid_argument(where + ": '" + key + "' must be a number");
     double v = value.get<double>();
     if (!std::isfinite(v) || v < spec->min || v > spec->max)
       return invalid_argument(where + ": '" + key + "' must be in [" + format_number(spec->min) +

@@ -25,7 +25,8 @@ std::optional<std::string> RobotLimits::invalid() const {
   if (auto e = check_range("max_thrust", max_thrust, 0, 10000, true)) return e;
   if (auto e = check_range("min_thrust", min_thrust, 0, max_thrust, false)) return e;
   if (auto e = check_range("gravity", gravity, 0, 100, true)) return e;
-  if (max_thrust <= mass * gravity) return "max_thrust must exceed mass * gravity (the robot must hover)";
+  if (max_thrust <= mass * gravity)
+    return "max_thrust must exceed mass * gravity (the robot must hover)";
   return std::nullopt;
 }
 
@@ -52,8 +53,8 @@ std::optional<std::string> robot_limits_from_json(const nlohmann::json& j, Robot
 }
 
 nlohmann::json to_json(const RobotLimits& r) {
-  return {{"radius", r.radius},         {"v_max", r.v_max},         {"a_max", r.a_max},
-          {"mass", r.mass},             {"max_thrust", r.max_thrust}, {"min_thrust", r.min_thrust},
+  return {{"radius", r.radius},  {"v_max", r.v_max},           {"a_max", r.a_max},
+          {"mass", r.mass},      {"max_thrust", r.max_thrust}, {"min_thrust", r.min_thrust},
           {"gravity", r.gravity}};
 }
 

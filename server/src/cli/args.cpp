@@ -55,7 +55,8 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& wh
   size_t pos = 0;
   while (pos <= text.size()) {
     size_t comma = text.find(',', pos);
-    std::string part = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    std::string part =
+        text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
     char* end = nullptr;
     errno = 0;
     double v = std::strtod(part.c_str(), &end);

@@ -29,8 +29,7 @@ struct CommandRegistrar {
 
 }  // namespace mpb::cli
 
-#define MPB_COMMAND(name, summary)                                                      \
-  static int mpb_command_##name(::mpb::cli::Args& args);                                \
-  static ::mpb::cli::CommandRegistrar mpb_registrar_##name(#name, summary,              \
-                                                           &mpb_command_##name);        \
+#define MPB_COMMAND(name, summary)                                                               \
+  static int mpb_command_##name(::mpb::cli::Args& args);                                         \
+  static ::mpb::cli::CommandRegistrar mpb_registrar_##name(#name, summary, &mpb_command_##name); \
   static int mpb_command_##name(::mpb::cli::Args& args)

@@ -17,8 +17,8 @@ namespace mpb {
 struct ParamSpec {
   std::string name;
   double default_value = 0;
-  double min = 0;  // inclusive
-  double max = 0;  // inclusive
+  double min = 0;    // inclusive
+  double max = 0;    // inclusive
   std::string help;  // one line: unit and what it controls
   bool integer = false;
   std::vector<std::string> choices;  // non-empty: a string parameter; value = index of choice

@@ -21,10 +21,9 @@ struct RegistryEntry {
 
 template <typename Base, typename Concrete>
 RegistryEntry<Base> registry_entry(std::string name) {
-  return {std::move(name), &Concrete::param_specs,
-          [](const ParamValues& v) -> std::unique_ptr<Base> {
-            return std::make_unique<Concrete>(v);
-          }};
+  return {
+      std::move(name), &Concrete::param_specs,
+      [](const ParamValues& v) -> std::unique_ptr<Base> { return std::make_unique<Concrete>(v); }};
 }
 
 template <typename Base>

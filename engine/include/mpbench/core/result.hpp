@@ -15,7 +15,7 @@ struct Error {
 template <typename T>
 class Result {
  public:
-  Result(T value) : v_(std::move(value)) {}   // NOLINT: implicit on purpose
+  Result(T value) : v_(std::move(value)) {}      // NOLINT: implicit on purpose
   Result(Error error) : v_(std::move(error)) {}  // NOLINT
 
   bool ok() const { return v_.index() == 0; }
@@ -37,6 +37,8 @@ class Result {
 struct Ok {};
 using Status = Result<Ok>;
 
-inline Error invalid_argument(std::string message) { return {"invalid_argument", std::move(message)}; }
+inline Error invalid_argument(std::string message) {
+  return {"invalid_argument", std::move(message)};
+}
 
 }  // namespace mpb

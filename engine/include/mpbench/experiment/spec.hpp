@@ -19,10 +19,10 @@
 namespace mpb {
 
 struct MapSetSpec {
-  std::string kind;                 // "maze", "obstacle", or "file" (stored .mpmap files)
-  int count = 0;                    // generated maps; for "file" the number of files
+  std::string kind;  // "maze", "obstacle", or "file" (stored .mpmap files)
+  int count = 0;     // generated maps; for "file" the number of files
   nlohmann::json params = nlohmann::json::object();  // name -> value or [lo, hi]
-  std::vector<std::string> files;   // kind == "file"
+  std::vector<std::string> files;                    // kind == "file"
 };
 
 struct ExperimentSpec {
@@ -35,16 +35,16 @@ struct ExperimentSpec {
   nlohmann::json frontend_params = nlohmann::json::object();  // planner name -> params object
   nlohmann::json backend_params = nlohmann::json::object();
   RobotLimits robot;
-  double resolution = 0.1;         // m, planning grid (paper: half the robot radius)
-  double inflation = 0.3;          // m (paper)
-  double goal_threshold = 1.0;     // m (paper)
+  double resolution = 0.1;             // m, planning grid (paper: half the robot radius)
+  double inflation = 0.3;              // m (paper)
+  double goal_threshold = 1.0;         // m (paper)
   double min_problem_distance = 14.0;  // m between start and goal of sampled problems
-  Budget budget;                   // {"budget_ms":200} or {"budget_iters":N}
-  bool simulate = true;            // fly each trajectory in the simulator
-  int threads = 0;                 // 0: one per core
+  Budget budget;                       // {"budget_ms":200} or {"budget_iters":N}
+  bool simulate = true;                // fly each trajectory in the simulator
+  int threads = 0;                     // 0: one per core
 
   int map_count() const;
-  int trial_count() const;  // maps x problems x front-ends x back-ends
+  int trial_count() const;         // maps x problems x front-ends x back-ends
   nlohmann::json to_json() const;  // canonical: every key, defaults filled in
 };
 

@@ -8,26 +8,13 @@
 #include <nlohmann/json.hpp>
 
 #include "mpbench/core/result.hpp"
+#include "mpbench/experiment/map_instance.hpp"
 #include "mpbench/experiment/spec.hpp"
 #include "mpbench/map/ecs.hpp"
 #include "mpbench/map/problem.hpp"
 #include "mpbench/map/voxel_map.hpp"
 
 namespace mpb {
-
-// A map of an experiment, ready to plan on.
-struct MapInstance {
-  int index = 0;
-  std::string id;          // stable content id: kind-seed-hash, the same in every shard
-  MapRecord record;
-  VoxelMap planning;       // at spec.resolution, un-inflated (collision checks)
-  VoxelMap inflated;       // planning inflated by spec.inflation (front-ends, corridors)
-  Ecs ecs;
-  std::vector<Problem> problems;  // feasibility-filtered, spec.problems_per_map of them
-};
-
-// Deterministic in (spec, index) alone.
-Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index);
 
 struct TaskKey {
   int map_index = 0;
@@ -48,8 +35,18 @@ struct TrialArtifacts {
   nlohmann::json flown = nlohmann::json::array();       // [[t, px,py,pz], ...]
 };
 
+// The result line (one JSON object per trial; docs/experiments.md lists every key):
+//   experiment, task_index, backend_index, map_index, map_uid (string content id of the map,
+//   identical in every shard and run), map_kind, map_params, map_seed, ecs{density, clutter,
+//   structure}, problem_index, start, goal, frontend, backend, seed, frontend_success,
+//   frontend_reason, frontend_ms, frontend_length_m, frontend_expansions, frontend_duration_s,
+//   corridor_ms, polytopes, backend_success, backend_reason, backend_ms, backend_iterations,
+//   backend_cost, backend_violation, success, collision, failure_stage ("" | map | problem |
+//   frontend | corridor | backend | collision | limits), failure_reason, duration_s, jerk_integral,
+//   tracking_error_m, rpm3_mean, max_speed, max_thrust, min_clearance_m.
+// Metrics of a stage that did not run are null.
 struct TrialResult {
-  nlohmann::json line;       // the result line: every metric (docs/experiments.md)
+  nlohmann::json line;  // the result line
   TrialArtifacts artifacts;
 };
 

@@ -1,0 +1,46 @@
+#pragma once
+// A map of an experiment, ready to plan on: generated (or loaded) from the spec and its index
+// alone, so every shard, thread and server worker builds the same map.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mpbench/core/result.hpp"
+#include "mpbench/experiment/spec.hpp"
+#include "mpbench/map/ecs.hpp"
+#include "mpbench/map/problem.hpp"
+#include "mpbench/map/voxel_map.hpp"
+
+namespace mpb {
+
+class ClearanceMap;
+
+struct MapInstance {
+  int index = 0;
+  std::string id;     // content id "<kind>-<16 hex digits>": same map, same id, in any run
+  MapRecord record;   // kind, resolved generator parameters (ranges drawn), seed
+  VoxelMap planning;  // at spec.resolution, un-inflated (collision checks)
+  VoxelMap inflated;  // planning inflated by spec.inflation (front-ends, corridors)
+  Ecs ecs;            // at the robot radius
+  std::vector<Problem> problems;  // feasibility-filtered; fewer than asked when sampling fails
+  std::shared_ptr<const ClearanceMap> clearance;  // distance to obstacles of `planning`
+  std::string error;  // non-empty: the map could not be made; its trials fail at stage "map"
+};
+
+// A stand-in for a map that could not be made, so its trials still get (failed) lines.
+MapInstance unavailable_map(const ExperimentSpec& spec, int map_index, std::string error);
+
+// Which map set and which member of it a global map index names.
+struct MapSlot {
+  size_t set = 0;
+  int member = 0;
+};
+MapSlot map_slot(const ExperimentSpec& spec, int map_index);
+
+// The generator parameters of map `map_index`: [lo, hi] ranges drawn with the map's seed.
+nlohmann::json draw_map_params(const ExperimentSpec& spec, int map_index);
+uint64_t map_seed(const ExperimentSpec& spec, int map_index);
+
+Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index);
+
+}  // namespace mpb
