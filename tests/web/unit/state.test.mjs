@@ -1,0 +1,46 @@
+// URL state round trips: a shared link must reopen exactly the same view.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { formatHash, parseHash, mapLink, experimentLink, withParams } from '../../../web/js/state.js';
+
+test('parses each route with its defaults', () => {
+  assert.deepEqual(parseHash('#/experiments'), { page: 'experiments', id: null, params: {} });
+  assert.deepEqual(parseHash('#/experiments/3?kind=maze'), {
+    page: 'experiment', id: 3, params: { kind: 'maze', frontend: '', backend: '' },
+  });
+  assert.deepEqual(parseHash('#/ecs'), { page: 'ecs', id: null, params: { experiment: null, colour: 'kind', view: '2d' } });
+  const map = parseHash('#/maps/7?trials=12,15&corridors=1');
+  assert.equal(map.page, 'map');
+  assert.equal(map.id, 7);
+  assert.deepEqual(map.params.trials, [12, 15]);
+  assert.equal(map.params.corridors, true);
+  assert.equal(map.params.paths, true);
+});
+
+test('unknown routes, bad ids and unknown params fall back safely', () => {
+  assert.equal(parseHash('').page, 'experiments');
+  assert.equal(parseHash('#/nowhere/9').page, 'experiments');
+  assert.equal(parseHash('#/maps/abc').page, 'experiments');
+  assert.equal(parseHash('#/maps').page, 'experiments'); // the map page needs an id
+  assert.deepEqual(parseHash('#/ecs?bogus=1&experiment=x').params.experiment, null);
+});
+
+test('formatHash inverts parseHash and omits defaults', () => {
+  for (const h of [
+    '#/experiments',
+    '#/experiments/3',
+    '#/experiments/3?kind=maze&frontend=jps&backend=gcopter',
+    '#/ecs?experiment=2&colour=pairs&view=3d',
+    '#/maps/7?experiment=3&trials=12,15&selected=12&corridors=1&speed=1&paths=0',
+  ]) {
+    assert.equal(formatHash(parseHash(h)), h);
+  }
+  assert.equal(formatHash(parseHash('#/ecs?colour=kind&view=2d')), '#/ecs');
+});
+
+test('link helpers and withParams', () => {
+  assert.equal(mapLink(5, { experiment: 2, trials: [1, 2] }), '#/maps/5?experiment=2&trials=1,2');
+  assert.equal(experimentLink(4), '#/experiments/4');
+  const v = withParams(parseHash('#/experiments/4'), { kind: 'obstacle' });
+  assert.equal(formatHash(v), '#/experiments/4?kind=obstacle');
+});

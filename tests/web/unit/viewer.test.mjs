@@ -1,0 +1,45 @@
+// Geometry without a GPU: H-rep -> vertices, and voxel index decoding.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { polytopeVertices } from '../../../web/js/viewer/polytope.js';
+import { countBelow, voxelCells } from '../../../web/js/viewer/voxels.js';
+
+const box = (lo, hi) => ({
+  A: [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]],
+  b: [hi[0], -lo[0], hi[1], -lo[1], hi[2], -lo[2]],
+});
+const sortV = (vs) => vs.map((v) => v.map((x) => +x.toFixed(9))).sort((a, b) => a[0] - b[0] || a[1] - b[1] || a[2] - b[2]);
+
+test('a box has its 8 corners', () => {
+  const v = sortV(polytopeVertices(box([0, 0, 0], [2, 1, 3])));
+  assert.equal(v.length, 8);
+  assert.deepEqual(v[0], [0, 0, 0]);
+  assert.deepEqual(v[7], [2, 1, 3]);
+});
+
+test('a redundant plane and a cut corner', () => {
+  const p = box([0, 0, 0], [1, 1, 1]);
+  p.A.push([1, 0, 0]); p.b.push(5); // redundant: changes nothing
+  assert.equal(polytopeVertices(p).length, 8);
+  p.A.push([1, 1, 1]); p.b.push(2.5); // cuts the (1,1,1) corner into a triangle
+  const v = polytopeVertices(p);
+  assert.equal(v.length, 10);
+  for (const x of v) assert.ok(x[0] + x[1] + x[2] <= 2.5 + 1e-9);
+});
+
+test('a tetrahedron where four planes meet at the apex; empty and unbounded sets', () => {
+  const tet = { A: [[-1, 0, 0], [0, -1, 0], [0, 0, -1], [1, 1, 1]], b: [0, 0, 0, 1] };
+  assert.equal(polytopeVertices(tet).length, 4);
+  assert.equal(polytopeVertices({ A: [[1, 0, 0], [-1, 0, 0]], b: [1, -2] }).length, 0);
+  assert.equal(polytopeVertices({ A: [], b: [] }).length, 0);
+});
+
+test('voxel linear indices decode to cells sorted by z', () => {
+  const dims = [4, 3, 2];
+  const k = (x, y, z) => x + 4 * (y + 3 * z);
+  const cells = voxelCells({ dims, occupied: [k(0, 0, 0), k(3, 2, 0), k(1, 2, 1)] });
+  assert.deepEqual([...cells], [0, 0, 0, 3, 2, 0, 1, 2, 1]);
+  assert.equal(countBelow(cells, 0), 0);
+  assert.equal(countBelow(cells, 1), 2);
+  assert.equal(countBelow(cells, 2), 3);
+});

@@ -1,0 +1,129 @@
+// The REST client (docs/api.md is the wire format). The only module that talks to the network:
+// every call goes through request() -> handleResponse(), which turns an error response into
+// an ApiError carrying the server's status, code and message, so pages can show the server's
+// own words (e.g. why a spec was refused).
+
+export class ApiError extends Error {
+  constructor(status, code, message) {
+    super(message);
+    this.name = 'ApiError';
+    this.status = status;
+    this.code = code;
+  }
+}
+
+// Base URL: same origin by default; tests in Node can point it at a server.
+let base = '';
+export const setBaseUrl = (url) => { base = url.replace(/\/$/, ''); };
+
+async function handleResponse(res) {
+  if (res.status === 204) return null;
+  const type = res.headers.get('content-type') || '';
+  const isJson = type.includes('json');
+  if (res.ok) return isJson ? res.json() : res.text();
+  let code = 'http_' + res.status;
+  let message = res.statusText || `HTTP ${res.status}`;
+  try {
+    const body = isJson ? await res.json() : null;
+    if (body?.error) {
+      code = body.error.code ?? code;
+      message = body.error.message ?? message;
+    }
+  } catch {
+    // A non-JSON error body (a proxy page, say): keep the status text.
+  }
+  throw new ApiError(res.status, code, message);
+}
+
+function url(path, query) {
+  const q = new URLSearchParams();
+  for (const [key, value] of Object.entries(query || {})) {
+    if (value === undefined || value === null || value === '') continue;
+    q.set(key, String(value));
+  }
+  const qs = q.toString();
+  return `${base}${path}${qs ? '?' + qs : ''}`;
+}
+
+async function request(method, path, { query, body, signal } = {}) {
+  const init = { method, signal, headers: {} };
+  if (body !== undefined) {
+    init.headers['content-type'] = 'application/json';
+    init.body = JSON.stringify(body);
+  }
+  let res;
+  try {
+    res = await fetch(url(path, query), init);
+  } catch (err) {
+    if (err.name === 'AbortError') throw err;
+    throw new ApiError(0, 'network', `cannot reach the server: ${err.message}`);
+  }
+  return handleResponse(res);
+}
+
+// --- wire converters: keep the wire shape, add what the pages need -------------------------
+
+const toDate = (iso) => (iso ? new Date(iso) : null);
+
+export function fromWireExperiment(e) {
+  return {
+    ...e,
+    progress: e.progress ?? { done: 0, total: 0 },
+    createdAt: toDate(e.created),
+    startedAt: toDate(e.started),
+    finishedAt: toDate(e.finished),
+  };
+}
+
+// --- endpoints --------------------------------------------------------------------------
+
+export const getHealth = () => request('GET', '/api/health');
+export const getPlanners = () => request('GET', '/api/planners');
+
+export const listExperiments = async () =>
+  (await request('GET', '/api/experiments')).experiments.map(fromWireExperiment);
+export const getExperiment = async (id) =>
+  fromWireExperiment(await request('GET', `/api/experiments/${id}`));
+export const submitExperiment = (spec) => request('POST', '/api/experiments', { body: spec });
+export const cancelExperiment = async (id) =>
+  fromWireExperiment(await request('POST', `/api/experiments/${id}/cancel`));
+export const deleteExperiment = (id) => request('DELETE', `/api/experiments/${id}`);
+
+// filters: {kind, frontend, backend} as in the experiment page's URL.
+export const getSummary = (id, { kind, frontend, backend } = {}) =>
+  request('GET', `/api/experiments/${id}/summary`, {
+    query: { map_kind: kind, frontend, backend },
+  });
+
+// Trials of one experiment; mapId narrows to one map (the viewer's list).
+export const listTrials = (id, { limit = 100, offset = 0, mapId, kind, frontend, backend, success, after } = {}) =>
+  request('GET', `/api/experiments/${id}/trials`, {
+    query: { limit, offset, map_id: mapId, map_kind: kind, frontend, backend, success, after },
+  });
+export const getTrial = (id) => request('GET', `/api/trials/${id}`);
+
+export const resultsCsvUrl = (id) => `${base}/api/experiments/${id}/results.csv`;
+
+export const listMaps = (query = {}) => request('GET', '/api/maps', { query });
+export const getMap = (id) => request('GET', `/api/maps/${id}`);
+export const getVoxels = (id) => request('GET', `/api/maps/${id}/voxels`);
+export const getEcs = ({ experimentId } = {}) =>
+  request('GET', '/api/ecs', { query: { experiment_id: experimentId } });
+
+// Server-sent events (progress and status changes). Not fetch(), but still network, so it
+// lives here. Returns a function that closes the stream.
+export function subscribeEvents({ onProgress, onExperiment, onError } = {}) {
+  if (typeof EventSource === 'undefined') return () => {};
+  const source = new EventSource(`${base}/api/events`);
+  const parse = (handler) => (ev) => {
+    try {
+      handler?.(JSON.parse(ev.data));
+    } catch {
+      // A malformed event must not stop the stream.
+    }
+  };
+  source.addEventListener('progress', parse(onProgress));
+  source.addEventListener('experiment', parse((e) => onExperiment?.(fromWireExperiment(e))));
+  source.onerror = (ev) => onError?.(ev, source.readyState);
+  return () => source.close();
+}

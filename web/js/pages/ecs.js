@@ -1,0 +1,87 @@
+// ECS page: every map's Environment Complexity Signature as a scatter (density vs clutter; or
+// 3-D with structure), coloured by map kind, by pairs succeeded or by structure; hover names
+// the map, a click opens it in the viewer. One request (GET /api/ecs) draws the page; the
+// experiment choices load after the plot is up.
+import { h, replaceChildren } from '../dom.js';
+import { getEcs, listExperiments } from '../api.js';
+import { formatHash, mapLink, withParams } from '../state.js';
+import { clickedMapId, colourOptions, ecsScatterFigure, pointCount } from '../plots/ecs-scatter.js';
+import { purge, react } from '../plotly.js';
+import { markDrawn } from '../perf.js';
+
+const colourLabels = { kind: 'map kind', pairs: 'pairs succeeded', structure: 'structure' };
+
+export function mount(root, initialView) {
+  let view = initialView;
+  let maps = null;
+  let loadedFor; // experiment id the maps were fetched for
+  let drawnOnce = false;
+
+  const plotEl = h('div', { class: 'plot ecs-plot', 'data-testid': 'ecs-plot' });
+  const countEl = h('span', { class: 'count', 'data-testid': 'map-count' });
+  const controlsEl = h('div', { class: 'controls' });
+  const errorEl = h('p', { class: 'error', role: 'alert' });
+  const experimentSelect = h('select', { name: 'experiment', onchange: (e) => go({ experiment: e.target.value ? Number(e.target.value) : null }) },
+    h('option', { value: '' }, 'all maps'));
+
+  root.append(h('section', { class: 'panel' },
+    h('h2', {}, 'Environment Complexity Signature ', countEl),
+    controlsEl, errorEl, plotEl));
+
+  const go = (changes) => { location.hash = formatHash(withParams(view, changes)); };
+
+  function renderControls() {
+    const radio = (name, value, label, current) =>
+      h('label', {}, h('input', { type: 'radio', name, value, checked: value === current, onchange: () => go({ [name]: value }) }), ` ${label} `);
+    replaceChildren(controlsEl,
+      h('label', {}, 'experiment ', experimentSelect),
+      h('span', { class: 'group' }, 'colour by: ', colourOptions.map((c) => radio('colour', c, colourLabels[c], view.params.colour))),
+      h('span', { class: 'group' }, 'view: ', radio('view', '2d', '2-D', view.params.view), radio('view', '3d', '3-D', view.params.view)));
+    experimentSelect.value = view.params.experiment ?? '';
+  }
+
+  async function draw() {
+    try {
+      if (loadedFor !== view.params.experiment || !maps) {
+        loadedFor = view.params.experiment;
+        maps = (await getEcs({ experimentId: view.params.experiment ?? undefined })).maps;
+      }
+      const figure = ecsScatterFigure(maps, { colourBy: view.params.colour, view: view.params.view });
+      countEl.textContent = `— ${maps.length} maps`;
+      plotEl.dataset.points = String(pointCount(figure));
+      await react(plotEl, figure);
+      if (!drawnOnce) {
+        drawnOnce = true;
+        plotEl.on('plotly_click', (ev) => {
+          const mapId = clickedMapId(ev);
+          if (mapId !== null) location.hash = mapLink(mapId, { experiment: view.params.experiment });
+        });
+      }
+      errorEl.textContent = '';
+    } catch (err) {
+      errorEl.textContent = err.message;
+    }
+  }
+
+  renderControls();
+  draw().then(() => {
+    markDrawn('ecs');
+    listExperiments()
+      .then((list) => {
+        experimentSelect.append(...list.map((e) => h('option', { value: e.id }, `#${e.id} ${e.name ?? ''}`)));
+        experimentSelect.value = view.params.experiment ?? '';
+      })
+      .catch(() => {});
+  });
+
+  return {
+    update(next) {
+      view = next;
+      renderControls();
+      draw();
+    },
+    unmount() {
+      purge(plotEl);
+    },
+  };
+}

@@ -1,0 +1,167 @@
+// Experiment page: the paper's Table I (success) and Table II (performance) for one
+// experiment, filters by map kind and planner pair (kept in the URL), failure reasons, the CSV
+// download and a paged list of trials that open in the viewer. Tables and failures come from
+// one summary request (aggregated by the server), so the page is fast whatever the number of
+// trials; it refreshes while the experiment runs.
+import { h, replaceChildren } from '../dom.js';
+import { getExperiment, getSummary, listTrials, resultsCsvUrl, subscribeEvents } from '../api.js';
+import { ecsLink, formatHash, mapLink, withParams } from '../state.js';
+import { displayName, formatDate, formatProgress, formatSeconds } from '../format.js';
+import { successTableModel } from '../tables/success-table.js';
+import { performanceTableModel } from '../tables/performance-table.js';
+import { failuresTableModel } from '../tables/failures-table.js';
+import { renderTable } from '../tables/render.js';
+import { failuresFigure } from '../plots/failures.js';
+import { purge, react } from '../plotly.js';
+import { markDrawn } from '../perf.js';
+
+const pageSize = 50;
+
+export function mount(root, initialView) {
+  let view = initialView;
+  const id = view.id;
+  let experiment = null;
+  let trialsOffset = 0;
+
+  const headEl = h('div', { class: 'experiment-head' }, h('p', { class: 'loading' }, 'Loading…'));
+  const filtersEl = h('div', { class: 'filters', 'data-testid': 'filters' });
+  const successEl = h('div', { 'data-testid': 'success-table' });
+  const perfEl = h('div', { 'data-testid': 'performance-table' });
+  const failTableEl = h('div', { 'data-testid': 'failures-table' });
+  const failPlotEl = h('div', { class: 'plot failures-plot' });
+  const trialsEl = h('div', { 'data-testid': 'trials' });
+  const errorEl = h('p', { class: 'error', role: 'alert' });
+
+  root.append(
+    h('section', { class: 'panel' }, headEl, errorEl, filtersEl),
+    h('section', { class: 'panel' }, h('h3', {}, 'Table I — success rate by map kind'), successEl),
+    h('section', { class: 'panel' }, h('h3', {}, 'Table II — performance over successful runs'), perfEl),
+    h('section', { class: 'panel' }, h('h3', {}, 'Failure reasons'), failPlotEl, failTableEl),
+    h('section', { class: 'panel' }, h('h3', {}, 'Trials'), trialsEl),
+  );
+
+  const filters = () => ({ kind: view.params.kind, frontend: view.params.frontend, backend: view.params.backend });
+  const setFilter = (changes) => { location.hash = formatHash(withParams(view, changes)); };
+
+  function renderHead() {
+    const e = experiment;
+    replaceChildren(headEl,
+      h('h2', {}, `#${e.id} ${e.name ?? ''} `, h('span', { class: `badge ${e.status}`, 'data-testid': 'status' }, e.status)),
+      h('p', { class: 'meta' },
+        `progress ${formatProgress(e.progress)} · created ${formatDate(e.created)} · finished ${formatDate(e.finished)} · `,
+        h('a', { href: resultsCsvUrl(e.id), download: `experiment-${e.id}.csv`, 'data-testid': 'csv-link' }, 'results.csv'),
+        ' · ',
+        h('a', { href: ecsLink({ experiment: e.id }) }, 'ECS scatter of its maps')),
+      e.error ? h('p', { class: 'error' }, e.error) : null,
+      h('details', {}, h('summary', {}, 'Spec'), h('pre', { class: 'spec' }, JSON.stringify(e.spec, null, 2))));
+  }
+
+  // Filter choices come from the spec, so they do not shrink when a filter is applied.
+  function renderFilters() {
+    const spec = experiment.spec ?? {};
+    const kinds = [...new Set((spec.maps ?? []).map((m) => m.kind))];
+    const select = (name, values, current) =>
+      h('label', {}, `${name === 'kind' ? 'map kind' : name} `,
+        h('select', { name, onchange: (e) => setFilter({ [name]: e.target.value }) },
+          h('option', { value: '' }, 'all'),
+          values.map((v) => h('option', { value: v, selected: v === current }, displayName(v)))));
+    replaceChildren(filtersEl,
+      select('kind', kinds, view.params.kind),
+      select('frontend', spec.frontends ?? [], view.params.frontend),
+      select('backend', spec.backends ?? [], view.params.backend));
+  }
+
+  async function renderSummary(summary) {
+    replaceChildren(successEl, renderTable(successTableModel(summary), { empty: 'No trials yet.' }));
+    replaceChildren(perfEl, renderTable(performanceTableModel(summary), { empty: 'No successful trials yet.' }));
+    const failures = summary.failures ?? [];
+    replaceChildren(failTableEl, renderTable(failuresTableModel(summary), { empty: 'No failures.' }));
+    failPlotEl.hidden = failures.length === 0;
+    if (failures.length) await react(failPlotEl, failuresFigure(failures));
+    successEl.dataset.trials = String(summary.trials ?? 0);
+  }
+
+  async function loadTrials() {
+    try {
+      const { trials, total } = await listTrials(id, { ...filters(), limit: pageSize, offset: trialsOffset });
+      const pager = h('p', { class: 'pager' },
+        h('button', { type: 'button', disabled: trialsOffset === 0, onclick: () => { trialsOffset = Math.max(0, trialsOffset - pageSize); loadTrials(); } }, '‹ prev'),
+        ` ${total ? trialsOffset + 1 : 0}–${Math.min(total, trialsOffset + pageSize)} of ${total} `,
+        h('button', { type: 'button', disabled: trialsOffset + pageSize >= total, onclick: () => { trialsOffset += pageSize; loadTrials(); } }, 'next ›'));
+      replaceChildren(trialsEl, pager, h('table', { class: 'data trials' },
+        h('thead', {}, h('tr', {}, ['Trial', 'Map', 'Kind', 'Problem', 'Pair', 'Result', 'Traj. time (s)', ''].map((t) => h('th', {}, t)))),
+        h('tbody', {}, trials.map((t) => h('tr', { 'data-trial-id': t.id },
+          h('td', {}, String(t.id)),
+          h('td', {}, h('a', { href: mapLink(t.map_id, { experiment: id }) }, `map ${t.map_id}`)),
+          h('td', {}, displayName(t.map_kind)),
+          h('td', {}, String(t.problem_index)),
+          h('td', {}, `${displayName(t.frontend)} + ${displayName(t.backend)}`),
+          h('td', { class: t.success ? 'ok' : 'fail' }, t.success ? 'success' : `${t.failure_stage}: ${t.failure_reason}`),
+          h('td', {}, formatSeconds(t.duration_s)),
+          h('td', {}, h('a', { href: mapLink(t.map_id, { experiment: id, trials: [t.id], selected: t.id }), 'data-action': 'view-trial' }, 'view')))))));
+    } catch (err) {
+      replaceChildren(trialsEl, h('p', { class: 'error' }, err.message));
+    }
+  }
+
+  async function load({ withExperiment }) {
+    try {
+      const [e, summary] = await Promise.all([
+        withExperiment ? getExperiment(id) : Promise.resolve(experiment),
+        getSummary(id, filters()),
+      ]);
+      experiment = e;
+      renderHead();
+      renderFilters();
+      await renderSummary(summary);
+      errorEl.textContent = '';
+      return true;
+    } catch (err) {
+      errorEl.textContent = err.message;
+      return false;
+    }
+  }
+
+  load({ withExperiment: true }).then(() => {
+    markDrawn('experiment');
+    loadTrials();
+  });
+
+  // While it runs, refresh at most every 2 s on progress, and once more when it finishes.
+  let refreshTimer = null;
+  const scheduleRefresh = (withExperiment) => {
+    if (refreshTimer) return;
+    refreshTimer = setTimeout(async () => {
+      refreshTimer = null;
+      await load({ withExperiment });
+      loadTrials();
+    }, 2000);
+  };
+  const closeEvents = subscribeEvents({
+    onProgress: (p) => {
+      if (p.id !== id || !experiment) return;
+      experiment = { ...experiment, status: p.status ?? experiment.status, progress: { done: p.done, total: p.total } };
+      renderHead();
+      scheduleRefresh(false);
+    },
+    onExperiment: (e) => {
+      if (e.id !== id) return;
+      experiment = e;
+      renderHead();
+      scheduleRefresh(true);
+    },
+  });
+
+  return {
+    update(next) {
+      view = next;
+      trialsOffset = 0;
+      load({ withExperiment: false }).then(() => loadTrials());
+    },
+    unmount() {
+      closeEvents();
+      clearTimeout(refreshTimer);
+      purge(failPlotEl);
+    },
+  };
+}

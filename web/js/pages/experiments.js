@@ -1,0 +1,140 @@
+// Experiments page: the list with live status and progress (server-sent events, with a slow
+// poll as a fallback while anything is active), cancel and delete, and the submission form.
+import { h, replaceChildren } from '../dom.js';
+import {
+  cancelExperiment, deleteExperiment, getExperiment, getPlanners, listExperiments, subscribeEvents,
+} from '../api.js';
+import { experimentLink } from '../state.js';
+import { formatDate, formatProgress } from '../format.js';
+import { experimentForm } from './experiment-form.js';
+import { markDrawn } from '../perf.js';
+
+const active = (e) => e.status === 'queued' || e.status === 'running';
+
+export function mount(root) {
+  const experiments = new Map(); // id -> Experiment, newest first when rendered
+  const listEl = h('div', { class: 'experiment-list', 'data-testid': 'experiment-list' }, h('p', { class: 'loading' }, 'Loading…'));
+  const errorEl = h('p', { class: 'error', role: 'alert' });
+  const formHost = h('div', {}, h('p', { class: 'loading' }, 'Loading planners…'));
+  const pendingDelete = new Set();
+  let lastEventAt = 0;
+  let renderQueued = false;
+
+  root.append(
+    h('section', { class: 'panel' }, h('h2', {}, 'Experiments'), errorEl, listEl),
+    h('section', { class: 'panel' }, h('h2', {}, 'New experiment'), formHost),
+  );
+
+  const showError = (err) => { errorEl.textContent = err ? String(err.message ?? err) : ''; };
+
+  function row(e) {
+    const { done = 0, total = 0 } = e.progress ?? {};
+    const fraction = total > 0 ? done / total : 0;
+    const deleting = pendingDelete.has(e.id);
+    return h('tr', { 'data-experiment-id': e.id, class: `status-${e.status}` },
+      h('td', {}, h('a', { href: experimentLink(e.id) }, `#${e.id}`)),
+      h('td', {}, h('a', { href: experimentLink(e.id) }, e.name ?? '')),
+      h('td', { class: 'status', 'data-status': e.status }, h('span', { class: `badge ${e.status}` }, e.status),
+        e.error ? h('span', { class: 'error-text', title: e.error }, ' ⚠') : null),
+      h('td', { class: 'progress', 'data-done': done, 'data-total': total },
+        h('progress', { max: 1, value: fraction }), ' ', h('span', { class: 'progress-text' }, formatProgress(e.progress))),
+      h('td', {}, formatDate(e.created)),
+      h('td', { class: 'actions' },
+        active(e) ? h('button', { type: 'button', 'data-action': 'cancel', onclick: () => act(cancelExperiment, e.id) }, 'Cancel') : null,
+        deleting
+          ? h('button', { type: 'button', class: 'danger', 'data-action': 'confirm-delete', onclick: () => remove(e.id) }, 'Confirm delete')
+          : h('button', { type: 'button', 'data-action': 'delete', onclick: () => { pendingDelete.add(e.id); render(); } }, 'Delete')));
+  }
+
+  function renderNow() {
+    renderQueued = false;
+    const list = [...experiments.values()].sort((a, b) => b.id - a.id);
+    if (!list.length) {
+      replaceChildren(listEl, h('p', { class: 'empty' }, 'No experiments yet: submit one below.'));
+      return;
+    }
+    replaceChildren(listEl, h('table', { class: 'data' },
+      h('thead', {}, h('tr', {}, ['Id', 'Name', 'Status', 'Progress', 'Created', ''].map((t) => h('th', {}, t)))),
+      h('tbody', {}, list.map(row))));
+  }
+  // Progress events can come several times a second per experiment: coalesce into one frame.
+  function render() {
+    if (renderQueued) return;
+    renderQueued = true;
+    requestAnimationFrame(renderNow);
+  }
+
+  async function act(call, id) {
+    try {
+      const e = await call(id);
+      if (e) experiments.set(e.id, e);
+      render();
+    } catch (err) {
+      showError(err);
+    }
+  }
+
+  async function remove(id) {
+    try {
+      await deleteExperiment(id);
+      experiments.delete(id);
+      pendingDelete.delete(id);
+      render();
+    } catch (err) {
+      showError(err);
+    }
+  }
+
+  async function reload() {
+    try {
+      const list = await listExperiments();
+      experiments.clear();
+      for (const e of list) experiments.set(e.id, e);
+      showError(null);
+      renderNow();
+    } catch (err) {
+      showError(err);
+    }
+  }
+
+  const closeEvents = subscribeEvents({
+    onProgress(p) {
+      lastEventAt = Date.now();
+      const e = experiments.get(p.id);
+      if (!e) return void fetchOne(p.id);
+      experiments.set(p.id, { ...e, status: p.status ?? e.status, progress: { done: p.done, total: p.total } });
+      render();
+    },
+    onExperiment(e) {
+      lastEventAt = Date.now();
+      experiments.set(e.id, e);
+      render();
+    },
+  });
+  async function fetchOne(id) {
+    try {
+      experiments.set(id, await getExperiment(id));
+      render();
+    } catch {
+      // deleted meanwhile
+    }
+  }
+
+  // Fallback: if no event arrived for a while but something is active, ask.
+  const poll = setInterval(() => {
+    const anyActive = [...experiments.values()].some(active);
+    if (anyActive && Date.now() - lastEventAt > 4000) reload();
+  }, 2000);
+
+  reload().then(() => markDrawn('experiments'));
+  getPlanners()
+    .then((planners) => replaceChildren(formHost, experimentForm(planners, { onSubmitted: (id) => fetchOne(id) })))
+    .catch((err) => replaceChildren(formHost, h('p', { class: 'error' }, `Cannot load planners: ${err.message}`)));
+
+  return {
+    unmount() {
+      closeEvents();
+      clearInterval(poll);
+    },
+  };
+}
