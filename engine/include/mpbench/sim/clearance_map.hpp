@@ -1,0 +1,65 @@
+#pragma once
+// Clearance of a spherical robot against the un-inflated occupancy grid: the collision half of
+// the paper's "total success" (section V-A: robot radius 0.2 m, the trajectory sampled every
+// <= 0.05 m). Build one ClearanceMap per map and reuse it for every trial on that map.
+//
+// Obstacles are the occupied voxels taken as solid boxes (the conservative choice: a voxel's
+// corner is sqrt(3)/2 cells from its centre). The clearance of a point is its Euclidean distance
+// to the nearest occupied box. An exact distance transform of the occupied cell centres, built
+// once, answers most queries with a lower bound; only points whose bound is below the radius of
+// interest look at the boxes around them, so the answer is exact where it matters.
+// The map boundary is not an obstacle, but a robot centre outside the map box is a collision.
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mpbench/map/voxel_map.hpp"
+#include "mpbench/trajectory/trajectory.hpp"
+
+namespace mpb {
+
+struct CollisionReport {
+  bool collision = false;
+  // Smallest clearance over the samples: exact when below radius + 2 cells, otherwise a lower
+  // bound that is at least that; 0 for a sample outside the map; capped at the map's diagonal
+  // (an empty map).
+  double min_clearance_m = 0;
+  double t_first = -1;  // time of the first colliding sample (s), -1 when none
+  int samples = 0;      // how many points were checked
+};
+
+class ClearanceMap {
+ public:
+  ClearanceMap() = default;
+  // One exact Euclidean distance transform of `uninflated`: O(cells) time, 4 bytes per cell
+  // (plus a copy of the occupancy).
+  explicit ClearanceMap(const VoxelMap& uninflated);
+
+  const VoxelMap& map() const { return map_; }
+
+  // Distance from p to the nearest occupied voxel box: exact when below `horizon`, otherwise a
+  // lower bound >= horizon (capped at the map diagonal). 0 outside the map.
+  double clearance(const Eigen::Vector3d& p, double horizon) const;
+
+  // Samples t so that the path between consecutive samples is at most max_step_m long: the step
+  // shrinks with the speed, bounded rigorously on each polynomial piece by the Taylor expansion
+  // of the velocity. So every point of the path is within max_step_m / 2 of a sample, and a
+  // wall thicker than max_step_m cannot slip between samples. A sample collides when its
+  // clearance is below robot_radius or it lies outside the map.
+  CollisionReport check(const Trajectory& t, double robot_radius, double max_step_m = 0.05) const;
+
+  // The same for a polyline (e.g. the flown samples of a simulation): every segment is split
+  // into pieces no longer than max_step_m. `times` gives t_first (same length as `points`), or
+  // is empty and t_first is the index of the first colliding point or segment start.
+  CollisionReport check_path(const std::vector<Eigen::Vector3d>& points,
+                             const std::vector<double>& times, double robot_radius,
+                             double max_step_m = 0.05) const;
+
+ private:
+  struct Accumulator;
+  VoxelMap map_;
+  std::vector<float> centre_distance_m_;  // cell centre to nearest occupied centre, m
+  double cap_m_ = 0;                      // map diagonal
+};
+
+}  // namespace mpb
