@@ -118,11 +118,12 @@ export function buildSpec(form, planners) {
   }
 
   const iters = form.budgetMode === 'iters';
-  const budget = parseNumber(form.budget, { integer: iters, min: iters ? 1 : 0.001 });
+  const budget = parseNumber(form.budget, { integer: iters, min: 1, max: iters ? 1e9 : 600000 });
   if (budget.empty || budget.error) {
     errors.push({ field: 'budget', message: `budget ${budget.error ?? 'is required'}` });
   }
-  spec.budget = iters ? { budget_iters: budget.value } : { budget_ms: budget.value };
+  // Top-level keys in the spec (docs/experiments.md): one or the other, never both.
+  spec[iters ? 'budget_iters' : 'budget_ms'] = budget.value;
 
   const extraText = trimmed(form.extra);
   if (extraText !== '') {

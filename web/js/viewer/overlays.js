@@ -14,7 +14,12 @@ export function polyline(points, { colour = '#ffffff', colours = null, width = 3
   const geometry = new LineGeometry();
   geometry.setPositions(points.flat());
   const perPoint = colours ?? points.map(() => hexToRgb(colour));
-  geometry.setColors(perPoint.flatMap((c) => c.map((v) => v / 255)));
+  // Vertex colours are linear in three's colour management; the palette is sRGB.
+  const c = new THREE.Color();
+  geometry.setColors(perPoint.flatMap(([r, g, b]) => {
+    c.setRGB(r / 255, g / 255, b / 255, THREE.SRGBColorSpace);
+    return [c.r, c.g, c.b];
+  }));
   const material = new LineMaterial({
     vertexColors: true,
     linewidth: width,
