@@ -13,7 +13,7 @@
 namespace mpb {
 
 struct Corridor {
-  std::vector<Polytope> polytopes;  // polytopes[i] contains path segment i (after merging)
+  std::vector<Polytope> polytopes;    // polytopes[i] contains path segment i (after merging)
   std::vector<Eigen::Vector3d> path;  // the (possibly simplified) path the corridor covers
 };
 
@@ -22,13 +22,24 @@ struct Corridor {
 namespace mpb {
 
 struct CorridorOptions {
-  double box_margin = 1.0;    // m; each polytope is clipped to the segment's box grown by this
-  double obstacle_radius = 0; // m; obstacle points are treated as balls of this radius
+  double box_margin = 1.0;     // m; each polytope is clipped to the segment's box grown by this
+  double obstacle_radius = 0;  // m; obstacle points are treated as balls of this radius
+  // m; longer segments are split into equal parts so the local box (and the number of obstacle
+  // points each decomposition scans) stays small. One polytope, hence one back-end piece, each.
+  double max_segment_length = 2.5;
+  // m; a path point closer than this to the straight line joining its kept neighbours is
+  // dropped when that line is collision-free: JPS emits long runs of collinear cells.
+  double merge_tolerance = 0.05;
 };
 
 // `map` is the inflated planning map; its occupied cell centres are the obstacle points.
 // Fails (invalid_argument) on an empty path or one that leaves the map or crosses an obstacle.
 Result<Corridor> build_corridor(const VoxelMap& map, const std::vector<Eigen::Vector3d>& path,
                                 const CorridorOptions& options = {});
+
+// The path build_corridor decomposes: collinear runs merged, long segments split.
+std::vector<Eigen::Vector3d> simplify_path(const VoxelMap& map,
+                                           const std::vector<Eigen::Vector3d>& path,
+                                           const CorridorOptions& options = {});
 
 }  // namespace mpb

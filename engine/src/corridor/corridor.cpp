@@ -1,0 +1,126 @@
+#include "mpbench/corridor/corridor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "mpbench/corridor/ellipsoid_decomposition.hpp"
+
+namespace mpb {
+namespace {
+
+double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                           const Eigen::Vector3d& b) {
+  const Eigen::Vector3d d = b - a;
+  const double len2 = d.squaredNorm();
+  const double s = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (a + s * d - p).norm();
+}
+
+std::string format_point(const Eigen::Vector3d& p) {
+  return "(" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) +
+         ")";
+}
+
+// Occupied cell centres inside the closed box [lo, hi].
+void gather_points(const VoxelMap& map, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                   std::vector<Eigen::Vector3d>& points) {
+  points.clear();
+  const Eigen::Vector3i zero = Eigen::Vector3i::Zero();
+  const Eigen::Vector3i top = map.dims() - Eigen::Vector3i::Ones();
+  const Eigen::Vector3i i0 = map.to_index(lo).cwiseMax(zero).cwiseMin(top);
+  const Eigen::Vector3i i1 = map.to_index(hi).cwiseMax(zero).cwiseMin(top);
+  for (int z = i0.z(); z <= i1.z(); ++z)
+    for (int y = i0.y(); y <= i1.y(); ++y)
+      for (int x = i0.x(); x <= i1.x(); ++x) {
+        const Eigen::Vector3i i(x, y, z);
+        if (!map.occupied(i)) continue;
+        const Eigen::Vector3d c = map.to_center(i);
+        if ((c.array() >= lo.array()).all() && (c.array() <= hi.array()).all()) points.push_back(c);
+      }
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> simplify_path(const VoxelMap& map,
+                                           const std::vector<Eigen::Vector3d>& path,
+                                           const CorridorOptions& options) {
+  // Drop repeated points first: a zero-length segment has no direction to decompose along.
+  std::vector<Eigen::Vector3d> unique;
+  for (const auto& p : path)
+    if (unique.empty() || (p - unique.back()).norm() > 1e-9) unique.push_back(p);
+  if (unique.size() < 2) return unique;
+
+  // Greedy: from each kept point, reach the farthest point whose skipped points all lie within
+  // merge_tolerance of the chord, provided the chord itself is collision-free.
+  std::vector<Eigen::Vector3d> merged{unique.front()};
+  size_t anchor = 0;
+  while (anchor + 1 < unique.size()) {
+    size_t best = anchor + 1;
+    for (size_t j = anchor + 2; j < unique.size(); ++j) {
+      bool close = true;
+      for (size_t k = anchor + 1; k < j && close; ++k)
+        close =
+            distance_to_segment(unique[k], unique[anchor], unique[j]) <= options.merge_tolerance;
+      if (!close) break;
+      if (map.segment_free(unique[anchor], unique[j])) best = j;
+    }
+    merged.push_back(unique[best]);
+    anchor = best;
+  }
+
+  std::vector<Eigen::Vector3d> out{merged.front()};
+  for (size_t i = 1; i < merged.size(); ++i) {
+    const Eigen::Vector3d a = merged[i - 1], b = merged[i];
+    const int parts = std::max(
+        1,
+        static_cast<int>(std::ceil((b - a).norm() / std::max(options.max_segment_length, 1e-3))));
+    for (int k = 1; k <= parts; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / parts));
+  }
+  return out;
+}
+
+Result<Corridor> build_corridor(const VoxelMap& map, const std::vector<Eigen::Vector3d>& path,
+                                const CorridorOptions& options) {
+  if (map.cell_count() == 0) return invalid_argument("corridor: the map is empty");
+  if (!(options.box_margin > 0) || !(options.obstacle_radius >= 0) ||
+      !(options.max_segment_length > 0) || !(options.merge_tolerance >= 0))
+    return invalid_argument("corridor: box_margin and max_segment_length must be positive");
+  if (path.empty()) return invalid_argument("corridor: the path is empty");
+  for (const auto& p : path) {
+    if (!p.allFinite()) return invalid_argument("corridor: the path has a non-finite point");
+    if (!map.free(p))
+      return invalid_argument("corridor: path point " + format_point(p) +
+                              " is outside the map or in an obstacle");
+  }
+
+  Corridor corridor;
+  corridor.path = simplify_path(map, path, options);
+  if (corridor.path.size() < 2)
+    return invalid_argument("corridor: the path has fewer than two distinct points");
+
+  SegmentDecompositionOptions segment_options;
+  segment_options.obstacle_radius = options.obstacle_radius;
+  segment_options.axial_margin = std::min(0.25 * map.resolution(), 0.025);
+  SegmentDecomposition scratch;
+  std::vector<Eigen::Vector3d> points;
+  const Eigen::Vector3d map_lo = map.origin(), map_hi = map.max_corner();
+  corridor.polytopes.reserve(corridor.path.size() - 1);
+  for (size_t i = 0; i + 1 < corridor.path.size(); ++i) {
+    const Eigen::Vector3d& p1 = corridor.path[i];
+    const Eigen::Vector3d& p2 = corridor.path[i + 1];
+    // The local box keeps the decomposition cheap and the polytope inside the map.
+    const Eigen::Vector3d lo =
+        (p1.cwiseMin(p2).array() - options.box_margin).matrix().cwiseMax(map_lo);
+    const Eigen::Vector3d hi =
+        (p1.cwiseMax(p2).array() + options.box_margin).matrix().cwiseMin(map_hi);
+    gather_points(map, lo, hi, points);
+    if (!decompose_segment(p1, p2, lo, hi, points, segment_options, scratch))
+      return invalid_argument("corridor: segment " + format_point(p1) + " - " + format_point(p2) +
+                              " crosses an obstacle");
+    corridor.polytopes.push_back(scratch.polytope);
+  }
+  return corridor;
+}
+
+}  // namespace mpb

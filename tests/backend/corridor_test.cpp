@@ -1,0 +1,144 @@
+#include "mpbench/corridor/corridor.hpp"
+
+#include <gtest/gtest.h>
+
+#include "backend/backend_fixtures.hpp"
+#include "mpbench/corridor/ellipsoid_decomposition.hpp"
+
+namespace mpb {
+namespace {
+
+Polytope unit_cube() {
+  Polytope p;
+  p.A.resize(6, 3);
+  p.b.resize(6);
+  for (int k = 0; k < 3; ++k) {
+    p.A.row(2 * k) = Eigen::RowVector3d::Unit(k);
+    p.b(2 * k) = 1;
+    p.A.row(2 * k + 1) = -Eigen::RowVector3d::Unit(k);
+    p.b(2 * k + 1) = 0;
+  }
+  return p;
+}
+
+TEST(Polytope, CubeHasEightVerticesAndRedundantPlanesAreRemoved) {
+  Polytope p = unit_cube();
+  EXPECT_EQ(polytope_vertices(p).size(), 8u);
+  // x + y <= 3 never touches the cube; x + y + z <= 3 touches it at a single vertex only.
+  Polytope extra = p;
+  extra.A.conservativeResize(8, 3);
+  extra.b.conservativeResize(8);
+  extra.A.row(6) << 1, 1, 0;
+  extra.b(6) = 3;
+  extra.A.row(7) << 1, 1, 1;
+  extra.b(7) = 3;
+  const Polytope reduced = remove_redundant(extra);
+  EXPECT_EQ(reduced.faces(), 6);
+  // A plane cutting a corner off is kept.
+  extra.b(7) = 2.5;
+  EXPECT_EQ(remove_redundant(extra).faces(), 7);
+}
+
+TEST(EllipsoidDecomposition, ExcludesEveryPointAndKeepsTheSegment) {
+  Rng rng(7);
+  std::vector<Eigen::Vector3d> points;
+  const Eigen::Vector3d p1(-1, 0, 0), p2(1, 0.2, 0.1);
+  while (points.size() < 300) {
+    const Eigen::Vector3d q =
+        rng.uniform_in_box(Eigen::Vector3d(-2, -2, -2), Eigen::Vector3d(2, 2, 2));
+    // Keep points off a 0.1 m tube around the segment.
+    const Eigen::Vector3d d = p2 - p1;
+    const double s = std::clamp((q - p1).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    if ((p1 + s * d - q).norm() > 0.1) points.push_back(q);
+  }
+  SegmentDecomposition out;
+  ASSERT_TRUE(decompose_segment(p1, p2, Eigen::Vector3d::Constant(-2), Eigen::Vector3d::Constant(2),
+                                points, {}, out));
+  for (const auto& q : points) EXPECT_GT(out.polytope.violation(q), 0);
+  for (double s = 0; s <= 1.0; s += 0.05) EXPECT_LT(out.polytope.violation(p1 + s * (p2 - p1)), 0);
+  // The ellipsoid itself holds no point.
+  for (const auto& q : points) EXPECT_GE(out.ellipsoid.distance(q), 1.0 - 1e-9);
+}
+
+TEST(EllipsoidDecomposition, PointOnTheSegmentIsRejected) {
+  SegmentDecomposition out;
+  EXPECT_FALSE(decompose_segment({0, 0, 0}, {1, 0, 0}, Eigen::Vector3d::Constant(-1),
+                                 Eigen::Vector3d::Constant(2), {{0.5, 0, 0}}, {}, out));
+}
+
+// Checks the corridor properties of the acceptance criteria on one problem.
+void expect_valid_corridor(const VoxelMap& map, const Corridor& c) {
+  ASSERT_EQ(c.polytopes.size() + 1, c.path.size());
+  std::vector<Eigen::Vector3d> occupied;
+  for (size_t k = 0; k < map.cell_count(); ++k)
+    if (map.occupied(k)) occupied.push_back(map.to_center(map.unlinear(k)));
+  for (size_t i = 0; i < c.polytopes.size(); ++i) {
+    const Polytope& P = c.polytopes[i];
+    for (int s = 0; s <= 20; ++s) {
+      const Eigen::Vector3d p = c.path[i] + (c.path[i + 1] - c.path[i]) * (s / 20.0);
+      ASSERT_LT(P.violation(p), 0) << "polytope " << i << " misses its segment at s=" << s;
+    }
+    for (const auto& q : occupied)
+      ASSERT_GT(P.violation(q), 0) << "polytope " << i << " holds an obstacle";
+    const auto vertices = polytope_vertices(P);
+    ASSERT_GE(vertices.size(), 4u);
+    for (const auto& v : vertices) {
+      ASSERT_TRUE((v.array() >= map.origin().array() - 1e-9).all());
+      ASSERT_TRUE((v.array() <= map.max_corner().array() + 1e-9).all());
+    }
+    if (i + 1 < c.polytopes.size()) {
+      // The shared waypoint is strictly inside both, so the overlap has interior.
+      ASSERT_LT(P.violation(c.path[i + 1]), 0);
+      ASSERT_LT(c.polytopes[i + 1].violation(c.path[i + 1]), 0);
+    }
+  }
+}
+
+TEST(Corridor, FiftyRandomProblemsCoverPathInFreeSpaceAndOverlap) {
+  const Eigen::Vector3d size(8, 5, 3);
+  int checked = 0;
+  for (uint64_t seed = 1; checked < 50; ++seed) {
+    ASSERT_LT(seed, 200u) << "too few solvable problems";
+    const auto m = seed % 2 ? test::obstacle_map(seed, size, 12) : test::maze_map(seed, size, 3);
+    Rng rng(seed * 31);
+    const Eigen::Vector3d start = test::random_free_point(m.inflated, rng);
+    const Eigen::Vector3d goal = test::random_free_point(m.inflated, rng);
+    if ((goal - start).norm() < 3) continue;
+    const auto path = test::grid_path(m.inflated, start, goal);
+    if (!path) continue;
+    const auto corridor = build_corridor(m.inflated, *path);
+    ASSERT_TRUE(corridor.ok()) << corridor.error().message;
+    SCOPED_TRACE(seed);
+    expect_valid_corridor(m.inflated, *corridor);
+    // Collinear runs are merged: far fewer polytopes than grid steps.
+    EXPECT_LT(corridor->polytopes.size(), path->size());
+    ++checked;
+  }
+}
+
+TEST(Corridor, LongStraightSegmentsAreSplit) {
+  VoxelMap map = VoxelMap::covering(Eigen::Vector3d::Zero(), {12, 3, 3}, 0.1);
+  const auto corridor = build_corridor(map, {{0.55, 1.55, 1.55}, {11.55, 1.55, 1.55}});
+  ASSERT_TRUE(corridor.ok());
+  CorridorOptions defaults;
+  EXPECT_EQ(corridor->polytopes.size(),
+            static_cast<size_t>(std::ceil(11.0 / defaults.max_segment_length)));
+  expect_valid_corridor(map, *corridor);
+}
+
+TEST(Corridor, BadPathsAreErrorsNotCrashes) {
+  const auto m = test::obstacle_map(3, {6, 4, 3}, 0);
+  EXPECT_FALSE(build_corridor(m.inflated, {}).ok());
+  EXPECT_FALSE(build_corridor(m.inflated, {{1, 1, 1}}).ok());
+  EXPECT_FALSE(build_corridor(m.inflated, {{1, 1, 1}, {1, 1, 1}}).ok());
+  EXPECT_FALSE(build_corridor(m.inflated, {{1, 1, 1}, {NAN, 1, 1}}).ok());
+  EXPECT_FALSE(build_corridor(m.inflated, {{1, 1, 1}, {9, 1, 1}}).ok());  // leaves the map
+  VoxelMap walled = m.inflated;
+  test::fill_box(walled, {2.9, 0, 0}, {3.1, 4, 3});
+  const auto crossing = build_corridor(walled, {{1.05, 1.05, 1.05}, {5.05, 1.05, 1.05}});
+  ASSERT_FALSE(crossing.ok());
+  EXPECT_NE(crossing.error().message.find("obstacle"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mpb
