@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "mpbench/corridor/ellipsoid_decomposition.hpp"
@@ -18,8 +19,9 @@ double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
 }
 
 std::string format_point(const Eigen::Vector3d& p) {
-  return "(" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) +
-         ")";
+  char text[96];
+  std::snprintf(text, sizeof text, "(%.3f, %.3f, %.3f)", p.x(), p.y(), p.z());
+  return text;
 }
 
 // Occupied cell centres inside the closed box [lo, hi].
