@@ -1,0 +1,30 @@
+#pragma once
+// SST, Stable Sparse RRT (Li, Littlefield and Bekris 2016; the paper's input-space sampling
+// front-end, section IV-B), through OMPL's control::SST on a 3-D double integrator: the state is
+// position and velocity, the control a constant acceleration held for a duration OMPL samples.
+// Validity: position free on the inflated map, ||v|| <= v_max; ||a|| <= a_max by construction
+// of the control sampler. Objective: minimum time (see docs/frontends-sampling.md). Runs for its
+// whole budget and returns its best exact solution as states, waypoints and duration.
+#include "mpbench/core/params.hpp"
+#include "mpbench/frontend/frontend.hpp"
+
+namespace mpb {
+
+class SstFrontEnd : public FrontEnd {
+ public:
+  static ParamSpecs param_specs();
+  explicit SstFrontEnd(const ParamValues& params);
+
+  FrontEndResult plan(const FrontEndRequest& request) override;
+
+ private:
+  double goal_bias_;
+  double selection_radius_voxels_;  // in map voxels, so the radii follow the map's resolution
+  double pruning_radius_voxels_;
+  double velocity_weight_;  // s; converts velocity differences into metres in the metric
+  double step_size_;        // s; propagation step, also the spacing of returned states
+  int min_steps_;
+  int max_steps_;
+};
+
+}  // namespace mpb
