@@ -68,7 +68,9 @@ SimResult simulate(const Trajectory& reference, const QuadrotorParams& params,
   QuadrotorState x;
   x.p = ref.p;
   x.v = ref.v;
-  {
+  // The desired body rate depends on the attitude (through the acceleration the thrust gives
+  // there), so iterate: from level, three rounds settle it to rounding on any flyable start.
+  for (int round = 0; round < 4; ++round) {
     const Se3Command c0 = controller.compute(x, ref);
     x.q = Eigen::Quaterniond(c0.desired.R).normalized();
     x.w = c0.desired.omega;
