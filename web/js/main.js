@@ -3,16 +3,23 @@
 // rather than rebuilt.
 import { parseHash } from './state.js';
 import { getHealth } from './api.js';
-import * as experimentsPage from './pages/experiments.js';
-import * as experimentPage from './pages/experiment.js';
-import * as ecsPage from './pages/ecs.js';
-import * as mapPage from './pages/map.js';
+import { loadPlotly } from './plotly.js';
 
-const pages = { experiments: experimentsPage, experiment: experimentPage, ecs: ecsPage, map: mapPage };
+// Pages load on demand: the ECS page never downloads three.js, the experiments list never
+// waits for Plotly.
+const pages = {
+  experiments: () => import('./pages/experiments.js'),
+  experiment: () => import('./pages/experiment.js'),
+  ecs: () => import('./pages/ecs.js'),
+  map: () => import('./pages/map.js'),
+};
+// Pages whose first paint is a plot start Plotly before their own module arrives.
+const plotFirst = new Set(['ecs']);
 const root = document.getElementById('app');
 let current = null; // {page, id, instance}
+let routing = 0; // guards against a slow page module finishing after a newer route
 
-function route() {
+async function route() {
   const view = parseHash(location.hash);
   for (const a of document.querySelectorAll('[data-nav]')) {
     a.classList.toggle('active', a.dataset.nav === view.page || (a.dataset.nav === 'experiments' && view.page === 'experiment'));
@@ -21,9 +28,13 @@ function route() {
     current.instance.update(view);
     return;
   }
+  const token = ++routing;
+  if (plotFirst.has(view.page)) loadPlotly().catch(() => {});
+  const module = await pages[view.page]();
+  if (token !== routing) return;
   current?.instance.unmount?.();
   root.replaceChildren();
-  const instance = pages[view.page].mount(root, view);
+  const instance = module.mount(root, view);
   current = { page: view.page, id: view.id, instance };
 }
 

@@ -12,9 +12,10 @@ const maps = [
   { id: 3, kind: 'maze', density: 0.3, clutter: 0.2, structure: 0.4, pairs_total: 4, pairs_succeeded: 0 },
 ];
 
-test('ECS by kind: one scattergl trace per kind, one point per map', () => {
+test('ECS by kind: one trace per kind, one point per map; WebGL only for many points', () => {
   const f = ecsScatterFigure(maps, { colourBy: 'kind' });
-  assert.deepEqual(f.data.map((t) => [t.type, t.name, t.x.length]), [['scattergl', 'maze', 2], ['scattergl', 'obstacle', 1]]);
+  assert.deepEqual(f.data.map((t) => [t.type, t.name, t.x.length]), [['scatter', 'maze', 2], ['scatter', 'obstacle', 1]]);
+  assert.equal(ecsScatterFigure(maps, { webglAbove: 2 }).data[0].type, 'scattergl');
   assert.equal(pointCount(f), 3);
   assert.deepEqual(f.data[0].customdata[1].slice(0, 2), [3, 'maze']);
   assert.equal(f.layout.xaxis.title.text, 'density');

@@ -31,7 +31,7 @@ test('a good form becomes the runner spec', () => {
     name: 'smoke', seed: 7,
     maps: [{ kind: 'maze', count: 2, params: { p: [0.1, 0.5], cells_x: 8 } }],
     problems_per_map: 3, frontends: ['jps'], backends: ['gcopter', 'altro'],
-    budget: { budget_ms: 200 },
+    budget_ms: 200,
   });
   assert.equal(trialCount(spec), 2 * 3 * 1 * 2);
 });
@@ -42,7 +42,8 @@ test('iteration budgets, equal range ends and the extra JSON', () => {
     mapSets: [{ kind: 'maze', count: '1', params: { p: { lo: '0.2', hi: '0.2' } } }],
     extra: '{"threads": 2, "frontend_params": {"jps": {}}}',
   }), planners);
-  assert.deepEqual(spec.budget, { budget_iters: 5000 });
+  assert.equal(spec.budget_iters, 5000);
+  assert.equal(spec.budget_ms, undefined);
   assert.deepEqual(spec.maps[0].params, { p: 0.2 });
   assert.equal(spec.threads, 2);
   assert.deepEqual(spec.frontend_params, { jps: {} });

@@ -71,14 +71,16 @@ export function mount(root, initialView) {
       select('backend', spec.backends ?? [], view.params.backend));
   }
 
-  async function renderSummary(summary) {
+  // Tables now; the failures chart when Plotly is there (it loads after the tables are up).
+  function renderSummary(summary) {
     replaceChildren(successEl, renderTable(successTableModel(summary), { empty: 'No trials yet.' }));
     replaceChildren(perfEl, renderTable(performanceTableModel(summary), { empty: 'No successful trials yet.' }));
     const failures = summary.failures ?? [];
     replaceChildren(failTableEl, renderTable(failuresTableModel(summary), { empty: 'No failures.' }));
     failPlotEl.hidden = failures.length === 0;
-    if (failures.length) await react(failPlotEl, failuresFigure(failures));
     successEl.dataset.trials = String(summary.trials ?? 0);
+    const plotted = failures.length ? react(failPlotEl, failuresFigure(failures)) : Promise.resolve();
+    plotted.catch((err) => { errorEl.textContent = err.message; });
   }
 
   async function loadTrials() {
@@ -113,7 +115,7 @@ export function mount(root, initialView) {
       experiment = e;
       renderHead();
       renderFilters();
-      await renderSummary(summary);
+      renderSummary(summary);
       errorEl.textContent = '';
       return true;
     } catch (err) {

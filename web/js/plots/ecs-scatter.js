@@ -1,11 +1,16 @@
 // The ECS scatter (the paper's Fig. 3): every map's density vs clutter, coloured by map kind,
 // by how many planner pairs succeeded on it, or by structure; or a 3-D scatter with structure
-// as the third axis. Pure: maps (GET /api/ecs) -> {data, layout}. scattergl in 2-D so
-// thousands of maps draw in one WebGL pass.
+// as the third axis. Pure: maps (GET /api/ecs) -> {data, layout}.
+//
+// SVG or WebGL: scattergl draws any number of points in one WebGL pass but pays a fixed start-up
+// (context, shaders) that costs more than SVG's per-point DOM below several thousand points
+// where WebGL is emulated in software (measured in docs/web.md: 2,000 points, scattergl ~2x the
+// time of scatter under SwiftShader). So SVG up to glThreshold points, scattergl above.
 import { kindColour } from './palette.js';
 
 export const colourOptions = ['kind', 'pairs', 'structure'];
 export const viewOptions = ['2d', '3d'];
+export const glThreshold = 5000;
 
 const hover =
   'map %{customdata[0]} (%{customdata[1]})<br>density %{customdata[2]:.4f}<br>clutter %{customdata[3]:.4f}' +
@@ -23,9 +28,9 @@ function columns(maps, is3d) {
   return c;
 }
 
-export function ecsScatterFigure(maps, { colourBy = 'kind', view = '2d' } = {}) {
+export function ecsScatterFigure(maps, { colourBy = 'kind', view = '2d', webglAbove = glThreshold } = {}) {
   const is3d = view === '3d';
-  const type = is3d ? 'scatter3d' : 'scattergl';
+  const type = is3d ? 'scatter3d' : maps.length > webglAbove ? 'scattergl' : 'scatter';
   const size = is3d ? 3 : 7;
   const base = { type, mode: 'markers', hovertemplate: hover };
   let data;
