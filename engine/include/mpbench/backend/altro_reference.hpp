@@ -1,0 +1,44 @@
+#pragma once
+// What the ALTRO back-end tracks: the horizon (knot count at the fixed spacing dt), a reference
+// position (and velocity, for kinodynamic front-ends) per knot, and the corridor polytope each
+// knot must stay in. ALTRO does no time allocation (paper, section IV-B): the duration comes from
+// the front-end, or for geometric paths from the path length and the speed limit.
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mpbench/core/result.hpp"
+#include "mpbench/core/robot.hpp"
+#include "mpbench/corridor/corridor.hpp"
+#include "mpbench/frontend/frontend.hpp"
+
+namespace mpb {
+
+struct AltroHorizonOptions {
+  double dt = 0.1;               // s; fixed knot spacing (paper)
+  double cruise_fraction = 0.6;  // geometric paths are flown at this share of v_max
+  int max_knots = 1000;          // longer horizons are rejected as invalid input
+};
+
+struct AltroReference {
+  double dt = 0.1;
+  std::vector<Eigen::Vector3d> p;  // one per knot, knot 0 at t = 0
+  std::vector<Eigen::Vector3d> v;  // reference velocity per knot (zero when not given)
+  bool has_velocity = false;       // kinodynamic front-ends give velocities
+  std::vector<int> polytope;       // corridor polytope index per knot
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();  // terminal target: the plan's last point
+
+  int knots() const { return static_cast<int>(p.size()); }
+  double duration() const { return dt * (knots() - 1); }
+};
+
+// Geometric rule: cruise speed v_c = cruise_fraction * v_max reached and left at a_max, so
+// T = L / v_c + v_c / a_max (or 2 sqrt(L / a_max) when the path is too short to reach v_c); the
+// path is resampled along that trapezoidal arc-length profile, stretched to a whole number of
+// knots. Kinodynamic rule: T = duration_s, the states interpolated at the knots.
+// Errors (invalid_argument) name the bad input: empty corridor, NaN, zero duration, ...
+Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
+                                             const Corridor& corridor, const RobotLimits& limits,
+                                             const AltroHorizonOptions& options);
+
+}  // namespace mpb

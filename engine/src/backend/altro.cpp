@@ -1,0 +1,186 @@
+#include "mpbench/backend/altro.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include "mpbench/core/stopwatch.hpp"
+#include "mpbench/dynamics/quadrotor.hpp"
+
+namespace mpb {
+
+ParamSpecs AltroBackEnd::param_specs() {
+  const AltroOptions d;
+  return {
+      {"dt", d.horizon.dt, 0.02, 0.5, "s; fixed knot spacing (paper)", false, {}},
+      {"cruise_fraction",
+       d.horizon.cruise_fraction,
+       0.1,
+       1.0,
+       "share of v_max at which geometric paths are timed",
+       false,
+       {}},
+      {"max_knots",
+       static_cast<double>(d.horizon.max_knots),
+       10,
+       10000,
+       "longest horizon accepted (knots)",
+       true,
+       {}},
+      {"w_position", d.weights.position, 0, 1e5, "1/m^2; reference position tracking", false, {}},
+      {"w_velocity",
+       d.weights.velocity,
+       0,
+       1e5,
+       "s^2/m^2; reference velocity tracking (kinodynamic front-ends)",
+       false,
+       {}},
+      {"w_attitude", d.weights.attitude, 0, 1e5, "on 1 - |q . level|", false, {}},
+      {"w_rate", d.weights.rate, 0, 1e5, "s^2/rad^2; body rates", false, {}},
+      {"w_thrust", d.weights.thrust, 1e-6, 1e5, "1/N^2; rotor thrust around hover", false, {}},
+      {"w_terminal",
+       d.weights.terminal_position,
+       0,
+       1e7,
+       "1/m^2; goal position (velocity gets a tenth, rates a hundredth)",
+       false,
+       {}},
+      {"constraint_tolerance",
+       d.constraint_tolerance,
+       1e-6,
+       1.0,
+       "largest violation (m, N, m/s) still counted as solved",
+       false,
+       {}},
+      {"max_outer",
+       static_cast<double>(d.max_outer_iterations),
+       1,
+       100,
+       "augmented Lagrangian updates",
+       true,
+       {}},
+      {"max_inner",
+       static_cast<double>(d.ilqr.max_iterations),
+       1,
+       1000,
+       "iLQR iterations per augmented Lagrangian update",
+       true,
+       {}},
+      {"max_iterations",
+       static_cast<double>(d.max_iterations),
+       1,
+       100000,
+       "iLQR iterations in total",
+       true,
+       {}},
+      {"penalty_initial", d.penalty.initial, 1e-4, 1e4, "first penalty mu", false, {}},
+      {"penalty_scaling", d.penalty.scaling, 1.5, 1000, "penalty growth per update", false, {}},
+  };
+}
+
+AltroBackEnd::AltroBackEnd(const ParamValues& v) {
+  options_.horizon.dt = v.get("dt");
+  options_.horizon.cruise_fraction = v.get("cruise_fraction");
+  options_.horizon.max_knots = v.get_int("max_knots");
+  options_.weights.position = v.get("w_position");
+  options_.weights.velocity = v.get("w_velocity");
+  options_.weights.attitude = v.get("w_attitude");
+  options_.weights.rate = v.get("w_rate");
+  options_.weights.thrust = v.get("w_thrust");
+  options_.weights.terminal_position = v.get("w_terminal");
+  options_.weights.terminal_velocity = v.get("w_terminal") / 10;
+  options_.weights.terminal_rate = v.get("w_terminal") / 100;
+  options_.constraint_tolerance = v.get("constraint_tolerance");
+  options_.max_outer_iterations = v.get_int("max_outer");
+  options_.ilqr.max_iterations = v.get_int("max_inner");
+  options_.max_iterations = v.get_int("max_iterations");
+  options_.penalty.initial = v.get("penalty_initial");
+  options_.penalty.scaling = v.get("penalty_scaling");
+}
+
+BackEndResult AltroBackEnd::optimize(const BackEndRequest& request) {
+  const Stopwatch clock;
+  BackEndResult result;
+  auto fail = [&](BackEndStatus status, std::string reason) {
+    result.status = status;
+    result.reason = std::move(reason);
+    result.time_ms = clock.elapsed_ms();
+    return result;
+  };
+  if (!request.corridor) return fail(BackEndStatus::invalid_input, "altro: no corridor");
+  if (!request.frontend) return fail(BackEndStatus::invalid_input, "altro: no front-end result");
+  auto built =
+      build_altro_reference(*request.frontend, *request.corridor, request.limits, options_.horizon);
+  if (!built) return fail(BackEndStatus::invalid_input, built.error().message);
+  const AltroReference& ref = *built;
+
+  // Setup: everything the solve touches is allocated here.
+  const QuadrotorParams params = QuadrotorParams::from_limits(request.limits);
+  const AltroDynamics dynamics(params, ref.dt);
+  const AltroCost cost(ref, options_.weights, params.hover_thrust());
+  AltroBounds bounds;
+  bounds.thrust_min = request.limits.min_thrust / 4;
+  bounds.thrust_max = params.rotor_max_thrust();
+  bounds.v_max = request.limits.v_max;
+  AltroConstraints constraints(request.corridor->polytopes, ref.polytope, bounds, options_.penalty);
+  const int knots = ref.knots();
+  IlqrSolver ilqr(knots);
+  std::vector<QuadrotorState> X(knots);
+  std::vector<Eigen::Vector4d> U(knots - 1, Eigen::Vector4d::Constant(params.hover_thrust()));
+  X[0].p = ref.p[0];
+  X[0].v = ref.has_velocity ? ref.v[0] : Eigen::Vector3d::Zero();
+  for (int k = 0; k + 1 < knots; ++k) X[k + 1] = dynamics.step(X[k], U[k]);
+
+  int iterations = 0;
+  bool solved = false, stalled = false;
+  double violation = constraints.max_violation(X, U);
+  for (int outer = 0; outer < options_.max_outer_iterations; ++outer) {
+    const IlqrStatus inner = ilqr.solve(dynamics, cost, constraints, X, U, options_.ilqr,
+                                        options_.max_iterations - iterations, iterations);
+    violation = constraints.max_violation(X, U);
+    if (violation < options_.constraint_tolerance) {
+      solved = true;
+      break;
+    }
+    if (iterations >= options_.max_iterations) break;
+    constraints.update_multipliers(X, U);
+    if (!constraints.increase_penalty() && inner == IlqrStatus::stalled) {
+      stalled = true;
+      break;
+    }
+  }
+
+  // Output: knot states, with accelerations from the dynamics under each knot's thrusts.
+  std::vector<double> t(knots);
+  std::vector<Eigen::Vector3d> p(knots), v(knots), a(knots);
+  bool finite = true;
+  double objective = 0;
+  for (int k = 0; k < knots; ++k) {
+    const Eigen::Vector4d& u = U[std::min(k, knots - 2)];
+    t[k] = k * ref.dt;
+    p[k] = X[k].p;
+    v[k] = X[k].v;
+    a[k] = quadrotor_dynamics(params, X[k], u).v_dot;
+    finite = finite && p[k].allFinite() && v[k].allFinite() && a[k].allFinite();
+    objective += k + 1 < knots ? cost.stage(k, X[k], u) : cost.terminal(X[k]);
+  }
+  result.iterations = iterations;
+  result.cost = objective;
+  result.max_violation = violation;
+  if (!finite) return fail(BackEndStatus::crash, "altro: the solve diverged to non-finite states");
+  result.trajectory = Trajectory::from_knots(t, p, v, a);
+  if (solved) {
+    result.status = BackEndStatus::solved;
+  } else if (stalled || iterations < options_.max_iterations) {
+    result.status = BackEndStatus::constraint_violation;
+    result.reason = "altro: max constraint violation " + std::to_string(violation) +
+                    " above tolerance after the augmented Lagrangian updates";
+  } else {
+    result.status = BackEndStatus::max_iterations;
+    result.reason = "altro: iteration cap " + std::to_string(options_.max_iterations) +
+                    " reached with violation " + std::to_string(violation);
+  }
+  result.time_ms = clock.elapsed_ms();
+  return result;
+}
+
+}  // namespace mpb

@@ -1,0 +1,154 @@
+#include "mpbench/backend/altro_reference.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace mpb {
+namespace {
+
+bool finite(const Eigen::Vector3d& p) {
+  return p.allFinite();
+}
+
+// Point at arc length s along a polyline with cumulative lengths `cum`.
+Eigen::Vector3d at_arc_length(const std::vector<Eigen::Vector3d>& path,
+                              const std::vector<double>& cum, double s) {
+  if (s <= 0) return path.front();
+  if (s >= cum.back()) return path.back();
+  const size_t i = static_cast<size_t>(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
+  const double seg = cum[i] - cum[i - 1];
+  const double f = seg > 0 ? (s - cum[i - 1]) / seg : 0.0;
+  return path[i - 1] + f * (path[i] - path[i - 1]);
+}
+
+std::vector<double> cumulative_lengths(const std::vector<Eigen::Vector3d>& path) {
+  std::vector<double> cum(path.size(), 0.0);
+  for (size_t i = 1; i < path.size(); ++i) cum[i] = cum[i - 1] + (path[i] - path[i - 1]).norm();
+  return cum;
+}
+
+// Trapezoidal arc-length profile: distance covered after time t of a rest-to-rest move of
+// length L at cruise speed vc and acceleration a, whose total time is `total`.
+double trapezoid(double t, double L, double vc, double a, double total) {
+  const double ta = vc / a;
+  if (2 * ta >= total) {  // triangular: never reaches vc
+    if (t <= total / 2) return 0.5 * a * t * t;
+    const double r = std::max(0.0, total - t);
+    return L - 0.5 * a * r * r;
+  }
+  if (t <= ta) return 0.5 * a * t * t;
+  if (t <= total - ta) return 0.5 * a * ta * ta + vc * (t - ta);
+  const double r = total - t;
+  return std::max(0.0, L - 0.5 * a * r * r);
+}
+
+// Corridor polytope for each knot: the knot's share of the reference arc length, mapped onto the
+// corridor path, picks a segment (= polytope); a neighbour that contains the reference point
+// wins over one that does not; indices never decrease along the horizon.
+std::vector<int> assign_polytopes(const std::vector<Eigen::Vector3d>& ref, const Corridor& c) {
+  const int M = static_cast<int>(c.polytopes.size());
+  const int K = static_cast<int>(ref.size());
+  std::vector<int> out(ref.size(), 0);
+  const std::vector<double> ref_cum = cumulative_lengths(ref);
+  const bool has_path = static_cast<int>(c.path.size()) == M + 1;
+  const std::vector<double> cor_cum = has_path ? cumulative_lengths(c.path) : std::vector<double>{};
+  int prev = 0;
+  for (int k = 0; k < K; ++k) {
+    const double frac = ref_cum.back() > 0 ? ref_cum[k] / ref_cum.back() : 0.0;
+    int j;
+    if (has_path && cor_cum.back() > 0) {
+      const double s = frac * cor_cum.back();
+      j = static_cast<int>(std::upper_bound(cor_cum.begin(), cor_cum.end(), s) - cor_cum.begin()) -
+          1;
+    } else {
+      j = static_cast<int>(frac * M);
+    }
+    j = std::clamp(j, prev, M - 1);
+    if (!c.polytopes[j].contains(ref[k], 1e-6)) {
+      for (int cand : {j + 1, j - 1, j + 2}) {
+        if (cand >= prev && cand < M && c.polytopes[cand].contains(ref[k], 1e-6)) {
+          j = cand;
+          break;
+        }
+      }
+    }
+    out[k] = prev = j;
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
+                                             const Corridor& corridor, const RobotLimits& limits,
+                                             const AltroHorizonOptions& options) {
+  if (!(options.dt > 0)) return invalid_argument("altro: dt must be positive");
+  if (auto e = limits.invalid()) return invalid_argument("altro: " + *e);
+  if (corridor.polytopes.empty()) return invalid_argument("altro: empty corridor");
+  for (size_t i = 0; i < corridor.polytopes.size(); ++i) {
+    const Polytope& P = corridor.polytopes[i];
+    if (P.faces() == 0 || P.A.rows() != P.b.size() || !P.A.allFinite() || !P.b.allFinite())
+      return invalid_argument("altro: corridor polytope " + std::to_string(i) +
+                              " has no faces or non-finite entries");
+  }
+  AltroReference ref;
+  ref.dt = options.dt;
+  const bool kinodynamic = !frontend.states.empty();
+  if (kinodynamic) {
+    const double T = frontend.duration_s;
+    if (!std::isfinite(T) || T <= 0)
+      return invalid_argument("altro: kinodynamic plan has duration " + std::to_string(T));
+    for (const TimedState& s : frontend.states)
+      if (!std::isfinite(s.t) || !finite(s.p) || !finite(s.v))
+        return invalid_argument("altro: front-end states contain NaN or inf");
+    const double N = std::ceil(T / options.dt - 1e-9);
+    if (N + 1 > options.max_knots)
+      return invalid_argument("altro: horizon of " + std::to_string(static_cast<int>(N) + 1) +
+                              " knots exceeds max_knots");
+    const auto& S = frontend.states;
+    const double t0 = S.front().t;
+    size_t i = 0;
+    for (int k = 0; k <= static_cast<int>(N); ++k) {
+      const double t = std::min(t0 + k * options.dt, t0 + T);
+      while (i + 1 < S.size() && S[i + 1].t <= t) ++i;
+      if (i + 1 >= S.size() || S[i + 1].t <= S[i].t) {
+        ref.p.push_back(S[i].p);
+        ref.v.push_back(S[i].v);
+      } else {
+        const double f = std::clamp((t - S[i].t) / (S[i + 1].t - S[i].t), 0.0, 1.0);
+        ref.p.push_back(S[i].p + f * (S[i + 1].p - S[i].p));
+        ref.v.push_back(S[i].v + f * (S[i + 1].v - S[i].v));
+      }
+    }
+    ref.has_velocity = true;
+    ref.goal = S.back().p;
+  } else {
+    const std::vector<Eigen::Vector3d>& path = frontend.path;
+    if (path.empty()) return invalid_argument("altro: front-end path is empty");
+    for (const auto& p : path)
+      if (!finite(p)) return invalid_argument("altro: front-end path contains NaN or inf");
+    const std::vector<double> cum = cumulative_lengths(path);
+    const double L = cum.back();
+    if (!(L > 1e-6)) return invalid_argument("altro: path has zero length (zero duration)");
+    const double vc = options.cruise_fraction * limits.v_max, a = limits.a_max;
+    const double T = L >= vc * vc / a ? L / vc + vc / a : 2 * std::sqrt(L / a);
+    const int N = static_cast<int>(std::ceil(T / options.dt - 1e-9));
+    if (N + 1 > options.max_knots)
+      return invalid_argument("altro: horizon of " + std::to_string(N + 1) +
+                              " knots exceeds max_knots");
+    const double stretch = T / (N * options.dt);  // profile time per horizon time
+    for (int k = 0; k <= N; ++k) {
+      const double s = trapezoid(k * options.dt * stretch, L, vc, a, T);
+      ref.p.push_back(at_arc_length(path, cum, s));
+      ref.v.push_back(Eigen::Vector3d::Zero());
+    }
+    ref.p.back() = path.back();
+    ref.goal = path.back();
+  }
+  if (ref.p.size() < 2) return invalid_argument("altro: horizon shorter than one step");
+  ref.polytope = assign_polytopes(ref.p, corridor);
+  return ref;
+}
+
+}  // namespace mpb
