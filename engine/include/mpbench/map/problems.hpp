@@ -1,0 +1,35 @@
+#pragma once
+// Planning problems on a map (paper, section V-A): start/goal pairs in free space, at least a
+// minimum distance apart, kept only when a complete 26-connected grid search joins them on the
+// inflated planning map.
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mpbench/map/map_record.hpp"
+#include "mpbench/map/problem.hpp"
+#include "mpbench/map/voxel_map.hpp"
+
+namespace mpb {
+
+// True when a and b lie in free cells of `inflated` joined by a 26-connected path of free cells
+// (breadth-first search from a, stopping at b).
+bool connected(const VoxelMap& inflated, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+// Labels of the 26-connected components of the free cells: -1 for occupied cells, otherwise
+// 0, 1, ... in order of each component's lowest linear index.
+std::vector<int32_t> free_components(const VoxelMap& inflated);
+
+// The attempt budget of sample_problems: this many draws per requested problem.
+inline constexpr int kProblemAttemptsPerProblem = 2000;
+
+// Up to `count` problems. A maze record's fixed problem comes first (problem 0) when it is free
+// and connected on this map; the rest are drawn: start and goal uniform in the box, both in free
+// cells, at least `min_distance` apart and in the same free component. After
+// count * kProblemAttemptsPerProblem draws without enough pairs it returns fewer (the caller
+// records the shortfall). Deterministic for (map, record, count, seed, min_distance).
+std::vector<Problem> sample_problems(const VoxelMap& inflated, const MapRecord& record, int count,
+                                     uint64_t seed, double min_distance = 14.0);
+
+}  // namespace mpb

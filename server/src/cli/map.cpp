@@ -1,0 +1,205 @@
+// `mpbench map gen|import|ecs|info|export|problems`: make, inspect and sample maps
+// (docs/maps.md). Bad input exits non-zero with a message on stderr and writes no file.
+#include <cerrno>
+#include <cstdlib>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/command.hpp"
+#include "mpbench/map/ecs.hpp"
+#include "mpbench/map/environment.hpp"
+#include "mpbench/map/mpmap_io.hpp"
+#include "mpbench/map/point_cloud.hpp"
+#include "mpbench/map/problems.hpp"
+
+namespace mpb::cli {
+namespace {
+
+constexpr const char* kUsage =
+    "usage:\n"
+    "  mpbench map gen --kind maze|obstacle --seed S [--param key=value ...] [--resolution R]"
+    " --out FILE.mpmap\n"
+    "  mpbench map import CLOUD.pcd|.ply|.xyz [--crop x0,y0,z0,x1,y1,z1] [--resolution R]"
+    " --out FILE.mpmap\n"
+    "  mpbench map ecs FILE.mpmap [--radius R] [--json]\n"
+    "  mpbench map info FILE.mpmap [--json]\n"
+    "  mpbench map export FILE.mpmap --pcd OUT.pcd\n"
+    "  mpbench map problems FILE.mpmap --count N [--seed S] [--inflation M] [--min-distance D]"
+    " [--json]\n"
+    "  mpbench map params --kind maze|obstacle   (the generator's parameters as JSON)";
+
+// Failures of the engine: message on stderr, exit status 1.
+int fail(const Error& e) {
+  std::cerr << "mpbench map: error: " << e.message << "\n";
+  return 1;
+}
+
+uint64_t parse_seed(const std::optional<std::string>& text, uint64_t fallback) {
+  if (!text) return fallback;
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(text->c_str(), &end, 10);
+  if (text->empty() || (*text)[0] == '-' || *end != '\0' || errno != 0)
+    throw UsageError("--seed must be a non-negative integer, got '" + *text + "'");
+  return v;
+}
+
+double positive(Args& args, const std::string& name, double fallback) {
+  const double v = args.number(name, fallback);
+  if (!(v > 0)) throw UsageError("--" + name + " must be positive");
+  return v;
+}
+
+nlohmann::json vec_json(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+Result<VoxelMap> load(Args& args) {
+  const std::string path = args.required_positional("map file (FILE.mpmap)");
+  return load_mpmap(path);
+}
+
+int run_gen(Args& args) {
+  const std::string kind = args.required("kind");
+  const uint64_t seed = parse_seed(args.option("seed"), 1);
+  nlohmann::json params = nlohmann::json::object();
+  for (const std::string& kv : args.options("param")) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--param takes key=value, got '" + kv + "'");
+    const auto values = parse_numbers(kv.substr(eq + 1), "--param " + kv.substr(0, eq));
+    if (values.size() != 1) throw UsageError("--param " + kv + ": one number expected");
+    params[kv.substr(0, eq)] = values[0];
+  }
+  const double resolution = positive(args, "resolution", 0.1);
+  const std::string out = args.required("out");
+  args.finish();
+  auto env = generate_environment(kind, params, seed);
+  if (!env) return fail(env.error());
+  const VoxelMap map = env->rasterize(resolution);
+  if (auto s = save_mpmap(map, out); !s) return fail(s.error());
+  std::cout << "wrote " << out << ": " << kind << " seed " << seed << ", " << map.dims().x() << "x"
+            << map.dims().y() << "x" << map.dims().z() << " cells at " << resolution << " m, "
+            << map.occupied_count() << " occupied\n";
+  return 0;
+}
+
+int run_import(Args& args) {
+  const auto crop_values = args.numbers("crop", 6);
+  const double resolution = positive(args, "resolution", 0.1);
+  const std::string out = args.required("out");
+  const std::string cloud = args.required_positional("point cloud (CLOUD.pcd, .ply or .xyz)");
+  args.finish();
+  std::optional<Eigen::AlignedBox3d> crop;
+  if (!crop_values.empty())
+    crop = Eigen::AlignedBox3d(Eigen::Vector3d(crop_values[0], crop_values[1], crop_values[2]),
+                               Eigen::Vector3d(crop_values[3], crop_values[4], crop_values[5]));
+  auto env = environment_from_cloud_file(cloud, crop, resolution);
+  if (!env) return fail(env.error());
+  const VoxelMap map = env->rasterize(resolution);
+  if (auto s = save_mpmap(map, out); !s) return fail(s.error());
+  std::cout << "wrote " << out << ": " << env->record.params.value("points", 0) << " points, "
+            << map.dims().x() << "x" << map.dims().y() << "x" << map.dims().z() << " cells at "
+            << resolution << " m, " << map.occupied_count() << " occupied\n";
+  return 0;
+}
+
+int run_ecs(Args& args) {
+  const double radius = positive(args, "radius", 0.2);
+  const bool json = args.flag("json");
+  auto map = load(args);
+  args.finish();
+  if (!map) return fail(map.error());
+  // Generated maps are regenerated so that the ECS grid comes from the scene itself.
+  auto env = environment_for_map(*map);
+  if (!env) return fail(env.error());
+  const Ecs ecs = compute_ecs(env->rasterize(radius));
+  if (json) {
+    std::cout << to_json(ecs).dump() << "\n";
+  } else {
+    std::cout << "density   " << ecs.density << "\nclutter   " << ecs.clutter << "\nstructure "
+              << ecs.structure << "\nradius    " << ecs.radius << " m\ncells     " << ecs.cells
+              << "\noccupied  " << ecs.occupied << "\n";
+  }
+  return 0;
+}
+
+int run_info(Args& args) {
+  const bool json = args.flag("json");
+  auto map = load(args);
+  args.finish();
+  if (!map) return fail(map.error());
+  const nlohmann::json info{{"dims", {map->dims().x(), map->dims().y(), map->dims().z()}},
+                            {"resolution", map->resolution()},
+                            {"origin", vec_json(map->origin())},
+                            {"size", vec_json(map->size())},
+                            {"cells", map->cell_count()},
+                            {"occupied", map->occupied_count()},
+                            {"record", record_to_json(map->record)}};
+  std::cout << (json ? info.dump() : info.dump(2)) << "\n";
+  return 0;
+}
+
+int run_export(Args& args) {
+  const std::string out = args.required("pcd");
+  auto map = load(args);
+  args.finish();
+  if (!map) return fail(map.error());
+  if (auto s = export_pcd(*map, out); !s) return fail(s.error());
+  std::cout << "wrote " << out << ": " << map->occupied_count() << " points\n";
+  return 0;
+}
+
+int run_problems(Args& args) {
+  const long long count = args.integer("count", -1);
+  if (count < 1) throw UsageError("--count N (a positive integer) is required");
+  const uint64_t seed = parse_seed(args.option("seed"), 1);
+  const double inflation = args.number("inflation", 0.3);
+  if (!(inflation >= 0)) throw UsageError("--inflation must be non-negative");
+  const double min_distance = args.number("min-distance", 14.0);
+  if (!(min_distance >= 0)) throw UsageError("--min-distance must be non-negative");
+  args.flag("json");  // the output is always JSON; the flag is accepted for symmetry
+  auto map = load(args);
+  args.finish();
+  if (!map) return fail(map.error());
+  const VoxelMap inflated = map->inflated(inflation);
+  const auto problems =
+      sample_problems(inflated, map->record, static_cast<int>(count), seed, min_distance);
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& p : problems)
+    out.push_back({{"start", vec_json(p.start)}, {"goal", vec_json(p.goal)}});
+  std::cout << out.dump() << "\n";
+  if (static_cast<long long>(problems.size()) < count)
+    std::cerr << "mpbench map problems: found " << problems.size() << " of " << count
+              << " connected problems\n";
+  return 0;
+}
+
+int run_params(Args& args) {
+  const std::string kind = args.required("kind");
+  args.finish();
+  auto specs = generator_params(kind);
+  if (!specs) return fail(specs.error());
+  std::cout << describe_params(*specs).dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace
+}  // namespace mpb::cli
+
+MPB_COMMAND(map, "maps: gen, import, ecs, info, export, problems") {
+  using namespace mpb::cli;
+  const auto sub = args.positional();
+  if (!sub) throw UsageError(std::string("missing subcommand\n") + kUsage);
+  if (*sub == "gen") return run_gen(args);
+  if (*sub == "import") return run_import(args);
+  if (*sub == "ecs") return run_ecs(args);
+  if (*sub == "info") return run_info(args);
+  if (*sub == "export") return run_export(args);
+  if (*sub == "problems") return run_problems(args);
+  if (*sub == "params") return run_params(args);
+  throw UsageError("unknown subcommand '" + *sub + "'\n" + kUsage);
+}
