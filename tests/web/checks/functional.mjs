@@ -1,0 +1,326 @@
+// The dashboard against a real server with a small real experiment: submit through the form,
+// live progress to done, tables equal to the API's summary, one ECS point per map, WebGL
+// viewer with the chosen trajectories, the server's error for a bad value, cancel and delete.
+import { assert, assertEq } from '../lib/harness.mjs';
+import { keyedCells, openPage, shot } from '../lib/page.mjs';
+import { analysePng } from '../lib/pixels.mjs';
+import {
+  formatCm, formatJerk, formatMs, formatPercent, formatRpm3, formatSeconds,
+} from '../../../web/js/format.js';
+import { pairColour } from '../../../web/js/plots/palette.js';
+
+// A tiny maze experiment: two 10 m x 6 m x 3 m maps, JPS, both back-ends (4 trials).
+const smallMaze = { size_x: 10, size_y: 6, size_z: 3 };
+
+export async function functionalChecks({ suite, browser, artifacts, base, api }) {
+  const page = await browser.context.newPage();
+  const pageErrors = [];
+  page.on('pageerror', (e) => pageErrors.push(e.message));
+  // Failed requests are logged by Chromium as console errors; the refused POST is one on
+  // purpose, and responses are checked where they matter. Anything else logged is a bug.
+  page.on('console', (m) => {
+    if (m.type() === 'error' && !m.text().startsWith('Failed to load resource')) pageErrors.push(`console: ${m.text()}`);
+  });
+  const planners = (await api(base, '/api/planners')).body;
+  const has = (list, name) => (list ?? []).some((p) => (p.name ?? p.kind) === name);
+  const backends = ['gcopter', 'altro'].filter((b) => has(planners.backends, b));
+  let experimentId = null;
+
+  // Fill the submission form for the small maze experiment (the form is built from
+  // /api/planners, so the parameter inputs are named after the generator's ParamSpecs).
+  async function fillForm(name) {
+    const form = page.locator('#submit-form');
+    await form.locator('input[name=name]').fill(name);
+    await form.locator('input[name=seed]').fill('3');
+    await form.locator('input[name=problemsPerMap]').fill('1');
+    const set = form.locator('[data-mapset="0"]');
+    await set.locator('select[name=kind]').selectOption('maze');
+    await set.locator('input[name=count]').fill('2');
+    for (const [key, value] of Object.entries(smallMaze)) {
+      await set.locator(`input[name="param-${key}-lo"]`).fill(String(value));
+    }
+    for (const fe of planners.frontends) {
+      await form.locator(`input[name=frontend][value="${fe.name}"]`).setChecked(fe.name === 'jps');
+    }
+    for (const be of planners.backends) {
+      await form.locator(`input[name=backend][value="${be.name}"]`).setChecked(backends.includes(be.name));
+    }
+    await form.locator('input[name=budget]').fill('200');
+  }
+
+  await suite.check('experiments page: list and a form built from /api/planners', async () => {
+    await openPage(page, base, '#/experiments', 'experiments');
+    await page.waitForSelector('#submit-form');
+    for (const fe of planners.frontends) await page.waitForSelector(`input[name=frontend][value="${fe.name}"]`);
+    for (const be of planners.backends) await page.waitForSelector(`input[name=backend][value="${be.name}"]`);
+    for (const p of planners.generators.find((g) => g.kind === 'maze').params) {
+      if (!p.choices?.length) await page.waitForSelector(`[data-mapset="0"] input[name="param-${p.name}-lo"]`);
+    }
+    await shot(page, artifacts, 'experiments-empty');
+  });
+
+  await suite.check('form: a bad count is caught before sending', async () => {
+    await fillForm('e2e-invalid');
+    const requests = [];
+    const onRequest = (r) => { if (r.url().endsWith('/api/experiments') && r.method() === 'POST') requests.push(r); };
+    page.on('request', onRequest);
+    await page.locator('[data-mapset="0"] input[name=count]').fill('0');
+    await page.locator('#submit-form button[type=submit]').click();
+    await page.waitForSelector('[data-testid=form-errors] li[data-field="maps[0].count"]');
+    await page.waitForTimeout(300);
+    page.off('request', onRequest);
+    assertEq(requests.length, 0, 'POSTs sent for an invalid form');
+    await page.locator('[data-mapset="0"] input[name=count]').fill('2');
+  });
+
+  await suite.check('form: a value refused by the server shows the server\'s message', async () => {
+    await fillForm('e2e-refused');
+    await page.locator('#submit-form details summary').click();
+    await page.locator('#submit-form textarea[name=extra]').fill('{"bogus_key": 1}');
+    const [request] = await Promise.all([
+      page.waitForRequest((r) => r.url().endsWith('/api/experiments') && r.method() === 'POST'),
+      page.locator('#submit-form button[type=submit]').click(),
+    ]);
+    const shown = await page.locator('[data-testid=server-error]').textContent({ timeout: 20_000 });
+    // The same body straight to the API: the page must show exactly the server's message.
+    const direct = await api(base, '/api/experiments', { method: 'POST', body: request.postData() });
+    assert(direct.status >= 400 && direct.status < 500, `server accepted a spec with bogus_key (${direct.status})`);
+    const message = direct.body?.error?.message;
+    assert(message && shown.includes(message), `page shows "${shown}", server says "${message}"`);
+    assert(/bogus_key/.test(message), `server message does not name the key: ${message}`);
+    await shot(page, artifacts, 'experiments-server-error');
+    await page.locator('#submit-form textarea[name=extra]').fill('');
+  });
+
+  await suite.check('submit through the form; progress reaches done live, without reloading', async () => {
+    await page.evaluate(() => { window.__e2eNoReload = true; });
+    await fillForm('e2e-smoke');
+    await page.locator('#submit-form button[type=submit]').click();
+    await page.waitForFunction(() => /#\d+/.test(document.querySelector('[data-testid=form-status]')?.textContent ?? ''), null, { timeout: 20_000 });
+    const status = await page.locator('[data-testid=form-status]').textContent();
+    experimentId = Number(/#(\d+)/.exec(status)?.[1]);
+    assert(Number.isInteger(experimentId), `no experiment id in "${status}"`);
+    const row = `tr[data-experiment-id="${experimentId}"]`;
+    await page.waitForSelector(row, { timeout: 20_000 });
+    await page.waitForSelector(`${row} td.status[data-status=done]`, { timeout: 240_000 });
+    const { done, total } = await page.$eval(`${row} td.progress`, (td) => ({ done: Number(td.dataset.done), total: Number(td.dataset.total) }));
+    assert(await page.evaluate(() => window.__e2eNoReload === true), 'the page reloaded');
+    const e = (await api(base, `/api/experiments/${experimentId}`)).body;
+    assertEq(e.status, 'done', 'API status');
+    assertEq({ done, total }, e.progress, 'progress in the row vs the API');
+    assertEq(total, 2 * 1 * 1 * backends.length, 'trial count');
+    await shot(page, artifacts, 'experiments-done');
+  });
+
+  if (!experimentId) {
+    suite.skip('experiment page tables', 'no experiment ran');
+  } else {
+    await experimentPageChecks({ suite, page, base, api, artifacts, experimentId });
+    await ecsChecks({ suite, page, base, api, artifacts, experimentId });
+    await viewerChecks({ suite, page, base, api, artifacts, experimentId });
+  }
+
+  await suite.check('cancel and delete from the list', async () => {
+    // A bigger experiment so it is still queued or running when cancelled.
+    const spec = {
+      name: 'e2e-cancel', seed: 5, maps: [{ kind: 'maze', count: 50, params: smallMaze }], problems_per_map: 2,
+      frontends: ['jps'], backends, budget_ms: 200,
+    };
+    const posted = await api(base, '/api/experiments', { method: 'POST', body: JSON.stringify(spec) });
+    assertEq(posted.status, 202, 'submit status');
+    const id = posted.body.id;
+    await openPage(page, base, '#/experiments', 'experiments');
+    const row = `tr[data-experiment-id="${id}"]`;
+    await page.locator(`${row} button[data-action=cancel]`).click();
+    await page.waitForSelector(`${row} td.status[data-status=cancelled]`, { timeout: 30_000 });
+    assertEq((await api(base, `/api/experiments/${id}`)).body.status, 'cancelled', 'API status after cancel');
+    await page.locator(`${row} button[data-action=delete]`).click();
+    await page.locator(`${row} button[data-action=confirm-delete]`).click();
+    await page.waitForSelector(row, { state: 'detached', timeout: 20_000 });
+    assertEq((await api(base, `/api/experiments/${id}`)).status, 404, 'API status of the deleted experiment');
+  });
+
+  await suite.check('no uncaught errors in the pages', async () => {
+    assertEq(pageErrors, [], 'page errors');
+  });
+  await page.close();
+}
+
+async function compareSummary(page, summary) {
+  const cells = await keyedCells(page, '[data-testid=success-table]');
+  let n = 0;
+  for (const row of summary.success) {
+    const k = `success/${row.map_kind}/${row.frontend}`;
+    const expect = (key, text, value) => {
+      const c = cells[key];
+      assert(c, `no cell ${key}`);
+      assertEq(c.text, text, key);
+      if (value !== undefined) assertEq(c.value, value === null ? 'null' : String(value), `${key} data-value`);
+      n++;
+    };
+    expect(`${k}/frontend_success`, formatPercent(row.frontend_success), row.frontend_success);
+    expect(`${k}/runs`, String(row.runs), row.runs);
+    for (const [b, v] of Object.entries(row.total_success)) expect(`${k}/total/${b}`, formatPercent(v), v);
+  }
+  assertEq(Object.keys(cells).filter((k) => !k.endsWith('/method')).length, n, 'Table I cells');
+
+  const perf = await keyedCells(page, '[data-testid=performance-table]');
+  const fmt = { total_ms: formatMs, duration_s: formatSeconds, jerk_integral: formatJerk, tracking_error_m: formatCm, rpm3_mean: formatRpm3 };
+  let m = 0;
+  for (const row of summary.performance) {
+    const k = `perf/${row.frontend}`;
+    assertEq(perf[`${k}/frontend_ms`]?.text, formatMs(row.frontend_ms), `${k}/frontend_ms`);
+    m++;
+    for (const [b, stats] of Object.entries(row.backends)) {
+      for (const [metric, f] of Object.entries(fmt)) {
+        const key = `${k}/${b}/${metric}`;
+        assertEq(perf[key]?.text, f(stats?.[metric] ?? null), key);
+        m++;
+      }
+    }
+  }
+  assertEq(Object.keys(perf).filter((k) => !k.endsWith('/method')).length, m, 'Table II cells');
+  return { success: n, performance: m };
+}
+
+async function experimentPageChecks({ suite, page, base, api, artifacts, experimentId }) {
+  await suite.check('experiment page: Table I and Table II show the numbers the API returns', async () => {
+    await openPage(page, base, `#/experiments/${experimentId}`, 'experiment');
+    const summary = (await api(base, `/api/experiments/${experimentId}/summary`)).body;
+    assert(summary.success.length > 0, 'summary has no success rows');
+    const counted = await compareSummary(page, summary);
+    assert(counted.success > 0 && counted.performance > 0, `compared ${JSON.stringify(counted)}`);
+    // Best per column: at least one highlighted cell in each table with numbers.
+    assert(await page.locator('[data-testid=success-table] td.best').count() > 0, 'no best cell in Table I');
+    await shot(page, artifacts, 'experiment');
+  });
+
+  await suite.check('experiment page: failure reasons match the summary', async () => {
+    const summary = (await api(base, `/api/experiments/${experimentId}/summary`)).body;
+    const cells = await keyedCells(page, '[data-testid=failures-table]');
+    for (const f of summary.failures) {
+      const key = `fail/${f.stage}/${f.frontend}/${f.backend}/${f.reason}/count`;
+      assertEq(cells[key]?.text, String(f.count), key);
+    }
+    assertEq(Object.keys(cells).length, summary.failures.length, 'failure rows');
+  });
+
+  await suite.check('experiment page: filters narrow the tables and are kept in the URL', async () => {
+    await page.locator('[data-testid=filters] select[name=backend]').selectOption('gcopter');
+    await page.waitForFunction(() => location.hash.includes('backend=gcopter'));
+    const summary = (await api(base, `/api/experiments/${experimentId}/summary?backend=gcopter`)).body;
+    await page.waitForFunction((n) => document.querySelectorAll('[data-testid=success-table] [data-key$="/total/altro"]').length === n,
+      summary.success.filter((r) => 'altro' in r.total_success).length, { timeout: 20_000 });
+    await compareSummary(page, summary);
+    // The URL alone reopens the filtered view.
+    const hash = await page.evaluate(() => location.hash);
+    await openPage(page, base, hash, 'experiment');
+    assertEq(await page.locator('[data-testid=filters] select[name=backend]').inputValue(), 'gcopter', 'filter after reload');
+    await compareSummary(page, summary);
+    await shot(page, artifacts, 'experiment-filtered');
+  });
+
+  await suite.check('experiment page: the CSV link downloads the results', async () => {
+    const href = await page.locator('[data-testid=csv-link]').getAttribute('href');
+    const res = await fetch(new URL(href, base));
+    assertEq(res.status, 200, 'CSV status');
+    const lines = (await res.text()).trim().split('\n');
+    const trials = (await api(base, `/api/experiments/${experimentId}/trials?limit=1`)).body.total;
+    assertEq(lines.length - 1, trials, 'CSV rows');
+    assert(lines[0].includes('frontend') && lines[0].includes('backend'), `CSV header: ${lines[0]}`);
+  });
+}
+
+async function ecsChecks({ suite, page, base, api, artifacts, experimentId }) {
+  const tracePoints = () => page.$eval('[data-testid=ecs-plot]', (gd) => gd.data.reduce((n, t) => n + t.x.length, 0));
+  await suite.check('ECS page: the scatter has one point per map', async () => {
+    await openPage(page, base, '#/ecs', 'ecs');
+    const total = (await api(base, '/api/maps?limit=1')).body.total;
+    const ecs = (await api(base, '/api/ecs')).body.maps;
+    assertEq(ecs.length, total, '/api/ecs maps vs /api/maps total');
+    assertEq(await tracePoints(), total, 'points in the scatter');
+    const ids = await page.$eval('[data-testid=ecs-plot]', (gd) => gd.data.flatMap((t) => t.customdata.map((c) => c[0])).sort((a, b) => a - b));
+    assertEq(ids, ecs.map((m) => m.id).sort((a, b) => a - b), 'map ids in the scatter');
+    await shot(page, artifacts, 'ecs');
+  });
+
+  await suite.check('ECS page: colour by pairs, 3-D view, per-experiment, all in the URL', async () => {
+    await page.locator('input[name=colour][value=pairs]').check();
+    await page.waitForFunction(() => location.hash.includes('colour=pairs'));
+    await page.locator('input[name=view][value="3d"]').check();
+    await page.waitForFunction(() => document.querySelector('[data-testid=ecs-plot]').data?.[0]?.type === 'scatter3d', null, { timeout: 20_000 });
+    const ecs = (await api(base, `/api/ecs?experiment_id=${experimentId}`)).body.maps;
+    await openPage(page, base, `#/ecs?experiment=${experimentId}&colour=pairs&view=3d`, 'ecs');
+    assertEq(await tracePoints(), ecs.length, 'points for the experiment');
+    const colours = await page.$eval('[data-testid=ecs-plot]', (gd) => gd.data[0].marker.color);
+    assertEq(colours.slice().sort(), ecs.map((m) => m.pairs_succeeded).sort(), 'colour = pairs succeeded');
+    await shot(page, artifacts, 'ecs-3d');
+  });
+
+  await suite.check('ECS page: hovering shows a map\'s id; a click opens that map', async () => {
+    await openPage(page, base, '#/ecs', 'ecs');
+    // Screen position of the first point, from the plot's own axes.
+    const target = await page.$eval('[data-testid=ecs-plot]', (gd) => {
+      const t = gd.data[0];
+      const { xaxis, yaxis } = gd._fullLayout;
+      const r = gd.getBoundingClientRect();
+      return { x: r.left + xaxis._offset + xaxis.l2p(t.x[0]), y: r.top + yaxis._offset + yaxis.l2p(t.y[0]), id: t.customdata[0][0] };
+    });
+    await page.mouse.move(target.x, target.y);
+    await page.waitForSelector('.hovertext', { timeout: 10_000 });
+    const hover = await page.locator('.hovertext').first().textContent();
+    assert(/map \d+/.test(hover), `hover text: ${hover}`);
+    await page.mouse.click(target.x, target.y);
+    await page.waitForFunction(() => location.hash.startsWith('#/maps/'), null, { timeout: 10_000 });
+    const hash = await page.evaluate(() => location.hash);
+    const opened = Number(/#\/maps\/(\d+)/.exec(hash)[1]);
+    assert(hover.includes(`map ${opened} `), `clicked map ${opened}, hover said "${hover}"`);
+  });
+}
+
+async function viewerChecks({ suite, page, base, api, artifacts, experimentId }) {
+  await suite.check('viewer: a trial opens as a non-blank WebGL canvas with the chosen trajectories', async () => {
+    const { trials } = (await api(base, `/api/experiments/${experimentId}/trials?limit=100&success=true`)).body;
+    assert(trials.length > 0, 'no successful trial to view');
+    // Two pairs on one map (JPS + each back-end) when there are; else one.
+    const first = trials[0];
+    const chosen = [first, ...trials.filter((t) => t.map_id === first.map_id && t.id !== first.id && t.problem_index === first.problem_index).slice(0, 1)];
+    const ids = chosen.map((t) => t.id);
+    const mapHash = `#/maps/${first.map_id}?experiment=${experimentId}`;
+    const canvas = '[data-testid=viewer] canvas';
+
+    await openPage(page, base, mapHash, 'map');
+    const before = await analysePng(page, await page.locator(canvas).screenshot(), ids.map((_, i) => pairColour(i)));
+    assert(before.distinctColours > 20, `map alone: the canvas is blank (${before.distinctColours} colours)`);
+
+    const hash = `${mapHash}&trials=${ids.join(',')}&selected=${ids[0]}`;
+    await openPage(page, base, hash, 'map');
+    assertEq(await page.$eval('[data-testid=viewer]', (el) => Number(el.dataset.trajectories)), ids.length, 'trajectories drawn');
+    const png = await page.locator(canvas).screenshot({ path: `${artifacts}/viewer-canvas.png` });
+    const after = await analysePng(page, png, ids.map((_, i) => pairColour(i)));
+    assert(after.distinctColours > 20, `canvas looks uniform (${after.distinctColours} colours)`);
+    after.near.forEach((n, i) => {
+      assert(n >= before.near[i] + 30, `pair ${i} colour ${pairColour(i)}: ${n} pixels with trajectories vs ${before.near[i]} without`);
+    });
+    const legend = await page.locator('[data-testid=legend] .legend-item').count();
+    assertEq(legend, ids.length, 'legend entries');
+    const plotted = await page.$eval('[data-testid=speed-plot]', (gd) => gd.data?.[0]?.x?.length ?? 0);
+    const trial = (await api(base, `/api/trials/${ids[0]}`)).body;
+    assertEq(plotted, trial.artifacts.trajectory.length, 'speed plot samples');
+    await shot(page, artifacts, 'viewer');
+  });
+
+  await suite.check('viewer: corridors and speed colouring toggle through the URL', async () => {
+    const renders = () => page.$eval('[data-testid=viewer]', (el) => Number(el.dataset.renders));
+    const r0 = await renders();
+    await page.locator('input[name=corridors]').check();
+    await page.waitForFunction(() => location.hash.includes('corridors=1'));
+    await page.locator('input[name=speed]').check();
+    await page.waitForFunction((r) => Number(document.querySelector('[data-testid=viewer]').dataset.renders) >= r + 2, r0, { timeout: 20_000 });
+    assert((await page.evaluate(() => location.hash)).includes('speed=1'), 'speed not in the URL');
+    const png = await page.locator('[data-testid=viewer] canvas').screenshot();
+    const a = await analysePng(page, png);
+    assert(a.distinctColours > 20, 'canvas blank after toggles');
+    await shot(page, artifacts, 'viewer-corridors-speed');
+  });
+}
