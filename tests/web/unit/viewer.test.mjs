@@ -2,7 +2,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { polytopeVertices } from '../../../web/js/viewer/polytope.js';
-import { countBelow, voxelCells } from '../../../web/js/viewer/voxels.js';
+import { countBelow, mergeVoxelBoxes, voxelCells } from '../../../web/js/viewer/voxels.js';
 
 const box = (lo, hi) => ({
   A: [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]],
@@ -34,12 +34,32 @@ test('a tetrahedron where four planes meet at the apex; empty and unbounded sets
   assert.equal(polytopeVertices({ A: [], b: [] }).length, 0);
 });
 
-test('voxel linear indices decode to cells sorted by z', () => {
-  const dims = [4, 3, 2];
+test('voxel linear indices decode to cells', () => {
   const k = (x, y, z) => x + 4 * (y + 3 * z);
-  const cells = voxelCells({ dims, occupied: [k(0, 0, 0), k(3, 2, 0), k(1, 2, 1)] });
+  const cells = voxelCells({ dims: [4, 3, 2], occupied: [k(0, 0, 0), k(3, 2, 0), k(1, 2, 1)] });
   assert.deepEqual([...cells], [0, 0, 0, 3, 2, 0, 1, 2, 1]);
-  assert.equal(countBelow(cells, 0), 0);
-  assert.equal(countBelow(cells, 1), 2);
-  assert.equal(countBelow(cells, 2), 3);
+});
+
+test('voxels merge into rectangles per layer that cover each cell once', () => {
+  const dims = [5, 4, 3];
+  const k = (x, y, z) => x + 5 * (y + 4 * z);
+  // Layer 0: a full 5x2 slab; layer 1: an L shape; layer 2: one cell.
+  const occupied = [];
+  for (let y = 0; y < 2; y++) for (let x = 0; x < 5; x++) occupied.push(k(x, y, 0));
+  occupied.push(k(0, 0, 1), k(1, 0, 1), k(0, 1, 1), k(4, 3, 2));
+  const boxes = [...mergeVoxelBoxes({ dims, occupied })];
+  assert.deepEqual(boxes, [0, 0, 0, 5, 2, /* */ 0, 0, 1, 2, 1, 0, 1, 1, 1, 1, /* */ 4, 3, 2, 1, 1]);
+  const covered = new Set();
+  for (let i = 0; i < boxes.length; i += 5) {
+    const [x, y, z, w, h] = boxes.slice(i, i + 5);
+    for (let j = y; j < y + h; j++) for (let q = x; q < x + w; q++) {
+      assert.ok(!covered.has(k(q, j, z)), 'covered twice');
+      covered.add(k(q, j, z));
+    }
+  }
+  assert.deepEqual([...covered].sort((a, b) => a - b), [...occupied].sort((a, b) => a - b));
+  assert.equal(countBelow(boxes, 0), 0);
+  assert.equal(countBelow(boxes, 1), 1);
+  assert.equal(countBelow(boxes, 2), 3);
+  assert.equal(countBelow(boxes, 3), 4);
 });

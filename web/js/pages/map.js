@@ -55,7 +55,7 @@ export function mount(root, initialView) {
       h('p', { class: 'meta' }, `${displayName(map.kind)} · seed ${map.seed} · ${(map.size ?? []).join(' × ')} m · ${map.resolution} m cells`),
       h('p', { class: 'meta', 'data-testid': 'ecs-values' },
         `density ${formatFixed(e.density, 4)} · clutter ${formatFixed(e.clutter, 4)} · structure ${formatFixed(e.structure, 4)}`),
-      h('p', { class: 'meta' }, `${voxelMesh?.userData.total ?? 0} occupied voxels`));
+      h('p', { class: 'meta', 'data-testid': 'voxel-count' }, `${voxelMesh?.userData.voxels ?? 0} occupied voxels in ${voxelMesh?.userData.total ?? 0} boxes`));
   }
 
   function renderToggles() {
