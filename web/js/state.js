@@ -5,7 +5,7 @@
 //   #/experiments
 //   #/experiments/3?kind=maze&frontend=jps&backend=gcopter
 //   #/ecs?experiment=3&colour=pairs&view=3d
-//   #/maps/7?experiment=3&trials=12,15&selected=12&corridors=1&speed=1
+//   #/maps/7?experiment=3&trials=12,15&selected=12&corridors=1&speed=1&flown=1
 //
 // Parameters equal to their default are left out of the URL, so links stay short and the
 // same view always has the same URL.
@@ -22,6 +22,7 @@ const pageParams = {
     corridors: ['bool', false],
     speed: ['bool', false],
     paths: ['bool', true],
+    flown: ['bool', false],
   },
 };
 

@@ -65,6 +65,7 @@ export function mount(root, initialView) {
     replaceChildren(togglesEl,
       check('paths', 'front-end paths'), h('br'),
       check('speed', 'colour trajectories by speed'), h('br'),
+      check('flown', 'flown path (simulator)'), h('br'),
       check('corridors', 'corridor of the selected trial'), h('br'),
       h('label', {}, 'voxel opacity ', h('input', { type: 'range', name: 'opacity', min: 0.05, max: 1, step: 0.05, value: 0.35,
         oninput: (e) => { if (voxelMesh) { setVoxelOpacity(voxelMesh, Number(e.target.value)); viewer.render(); } } })), h('br'),
@@ -130,6 +131,9 @@ export function mount(root, initialView) {
         const points = a.trajectory.map((r) => [r[1], r[2], r[3]]);
         const colours = view.params.speed ? speedColours(a.trajectory, vMax()) : null;
         objects.push(polyline(points, { colour, colours, width: 5, resolution: res }));
+      }
+      if (view.params.flown && a.flown?.length > 1) {
+        objects.push(polyline(a.flown.map((r) => [r[1], r[2], r[3]]), { colour: '#e8e8e8', width: 1.5, resolution: res }));
       }
       if (view.params.corridors && t.id === view.params.selected) {
         for (const p of a.polytopes ?? []) objects.push(polytopeMesh(p, colour));
