@@ -1,0 +1,30 @@
+#pragma once
+// The dispersion planner (Jarin-Lipschitz et al., ICRA 2021; the paper's state-space search
+// front-end, section IV-B): offline, a lattice of double-integrator primitives whose vertices
+// minimise dispersion (frontend/lattice.hpp), cached on disk (frontend/lattice_cache.hpp);
+// online, A* over that lattice translated to the start, primitives collision-checked densely on
+// the inflated map, until a lattice state lies within goal_threshold of the goal. Plans in 3-D.
+// time_ms counts the search only: loading or building the lattice is the offline stage.
+#include "mpbench/core/params.hpp"
+#include "mpbench/frontend/frontend.hpp"
+#include "mpbench/frontend/lattice.hpp"
+
+namespace mpb {
+
+class DispersionFrontEnd : public FrontEnd {
+ public:
+  static ParamSpecs param_specs();
+  explicit DispersionFrontEnd(const ParamValues& params);
+
+  FrontEndResult plan(const FrontEndRequest& request) override;
+
+  // The lattice parameters this planner uses for the given robot limits.
+  LatticeParams lattice_params(const RobotLimits& limits) const;
+
+ private:
+  LatticeParams lattice_;  // v_max and a_max are filled in from each request
+  double heuristic_weight_;
+  int64_t max_expansions_;
+};
+
+}  // namespace mpb
