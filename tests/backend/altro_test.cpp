@@ -1,11 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
+#include "backend/backend_fixtures.hpp"
 #include "mpbench/backend/altro.hpp"
 #include "mpbench/backend/altro_dynamics.hpp"
+#include "mpbench/corridor/corridor.hpp"
 
 namespace mpb {
 namespace {
@@ -104,46 +108,229 @@ Problem1 bend_problem() {
   return p;
 }
 
-void expect_feasible_knots(const AltroBackEnd& altro, const Problem1& p, const BackEndResult& r) {
+// Every knot inside its corridor (some polytope), below v_max, thrusts within the rotor bounds,
+// unit quaternions; and the Trajectory passes through the knots.
+void expect_feasible_solution(const Problem1& p, const AltroSolution& s) {
   const QuadrotorParams P;
-  // Re-simulate the knots: the trajectory's knot positions are the solver's states.
-  const double dt = altro.options().horizon.dt;
-  const int knots = static_cast<int>(std::lround(r.trajectory.duration() / dt)) + 1;
-  ASSERT_GT(knots, 10);
-  for (int k = 0; k < knots; ++k) {
-    const Eigen::Vector3d x = r.trajectory.position(k * dt);
+  const double tol = 1e-3;
+  ASSERT_GT(s.states.size(), 10u);
+  ASSERT_EQ(s.thrusts.size() + 1, s.states.size());
+  for (size_t k = 0; k < s.states.size(); ++k) {
+    const QuadrotorState& x = s.states[k];
     bool inside = false;
-    for (const Polytope& poly : p.corridor.polytopes) inside = inside || poly.contains(x, 1e-3);
-    EXPECT_TRUE(inside) << "knot " << k << " at " << x.transpose();
-    EXPECT_LE(r.trajectory.velocity(k * dt).norm(), RobotLimits{}.v_max + 1e-3) << k;
+    for (const Polytope& poly : p.corridor.polytopes) inside = inside || poly.contains(x.p, tol);
+    EXPECT_TRUE(inside) << "knot " << k << " at " << x.p.transpose();
+    EXPECT_LE(x.v.norm(), RobotLimits{}.v_max + tol) << "knot " << k;
+    EXPECT_NEAR(x.q.norm(), 1.0, 1e-12) << "knot " << k;
+    EXPECT_LT((s.result.trajectory.position(k * s.dt) - x.p).norm(), 1e-9) << "knot " << k;
+  }
+  for (size_t k = 0; k < s.thrusts.size(); ++k) {
+    EXPECT_GE(s.thrusts[k].minCoeff(), -tol) << "interval " << k;
+    EXPECT_LE(s.thrusts[k].maxCoeff(), P.rotor_max_thrust() + tol) << "interval " << k;
   }
 }
 
 TEST(Altro, StraightCorridorConvergesFeasibleAndArrives) {
   const Problem1 p = straight_problem();
-  AltroBackEnd altro{AltroOptions{}};
-  const BackEndResult r = altro.optimize(p.request());
+  const AltroBackEnd altro{AltroOptions{}};
+  const AltroSolution s = altro.solve(p.request());
+  const BackEndResult& r = s.result;
   ASSERT_EQ(r.status, BackEndStatus::solved) << r.reason;
   EXPECT_LT(r.max_violation, 1e-3);
   EXPECT_GT(r.iterations, 0);
+  expect_feasible_solution(p, s);
   const double T = r.trajectory.duration();
   EXPECT_LT((r.trajectory.position(T) - p.frontend.path.back()).norm(), 0.1);
   EXPECT_LT(r.trajectory.velocity(T).norm(), 0.2);
-  expect_feasible_knots(altro, p, r);
-  std::printf("straight: %d iterations, %.2f ms, cost %.3f, violation %.2e, T %.1f s\n",
-              r.iterations, r.time_ms, r.cost, r.max_violation, T);
+  // Geometric rule: 10 m at 0.6 v_max = 1.8 m/s plus 0.9 s to speed up and slow down.
+  EXPECT_NEAR(T, 10 / 1.8 + 1.8 / 2.0, 0.1 + 1e-9);
+  // It flies: halfway through it is near cruise speed along +x.
+  EXPECT_GT(r.trajectory.velocity(T / 2).x(), 1.2);
 }
 
 TEST(Altro, BendStaysInsideThePolytopesAtTheKnots) {
   const Problem1 p = bend_problem();
+  const AltroBackEnd altro{AltroOptions{}};
+  const AltroSolution s = altro.solve(p.request());
+  ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
+  expect_feasible_solution(p, s);
+  const double T = s.result.trajectory.duration();
+  EXPECT_LT((s.result.trajectory.position(T) - p.frontend.path.back()).norm(), 0.1);
+}
+
+// A path that bulges up to z = 2.0 under a ceiling at z = 1.7: the tracking optimum breaks the
+// ceiling, so the augmented Lagrangian has to hold it down.
+TEST(Altro, AugmentedLagrangianEnforcesTheCorridorAgainstTracking) {
+  Problem1 p = straight_problem();
+  p.frontend.path = {{1, 1, 1.5}, {6, 1, 2.0}, {11, 1, 1.5}};
+  p.corridor.path = p.frontend.path;
+  p.corridor.polytopes = {box({0.5, 0.5, 1.0}, {11.5, 1.5, 1.7})};
+  AltroOptions weak;
+  weak.penalty.initial = 1e-4;  // constraints barely priced, never updated
+  weak.max_outer_iterations = 1;
+  const AltroSolution loose = AltroBackEnd{weak}.solve(p.request());
+  EXPECT_GT(loose.result.max_violation, 0.1) << "the test needs an active corridor";
+  EXPECT_NE(loose.result.status, BackEndStatus::solved);
+
+  const AltroSolution s = AltroBackEnd{AltroOptions{}}.solve(p.request());
+  ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
+  EXPECT_LT(s.result.max_violation, 1e-3);
+  expect_feasible_solution(p, s);
+  double top = 0;
+  for (const auto& x : s.states) top = std::max(top, x.p.z());
+  EXPECT_GT(top, 1.69) << "it should ride the ceiling, not avoid it";
+}
+
+// A kinodynamic plan whose velocity reference asks for 4 m/s on a 3 m/s robot: the horizon is
+// the plan's duration, and the speed bound wins over the velocity tracking.
+TEST(Altro, KinodynamicReferenceUsesItsDurationAndSpeedBoundHolds) {
+  Problem1 p;
+  p.frontend.status = FrontEndStatus::solved;
+  const double T = 5.0, L = 14.0;
+  for (int i = 0; i <= 50; ++i) {
+    const double t = T * i / 50.0;
+    // Smooth rest-to-rest s(t) = L (10 r^3 - 15 r^4 + 6 r^5): peak speed 1.875 L / T = 5.25 m/s.
+    const double r = t / T;
+    const double sx = L * (10 * std::pow(r, 3) - 15 * std::pow(r, 4) + 6 * std::pow(r, 5));
+    const double vx = L / T * (30 * r * r - 60 * r * r * r + 30 * std::pow(r, 4));
+    p.frontend.states.push_back({t, {1 + sx, 1, 1.5}, {vx, 0, 0}, {0, 0, 0}});
+  }
+  p.frontend.duration_s = T;
+  p.frontend.path = {{1, 1, 1.5}, {1 + L, 1, 1.5}};
+  p.corridor.path = p.frontend.path;
+  p.corridor.polytopes = {box({0.5, 0.5, 1.0}, {L + 1.5, 1.5, 2.0})};
+  const AltroSolution s = AltroBackEnd{AltroOptions{}}.solve(p.request());
+  ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
+  EXPECT_NEAR(s.result.trajectory.duration(), T, 1e-9);
+  expect_feasible_solution(p, s);
+  double top = 0;
+  for (const auto& x : s.states) top = std::max(top, x.v.norm());
+  EXPECT_GT(top, 2.9) << "the speed bound should be active";
+}
+
+// An input step the rotors cannot follow: a plan that jumps to 3 m/s upwards immediately.
+TEST(Altro, ThrustBoundsHoldWhenTheReferenceAsksForMore) {
+  Problem1 p;
+  p.frontend.status = FrontEndStatus::solved;
+  for (int i = 0; i <= 30; ++i) {
+    const double t = 0.1 * i;
+    const double z = std::min(1.0 + 3.0 * t, 6.0);
+    p.frontend.states.push_back({t, {1, 1, z}, {0, 0, i > 0 && z < 6.0 ? 3.0 : 0.0}, {0, 0, 0}});
+  }
+  p.frontend.duration_s = 3.0;
+  p.frontend.path = {{1, 1, 1}, {1, 1, 6}};
+  p.corridor.path = p.frontend.path;
+  p.corridor.polytopes = {box({0.5, 0.5, 0.5}, {1.5, 1.5, 6.5})};
+  const AltroSolution s = AltroBackEnd{AltroOptions{}}.solve(p.request());
+  ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
+  expect_feasible_solution(p, s);
+  double top = 0;
+  for (const auto& u : s.thrusts) top = std::max(top, u.maxCoeff());
+  EXPECT_GT(top, 0.95 * QuadrotorParams{}.rotor_max_thrust()) << "thrust bound should be active";
+}
+
+TEST(Altro, SameInputSameResult) {
+  const Problem1 p = bend_problem();
+  const AltroBackEnd altro{AltroOptions{}};
+  const AltroSolution a = altro.solve(p.request()), b = altro.solve(p.request());
+  EXPECT_EQ(a.result.iterations, b.result.iterations);
+  EXPECT_EQ(a.result.cost, b.result.cost);
+  for (size_t k = 0; k < a.states.size(); ++k) EXPECT_EQ(a.states[k].p, b.states[k].p);
+}
+
+TEST(Altro, InfeasibleInputsAreClearFailures) {
   AltroBackEnd altro{AltroOptions{}};
-  const BackEndResult r = altro.optimize(p.request());
-  ASSERT_EQ(r.status, BackEndStatus::solved) << r.reason;
-  expect_feasible_knots(altro, p, r);
-  const double T = r.trajectory.duration();
-  EXPECT_LT((r.trajectory.position(T) - p.frontend.path.back()).norm(), 0.1);
-  std::printf("bend: %d iterations, %.2f ms, cost %.3f, violation %.2e, T %.1f s\n", r.iterations,
-              r.time_ms, r.cost, r.max_violation, T);
+  auto expect_invalid = [&](const Problem1& p, const char* what) {
+    const BackEndResult r = altro.optimize(p.request());
+    EXPECT_EQ(r.status, BackEndStatus::invalid_input) << what;
+    EXPECT_FALSE(r.reason.empty()) << what;
+    EXPECT_TRUE(r.trajectory.empty()) << what;
+  };
+  Problem1 p = straight_problem();
+  p.corridor.polytopes.clear();
+  expect_invalid(p, "empty corridor");
+
+  p = straight_problem();
+  p.frontend.path[1].x() = std::numeric_limits<double>::quiet_NaN();
+  expect_invalid(p, "NaN path");
+
+  p = straight_problem();
+  p.frontend.path = {p.frontend.path[0], p.frontend.path[0]};
+  expect_invalid(p, "zero-length path (zero duration)");
+
+  p = straight_problem();
+  p.frontend.path.clear();
+  expect_invalid(p, "empty path");
+
+  p = straight_problem();
+  p.frontend.states = {{0, {1, 1, 1.5}, {0, 0, 0}, {0, 0, 0}},
+                       {1, {2, 1, 1.5}, {0, 0, 0}, {0, 0, 0}}};
+  p.frontend.duration_s = 0;
+  expect_invalid(p, "zero kinodynamic duration");
+  p.frontend.duration_s = std::numeric_limits<double>::quiet_NaN();
+  expect_invalid(p, "NaN kinodynamic duration");
+
+  p = straight_problem();
+  p.corridor.polytopes[0].b[0] = std::numeric_limits<double>::infinity();
+  expect_invalid(p, "non-finite polytope");
+
+  BackEndRequest none;
+  EXPECT_EQ(altro.optimize(none).status, BackEndStatus::invalid_input);
+}
+
+TEST(Altro, ParamsResolveToTheDefaults) {
+  const auto values = resolve_params(AltroBackEnd::param_specs(), nullptr, "altro");
+  ASSERT_TRUE(values.ok()) << values.error().message;
+  AltroBackEnd altro(*values);
+  EXPECT_EQ(altro.options().horizon.dt, 0.1);
+  EXPECT_EQ(altro.options().constraint_tolerance, 1e-3);
+  EXPECT_EQ(altro.options().max_iterations, AltroOptions{}.max_iterations);
+  nlohmann::json bad = {{"dt", 0}};
+  EXPECT_FALSE(resolve_params(AltroBackEnd::param_specs(), bad, "altro").ok());
+}
+
+// Not a unit test: the solve-time benchmark of docs/altro.md on default-size 20 x 10 x 5 m maps
+// (obstacle-like and maze-like fixtures, A* grid paths, the real corridor builder). Run with
+//   mpbench_backend_tests --gtest_also_run_disabled_tests --gtest_filter='*AltroBenchmark*'
+TEST(AltroBenchmark, DISABLED_DefaultMaps) {
+  const Eigen::Vector3d size(20, 10, 5);
+  for (const char* kind : {"obstacle", "maze"}) {
+    std::vector<double> ms;
+    int solved = 0, problems = 0, iterations = 0;
+    for (uint64_t seed = 1; problems < 20 && seed < 200; ++seed) {
+      const bool maze = kind[0] == 'm';
+      const auto m = maze ? test::maze_map(seed, size, 4) : test::obstacle_map(seed, size, 40);
+      Rng rng(seed * 17);
+      const Eigen::Vector3d start = test::random_free_point(m.inflated, rng);
+      const Eigen::Vector3d goal = test::random_free_point(m.inflated, rng);
+      if ((goal - start).norm() < 8) continue;
+      const auto path = test::grid_path(m.inflated, start, goal);
+      if (!path) continue;
+      const auto corridor = build_corridor(m.inflated, *path);
+      if (!corridor) continue;
+      FrontEndResult fe;
+      fe.status = FrontEndStatus::solved;
+      fe.path = *path;
+      BackEndRequest req;
+      req.map = &m.inflated;
+      req.corridor = &*corridor;
+      req.frontend = &fe;
+      AltroBackEnd altro{AltroOptions{}};
+      const BackEndResult r = altro.optimize(req);
+      ++problems;
+      solved += r.success();
+      iterations += r.iterations;
+      ms.push_back(r.time_ms);
+      std::printf("%s seed %2d: %-20s %7.2f ms %3d it  viol %.1e  T %.1f s  %zu polytopes\n", kind,
+                  static_cast<int>(seed), std::string(to_string(r.status)).c_str(), r.time_ms,
+                  r.iterations, r.max_violation, r.trajectory.duration(),
+                  corridor->polytopes.size());
+    }
+    std::sort(ms.begin(), ms.end());
+    std::printf("%s: %d/%d solved, median %.2f ms, max %.2f ms, mean iterations %.1f\n", kind,
+                solved, problems, ms[ms.size() / 2], ms.back(),
+                static_cast<double>(iterations) / problems);
+  }
 }
 
 }  // namespace

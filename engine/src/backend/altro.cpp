@@ -97,14 +97,15 @@ AltroBackEnd::AltroBackEnd(const ParamValues& v) {
   options_.penalty.scaling = v.get("penalty_scaling");
 }
 
-BackEndResult AltroBackEnd::optimize(const BackEndRequest& request) {
+AltroSolution AltroBackEnd::solve(const BackEndRequest& request) const {
   const Stopwatch clock;
-  BackEndResult result;
+  AltroSolution solution;
+  BackEndResult& result = solution.result;
   auto fail = [&](BackEndStatus status, std::string reason) {
     result.status = status;
     result.reason = std::move(reason);
     result.time_ms = clock.elapsed_ms();
-    return result;
+    return solution;
   };
   if (!request.corridor) return fail(BackEndStatus::invalid_input, "altro: no corridor");
   if (!request.frontend) return fail(BackEndStatus::invalid_input, "altro: no front-end result");
@@ -179,8 +180,11 @@ BackEndResult AltroBackEnd::optimize(const BackEndRequest& request) {
     result.reason = "altro: iteration cap " + std::to_string(options_.max_iterations) +
                     " reached with violation " + std::to_string(violation);
   }
+  solution.states = std::move(X);
+  solution.thrusts = std::move(U);
+  solution.dt = ref.dt;
   result.time_ms = clock.elapsed_ms();
-  return result;
+  return solution;
 }
 
 }  // namespace mpb

@@ -4,6 +4,8 @@
 // augmented Lagrangian with per-knot corridor, thrust and speed constraints. No time
 // allocation: the horizon is the front-end's duration (see altro_reference.hpp). docs/altro.md
 // has the model, the weights and the measured solve times.
+#include <vector>
+
 #include "mpbench/backend/altro_constraints.hpp"
 #include "mpbench/backend/altro_cost.hpp"
 #include "mpbench/backend/altro_ilqr.hpp"
@@ -23,13 +25,22 @@ struct AltroOptions {
   int max_iterations = 300;            // iLQR iterations in total (the deterministic cap)
 };
 
+// The solver's own view of a solve: the knot states and rotor thrusts behind the Trajectory.
+struct AltroSolution {
+  BackEndResult result;
+  std::vector<QuadrotorState> states;    // one per knot, dt apart
+  std::vector<Eigen::Vector4d> thrusts;  // one per interval (knots - 1), N per rotor
+  double dt = 0;
+};
+
 class AltroBackEnd : public BackEnd {
  public:
   static ParamSpecs param_specs();
   explicit AltroBackEnd(const ParamValues& values);
   explicit AltroBackEnd(const AltroOptions& options) : options_(options) {}
 
-  BackEndResult optimize(const BackEndRequest& request) override;
+  BackEndResult optimize(const BackEndRequest& request) override { return solve(request).result; }
+  AltroSolution solve(const BackEndRequest& request) const;
   const AltroOptions& options() const { return options_; }
 
  private:
