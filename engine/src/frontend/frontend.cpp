@@ -4,14 +4,22 @@ namespace mpb {
 
 std::string_view to_string(FrontEndStatus status) {
   switch (status) {
-    case FrontEndStatus::solved: return "solved";
-    case FrontEndStatus::timeout: return "timeout";
-    case FrontEndStatus::no_path: return "no_path";
-    case FrontEndStatus::expansion_limit: return "expansion_limit";
-    case FrontEndStatus::start_in_collision: return "start_in_collision";
-    case FrontEndStatus::goal_in_collision: return "goal_in_collision";
-    case FrontEndStatus::invalid_input: return "invalid_input";
-    case FrontEndStatus::crash: return "crash";
+    case FrontEndStatus::solved:
+      return "solved";
+    case FrontEndStatus::timeout:
+      return "timeout";
+    case FrontEndStatus::no_path:
+      return "no_path";
+    case FrontEndStatus::expansion_limit:
+      return "expansion_limit";
+    case FrontEndStatus::start_in_collision:
+      return "start_in_collision";
+    case FrontEndStatus::goal_in_collision:
+      return "goal_in_collision";
+    case FrontEndStatus::invalid_input:
+      return "invalid_input";
+    case FrontEndStatus::crash:
+      return "crash";
   }
   return "crash";
 }
@@ -27,7 +35,8 @@ std::optional<FrontEndResult> check_request(const FrontEndRequest& request) {
     return fail(FrontEndStatus::invalid_input, "no map");
   if (!request.problem.start.allFinite() || !request.problem.goal.allFinite())
     return fail(FrontEndStatus::invalid_input, "start or goal is not finite");
-  if (!(request.goal_threshold >= 0)) return fail(FrontEndStatus::invalid_input, "bad goal threshold");
+  if (!(request.goal_threshold >= 0))
+    return fail(FrontEndStatus::invalid_input, "bad goal threshold");
   if (auto e = request.limits.invalid()) return fail(FrontEndStatus::invalid_input, *e);
   const VoxelMap& map = *request.map;
   if (!map.contains(request.problem.start))

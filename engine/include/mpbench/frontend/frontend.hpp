@@ -22,8 +22,8 @@ enum class FrontEndStatus {
   expansion_limit,     // a search hit its documented expansion cap
   start_in_collision,  // start outside the map or in an (inflated) obstacle
   goal_in_collision,
-  invalid_input,       // NaN, bad parameters
-  crash,               // the planner threw; the message is in `reason`
+  invalid_input,  // NaN, bad parameters
+  crash,          // the planner threw; the message is in `reason`
 };
 std::string_view to_string(FrontEndStatus status);
 
@@ -54,9 +54,9 @@ struct TimedState {
 
 struct FrontEndResult {
   FrontEndStatus status = FrontEndStatus::crash;
-  std::string reason;                   // human-readable detail of a failure
-  std::vector<Eigen::Vector3d> path;    // waypoints, start first
-  std::vector<TimedState> states;       // kinodynamic planners only: the time-parametrised plan
+  std::string reason;                 // human-readable detail of a failure
+  std::vector<Eigen::Vector3d> path;  // waypoints, start first
+  std::vector<TimedState> states;     // kinodynamic planners only: the time-parametrised plan
   double length_m = 0;
   double duration_s = 0;  // kinodynamic planners only; 0 for geometric ones
   double time_ms = 0;

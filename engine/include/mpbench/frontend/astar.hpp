@@ -1,0 +1,20 @@
+#pragma once
+// Plain A* on the 26-connected grid with exactly the moves and costs of `jps`: the optimality
+// reference that JPS is tested against, and a baseline for its speed-up.
+#include "mpbench/core/params.hpp"
+#include "mpbench/frontend/frontend.hpp"
+#include "mpbench/frontend/grid_search.hpp"
+
+namespace mpb {
+
+class AstarFrontEnd : public FrontEnd {
+ public:
+  static ParamSpecs param_specs() { return {}; }
+  explicit AstarFrontEnd(const ParamValues&) {}
+  FrontEndResult plan(const FrontEndRequest& request) override;
+
+ private:
+  GridSearch search_;
+};
+
+}  // namespace mpb

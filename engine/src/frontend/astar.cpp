@@ -1,0 +1,9 @@
+#include "mpbench/frontend/astar.hpp"
+
+namespace mpb {
+
+FrontEndResult AstarFrontEnd::plan(const FrontEndRequest& request) {
+  return plan_on_grid(search_, GridExpansion::astar, request);
+}
+
+}  // namespace mpb

@@ -1,0 +1,9 @@
+#include "mpbench/frontend/jps.hpp"
+
+namespace mpb {
+
+FrontEndResult JpsFrontEnd::plan(const FrontEndRequest& request) {
+  return plan_on_grid(search_, GridExpansion::jps, request);
+}
+
+}  // namespace mpb

@@ -1,0 +1,126 @@
+// JPS against its reference: the same optimal cost as 26-connected A* on many random maps, with
+// fewer expansions; plus hand-checked costs and the failure statuses of the grid search.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "frontend/test_maps.hpp"
+#include "mpbench/frontend/astar.hpp"
+#include "mpbench/frontend/grid_search.hpp"
+#include "mpbench/frontend/jps.hpp"
+
+namespace mpb {
+namespace {
+
+using test::MapKind;
+
+TEST(GridSearch, FreeSpaceCostIsOctileDistance) {
+  VoxelMap map(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(20, 20, 20));
+  GridSearch search;
+  // (0,0,0) -> (9,5,2): 2 cube diagonals, 3 face diagonals, 4 straight moves.
+  const double expected = 0.1 * (2 * std::sqrt(3.0) + 3 * std::sqrt(2.0) + 4);
+  for (GridExpansion mode : {GridExpansion::astar, GridExpansion::jps}) {
+    auto r = search.search(map, {0, 0, 0}, {9, 5, 2}, mode, 1e9, -1);
+    ASSERT_EQ(r.status, FrontEndStatus::solved);
+    EXPECT_NEAR(r.cost, expected, 1e-12);
+    EXPECT_EQ(r.cells.front(), Eigen::Vector3i(0, 0, 0));
+    EXPECT_EQ(r.cells.back(), Eigen::Vector3i(9, 5, 2));
+  }
+}
+
+TEST(GridSearch, DoesNotCutCornersBetweenBlockedCells) {
+  // Two cells touching only along an edge: the diagonal between them sweeps two blocked cells,
+  // so the path must go around (cost 2 cells, not sqrt 2).
+  VoxelMap map(Eigen::Vector3d::Zero(), 1.0, Eigen::Vector3i(3, 3, 1));
+  map.set_occupied(Eigen::Vector3i(1, 0, 0));
+  map.set_occupied(Eigen::Vector3i(0, 1, 0));
+  GridSearch search;
+  for (GridExpansion mode : {GridExpansion::astar, GridExpansion::jps}) {
+    auto r = search.search(map, {0, 0, 0}, {1, 1, 0}, mode, 1e9, -1);
+    EXPECT_EQ(r.status, FrontEndStatus::no_path);
+  }
+  map.set_occupied(Eigen::Vector3i(0, 1, 0), false);
+  for (GridExpansion mode : {GridExpansion::astar, GridExpansion::jps}) {
+    auto r = search.search(map, {0, 0, 0}, {1, 1, 0}, mode, 1e9, -1);
+    ASSERT_EQ(r.status, FrontEndStatus::solved);
+    EXPECT_NEAR(r.cost, 2.0, 1e-12);
+  }
+}
+
+TEST(GridSearch, EnclosedGoalExhaustsTheRegionWithNoPath) {
+  VoxelMap map(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(60, 40, 20));
+  test::fill_box(map, {40, 20, 8}, {44, 24, 12});
+  test::fill_box(map, {41, 21, 9}, {43, 23, 11}, false);  // a hollow cube around the goal
+  GridSearch search;
+  for (GridExpansion mode : {GridExpansion::astar, GridExpansion::jps}) {
+    auto r = search.search(map, {2, 2, 2}, {42, 22, 10}, mode, 1e9, -1);
+    EXPECT_EQ(r.status, FrontEndStatus::no_path);
+    EXPECT_GT(r.expansions, 0);
+  }
+}
+
+TEST(GridSearch, ExpansionCapStopsWithTimeout) {
+  VoxelMap map(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(50, 50, 10));
+  test::fill_box(map, {25, 0, 0}, {25, 48, 9});
+  GridSearch search;
+  auto r = search.search(map, {1, 1, 1}, {48, 1, 1}, GridExpansion::astar, 1e9, 10);
+  EXPECT_EQ(r.status, FrontEndStatus::timeout);
+  EXPECT_EQ(r.expansions, 10);
+}
+
+// The acceptance property: on 120 seeded maps of three kinds, JPS finds a path exactly when A*
+// does, at the same cost, expanding fewer cells in total.
+TEST(Jps, CostEqualsAstarOnRandomMaps) {
+  GridSearch jps, astar;
+  int solved = 0, compared = 0;
+  int64_t jps_expansions = 0, astar_expansions = 0;
+  const MapKind kinds[] = {MapKind::boxes, MapKind::walls, MapKind::noise};
+  for (uint64_t seed = 0; seed < 120; ++seed) {
+    const MapKind kind = kinds[seed % 3];
+    const VoxelMap map = test::random_map(kind, seed, {36, 28, 12});
+    Rng rng(derive_seed(seed, 7));
+    auto s = test::random_free_point(map, rng), g = test::random_free_point(map, rng);
+    ASSERT_TRUE(s && g);
+    const auto sc = map.to_index(*s), gc = map.to_index(*g);
+    auto a = astar.search(map, sc, gc, GridExpansion::astar, 1e9, -1);
+    auto j = jps.search(map, sc, gc, GridExpansion::jps, 1e9, -1);
+    ++compared;
+    ASSERT_EQ(a.status, j.status) << "seed " << seed;
+    if (a.status != FrontEndStatus::solved) continue;
+    ++solved;
+    EXPECT_NEAR(j.cost, a.cost, 1e-9) << "seed " << seed << " kind " << static_cast<int>(kind);
+    jps_expansions += j.expansions;
+    astar_expansions += a.expansions;
+  }
+  EXPECT_EQ(compared, 120);
+  EXPECT_GE(solved, 100);
+  EXPECT_LT(jps_expansions, astar_expansions);
+}
+
+TEST(Jps, WaypointSegmentsAreCollisionFreeAndCostMatchesLength) {
+  JpsFrontEnd jps{ParamValues{}};
+  for (uint64_t seed = 200; seed < 230; ++seed) {
+    const VoxelMap map = test::random_map(MapKind::boxes, seed, {40, 30, 10});
+    Rng rng(seed);
+    FrontEndRequest req;
+    req.map = &map;
+    req.problem.start = *test::random_free_point(map, rng);
+    req.problem.goal = *test::random_free_point(map, rng);
+    req.budget.iterations = 1000000;
+    auto r = jps.plan(req);
+    if (!r.success()) continue;
+    ASSERT_GE(r.path.size(), 2u);
+    EXPECT_EQ(r.path.front(), req.problem.start);
+    EXPECT_EQ(r.path.back(), req.problem.goal);
+    for (size_t k = 1; k < r.path.size(); ++k)
+      EXPECT_TRUE(map.segment_free(r.path[k - 1], r.path[k])) << "seed " << seed << " k " << k;
+    // Start and goal are cell centres here, so the waypoint length is the grid cost.
+    GridSearch reference;
+    auto a = reference.search(map, map.to_index(req.problem.start), map.to_index(req.problem.goal),
+                              GridExpansion::astar, 1e9, -1);
+    EXPECT_NEAR(r.length_m, a.cost, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace mpb
