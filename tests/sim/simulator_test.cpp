@@ -66,6 +66,25 @@ TEST(Simulator, TracksACircleWithinFiveMillimetres) {
   EXPECT_GT(r.mean_rotor_speed_cubed, 4 * std::pow(omega_hover, 3) * 1.01);
 }
 
+TEST(Simulator, MotorLagKeepsHoverExactAndAddsTrackingError) {
+  SimOptions lag;
+  lag.motor_time_constant_s = 0.03;
+  const QuadrotorParams params;
+  const SimResult hover = simulate(constant_position(Eigen::Vector3d(1, 1, 1), 2.0), params, lag);
+  ASSERT_FALSE(hover.diverged) << hover.reason;
+  EXPECT_LT(hover.max_tracking_error_m, 1e-9);
+  const double omega_hover = std::sqrt(params.hover_thrust() / params.k_thrust());
+  EXPECT_NEAR(hover.samples.back().rotor_speed[2], omega_hover, 1e-9 * omega_hover);
+
+  const Trajectory line =
+      rest_to_rest_quintic(Eigen::Vector3d(1, 1, 2), Eigen::Vector3d(1, 0, 0), 10, 5);
+  const SimResult ideal = simulate(line, params);
+  const SimResult lagged = simulate(line, params, lag);
+  ASSERT_FALSE(lagged.diverged) << lagged.reason;
+  EXPECT_GT(lagged.mean_tracking_error_m, 1.3 * ideal.mean_tracking_error_m);  // 0.39 vs 0.23 mm
+  EXPECT_LT(lagged.mean_tracking_error_m, 0.05);
+}
+
 TEST(Simulator, SamplesEveryStrideAndTheFinalState) {
   SimOptions options;
   options.sample_stride = 10;

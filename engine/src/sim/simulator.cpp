@@ -25,6 +25,7 @@ std::optional<std::string> SimOptions::invalid() const {
   if (auto e = out_of_range("settle_s", settle_s, 0, 3600)) return e;
   if (auto e = out_of_range("sample_stride", sample_stride, 0, 1e9)) return e;
   if (auto e = out_of_range("divergence_error_m", divergence_error_m, 1e-6, 1e6)) return e;
+  if (auto e = out_of_range("motor_time_constant_s", motor_time_constant_s, 0, 1)) return e;
   return std::nullopt;
 }
 
@@ -76,6 +77,14 @@ SimResult simulate(const Trajectory& reference, const QuadrotorParams& params,
     x.w = c0.desired.omega;
   }
 
+  // Motor lag state: the rotors start at the speeds of the first command (steady state).
+  const bool lagged = options.motor_time_constant_s > 0;
+  const double decay = lagged ? std::exp(-dt / options.motor_time_constant_s) : 0;
+  const double decay_half = lagged ? std::exp(-0.5 * dt / options.motor_time_constant_s) : 0;
+  auto clamp = [&](const Eigen::Vector4d& f) { return f.cwiseMax(f_min).cwiseMin(f_max).eval(); };
+  Eigen::Vector4d rotor =
+      (clamp(rotor_thrusts(params, controller.compute(x, ref).wrench())) / k).cwiseSqrt();
+
   double error_sum = 0, cubed_sum = 0;
   long saturated_steps = 0, states = 0;
   Eigen::Vector4d omega = Eigen::Vector4d::Zero();
@@ -105,10 +114,18 @@ SimResult simulate(const Trajectory& reference, const QuadrotorParams& params,
     const double t = static_cast<double>(step) * dt;
     const Se3Command cmd = controller.compute(x, ref);
     Eigen::Vector4d f = rotor_thrusts(params, cmd.wrench());
-    const Eigen::Vector4d clamped = f.cwiseMax(f_min).cwiseMin(f_max);
+    const Eigen::Vector4d clamped = clamp(f);
     if (clamped != f) ++saturated_steps;
-    f = clamped;
-    omega = (f / k).cwiseSqrt();
+    const Eigen::Vector4d omega_cmd = (clamped / k).cwiseSqrt();
+    if (lagged) {
+      // Exact first-order response over the step; the thrust uses the midpoint speed.
+      omega = omega_cmd + (rotor - omega_cmd) * decay_half;
+      rotor = omega_cmd + (rotor - omega_cmd) * decay;
+      f = k * omega.cwiseAbs2();
+    } else {
+      f = clamped;
+      omega = omega_cmd;
+    }
     cubed_sum += omega.array().cube().sum();
     if (stride > 0 ? step % stride == 0 : step == 0) record(t);
 

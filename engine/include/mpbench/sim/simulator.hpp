@@ -28,6 +28,10 @@ struct SimOptions {
   // The flight counts as diverged, and stops, once ||p - p_ref|| exceeds this or the state
   // stops being finite.
   double divergence_error_m = 2.0;
+  // Rotor speed lag (s): omega' = (omega_cmd - omega) / tau, integrated exactly over each step
+  // and applied at the step's midpoint speed. 0 (the default) applies the commanded thrust at
+  // once, as the paper's simulator is described; ~0.03 s is typical of 250-class motors.
+  double motor_time_constant_s = 0;
   Se3Gains gains;
 
   // "rate_hz must be in [500, 100000], got 100" or nothing.
@@ -40,7 +44,8 @@ struct SimSample {
   Eigen::Vector3d v = Eigen::Vector3d::Zero();            // m/s
   Eigen::Vector3d p_ref = Eigen::Vector3d::Zero();        // m, reference position at t
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  // body to world
-  // rad/s; the speeds applied from t to the next step (for the final sample: the last step's).
+  // rad/s; the speeds applied from t to the next step (for the final sample: the last step's);
+  // with a motor lag, the actual (midpoint) speeds, not the commanded ones.
   Eigen::Vector4d rotor_speed = Eigen::Vector4d::Zero();
 };
 
@@ -57,7 +62,7 @@ struct SimResult {
   // times larger.
   double mean_rotor_speed_cubed = 0;
   double flown_s = 0;  // simulated time; shorter than planned when diverged
-  // Share of steps in which at least one rotor thrust was clamped to its range.
+  // Share of steps in which at least one commanded rotor thrust was clamped to its range.
   double saturated_fraction = 0;
   bool diverged = false;  // NaN or tracking error above divergence_error_m (or invalid options)
   std::string reason;     // why it diverged, empty otherwise
