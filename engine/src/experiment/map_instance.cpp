@@ -1,0 +1,114 @@
+#include "mpbench/experiment/map_instance.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "mpbench/core/params.hpp"
+#include "mpbench/core/rng.hpp"
+#include "mpbench/map/environment.hpp"
+#include "mpbench/map/mpmap_io.hpp"
+#include "mpbench/map/problems.hpp"
+#include "mpbench/sim/clearance_map.hpp"
+#include "mpbench/sim/metrics.hpp"
+
+namespace mpb {
+namespace {
+
+using json = nlohmann::json;
+
+uint64_t fnv1a(const std::string& text, uint64_t h = 1469598103934665603ull) {
+  for (char c : text) h = (h ^ static_cast<uint8_t>(c)) * 1099511628211ull;
+  return h;
+}
+
+std::string content_id(const std::string& kind, const std::string& content) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(content)));
+  return kind + "-" + hex;
+}
+
+}  // namespace
+
+MapSlot map_slot(const ExperimentSpec& spec, int map_index) {
+  int first = 0;
+  for (size_t s = 0; s < spec.maps.size(); ++s) {
+    if (map_index < first + spec.maps[s].count) return {s, map_index - first};
+    first += spec.maps[s].count;
+  }
+  throw std::out_of_range("map index " + std::to_string(map_index) + " is beyond the spec");
+}
+
+uint64_t map_seed(const ExperimentSpec& spec, int map_index) {
+  // 53 bits so the seed survives a round trip through JSON numbers and JavaScript.
+  return derive_seed(spec.seed, static_cast<uint64_t>(map_index)) >> 11;
+}
+
+nlohmann::json draw_map_params(const ExperimentSpec& spec, int map_index) {
+  const MapSetSpec& set = spec.maps.at(map_slot(spec, map_index).set);
+  json out = json::object();
+  auto specs = generator_params(set.kind);
+  Rng rng(derive_seed(map_seed(spec, map_index), 7));
+  // nlohmann's object iterates in key order, so the draws do not depend on how the spec was
+  // written.
+  for (const auto& [key, value] : set.params.items()) {
+    if (!value.is_array()) {
+      out[key] = value;
+      continue;
+    }
+    const double lo = value[0].get<double>(), hi = value[1].get<double>();
+    double v = rng.uniform(lo, hi);
+    if (specs)
+      for (const auto& s : *specs)
+        if (s.name == key && s.integer) v = std::round(v);
+    out[key] = v;
+  }
+  return out;
+}
+
+MapInstance unavailable_map(const ExperimentSpec& spec, int map_index, std::string error) {
+  MapInstance out;
+  out.index = map_index;
+  const MapSetSpec& set = spec.maps.at(map_slot(spec, map_index).set);
+  out.record.kind = set.kind;
+  out.record.seed = map_seed(spec, map_index);
+  out.id = set.kind + "-unavailable-" + std::to_string(map_index);
+  out.error = std::move(error);
+  return out;
+}
+
+Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index) {
+  if (map_index < 0 || map_index >= spec.map_count())
+    return invalid_argument("map index " + std::to_string(map_index) + " is out of range");
+  const MapSlot slot = map_slot(spec, map_index);
+  const MapSetSpec& set = spec.maps[slot.set];
+  const uint64_t seed = map_seed(spec, map_index);
+
+  MapInstance out;
+  out.index = map_index;
+  Result<Environment> env = Error{};
+  std::string identity;
+  if (set.kind == "file") {
+    const std::string& path = set.files.at(slot.member);
+    auto loaded = load_mpmap(path);
+    if (!loaded) return loaded.error();
+    identity = encode_mpmap(*loaded);
+    env = environment_for_map(*loaded);
+  } else {
+    env = generate_environment(set.kind, draw_map_params(spec, map_index), seed);
+  }
+  if (!env) return env.error();
+  out.record = env->record;
+  if (identity.empty())
+    identity = out.record.kind + out.record.params.dump() + std::to_string(seed);
+  out.id = content_id(out.record.kind.empty() ? set.kind : out.record.kind, identity);
+
+  out.planning = env->rasterize(spec.resolution);
+  out.inflated = out.planning.inflated(spec.inflation);
+  out.ecs = compute_ecs(env->rasterize(spec.robot.radius));
+  out.problems = sample_problems(out.inflated, out.record, spec.problems_per_map,
+                                 derive_seed(seed, 11), spec.min_problem_distance);
+  out.clearance = std::make_shared<ClearanceMap>(out.planning);
+  return out;
+}
+
+}  // namespace mpb

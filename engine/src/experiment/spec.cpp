@@ -1,0 +1,306 @@
+#include "mpbench/experiment/spec.hpp"
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "mpbench/backend/registry.hpp"
+#include "mpbench/frontend/registry.hpp"
+#include "mpbench/map/environment.hpp"
+
+namespace mpb {
+namespace {
+
+// Upper bounds that keep one submission from exhausting a shared server.
+constexpr int kMaxMaps = 100000;
+constexpr long long kMaxTrials = 5000000;
+
+using json = nlohmann::json;
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// Small helpers that read one key and explain what was wrong with it.
+class Reader {
+ public:
+  Reader(const json& j, std::string where) : j_(j), where_(std::move(where)) {}
+
+  std::optional<std::string> check_keys(const std::set<std::string>& allowed) const {
+    for (const auto& [key, value] : j_.items()) {
+      (void)value;
+      if (!allowed.count(key)) {
+        std::string known;
+        for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
+        return where_ + "unknown key '" + key + "' (known: " + known + ")";
+      }
+    }
+    return std::nullopt;
+  }
+
+  std::optional<std::string> number(const char* key, double lo, double hi, double& out,
+                                    bool integer = false) const {
+    if (!j_.contains(key)) return std::nullopt;
+    const json& v = j_.at(key);
+    if (!v.is_number()) return where_ + "'" + key + "' must be a number";
+    const double x = v.get<double>();
+    if (!std::isfinite(x) || x < lo || x > hi)
+      return where_ + "'" + key + "' must be in [" + num(lo) + ", " + num(hi) + "], got " +
+             v.dump();
+    if (integer && x != std::floor(x))
+      return where_ + "'" + key + "' must be an integer, got " + v.dump();
+    out = x;
+    return std::nullopt;
+  }
+
+  template <typename Int>
+  std::optional<std::string> integer(const char* key, double lo, double hi, Int& out) const {
+    double x = static_cast<double>(out);
+    if (auto e = number(key, lo, hi, x, true)) return e;
+    out = static_cast<Int>(x);
+    return std::nullopt;
+  }
+
+  std::optional<std::string> string(const char* key, std::string& out) const {
+    if (!j_.contains(key)) return std::nullopt;
+    if (!j_.at(key).is_string()) return where_ + "'" + key + "' must be a string";
+    out = j_.at(key).get<std::string>();
+    return std::nullopt;
+  }
+
+  std::optional<std::string> names(const char* key, const std::vector<std::string>& known,
+                                   std::vector<std::string>& out) const {
+    if (!j_.contains(key)) return where_ + "'" + key + "' is required";
+    const json& v = j_.at(key);
+    if (!v.is_array() || v.empty()) return where_ + "'" + key + "' must be a non-empty array";
+    std::set<std::string> seen;
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].is_string()) return where_ + key + "[" + std::to_string(i) + "] must be a string";
+      const std::string name = v[i].get<std::string>();
+      if (std::find(known.begin(), known.end(), name) == known.end()) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        return where_ + key + "[" + std::to_string(i) + "]: unknown name '" + name +
+               "' (known: " + list + ")";
+      }
+      if (!seen.insert(name).second) return where_ + key + ": '" + name + "' is listed twice";
+      out.push_back(name);
+    }
+    return std::nullopt;
+  }
+
+ private:
+  const json& j_;
+  std::string where_;
+};
+
+// A generator parameter is a number or a [lo, hi] range inside the declared range.
+std::optional<std::string> check_generator_params(const json& params, const ParamSpecs& specs,
+                                                  const std::string& where) {
+  if (!params.is_object()) return where + "params must be an object";
+  for (const auto& [key, value] : params.items()) {
+    const ParamSpec* spec = nullptr;
+    for (const auto& s : specs)
+      if (s.name == key) spec = &s;
+    if (!spec) {
+      std::string known;
+      for (const auto& s : specs) known += (known.empty() ? "" : ", ") + s.name;
+      return where + "params: unknown parameter '" + key + "' (known: " + known + ")";
+    }
+    auto in_range = [&](const json& x) -> std::optional<std::string> {
+      if (!x.is_number()) return where + "params: '" + key + "' must be a number or [lo, hi]";
+      const double v = x.get<double>();
+      if (!std::isfinite(v) || v < spec->min || v > spec->max)
+        return where + "params: '" + key + "' must be in [" + num(spec->min) + ", " +
+               num(spec->max) + "], got " + x.dump();
+      return std::nullopt;
+    };
+    if (value.is_array()) {
+      if (value.size() != 2) return where + "params: '" + key + "' range must be [lo, hi]";
+      if (auto e = in_range(value[0])) return e;
+      if (auto e = in_range(value[1])) return e;
+      if (value[0].get<double>() > value[1].get<double>())
+        return where + "params: '" + key + "' range must have lo <= hi";
+    } else if (auto e = in_range(value)) {
+      return e;
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> parse_map_set(const json& j, size_t index, MapSetSpec& out) {
+  const std::string where = "maps[" + std::to_string(index) + "]: ";
+  if (!j.is_object()) return where + "must be an object";
+  Reader r(j, where);
+  if (auto e = r.check_keys({"kind", "count", "params", "files"})) return e;
+  if (!j.contains("kind")) return where + "'kind' is required";
+  if (auto e = r.string("kind", out.kind)) return e;
+  if (out.kind == "file") {
+    if (!j.contains("files") || !j["files"].is_array() || j["files"].empty())
+      return where + "'files' must be a non-empty array of .mpmap paths";
+    for (const auto& f : j["files"]) {
+      if (!f.is_string()) return where + "'files' entries must be strings";
+      out.files.push_back(f.get<std::string>());
+    }
+    if (j.contains("params")) return where + "'params' does not apply to stored map files";
+    out.count = static_cast<int>(out.files.size());
+    if (j.contains("count") && (!j["count"].is_number_integer() || j["count"] != out.count))
+      return where + "'count' must equal the number of files";
+    return std::nullopt;
+  }
+  if (j.contains("files")) return where + "'files' only applies to kind 'file'";
+  auto specs = generator_params(out.kind);
+  if (!specs) return where + specs.error().message;
+  out.count = 1;
+  if (auto e = r.integer("count", 1, kMaxMaps, out.count)) return e;
+  if (j.contains("params")) {
+    if (auto e = check_generator_params(j["params"], *specs, where)) return e;
+    out.params = j["params"];
+  }
+  return std::nullopt;
+}
+
+// Per-planner parameter objects: keys must be planners of the spec, values valid parameters.
+template <typename MakeFn>
+std::optional<std::string> check_planner_params(const json& j, const char* key,
+                                                const std::vector<std::string>& chosen, MakeFn make,
+                                                json& out) {
+  if (!j.contains(key)) return std::nullopt;
+  const json& v = j.at(key);
+  if (!v.is_object()) return std::string("'") + key + "' must be an object of planner -> params";
+  for (const auto& [name, params] : v.items()) {
+    if (std::find(chosen.begin(), chosen.end(), name) == chosen.end())
+      return std::string(key) + ": '" + name + "' is not among the chosen planners";
+    auto made = make(name, params);
+    if (!made) return std::string(key) + "." + made.error().message;
+  }
+  out = v;
+  return std::nullopt;
+}
+
+}  // namespace
+
+int ExperimentSpec::map_count() const {
+  int n = 0;
+  for (const auto& m : maps) n += m.count;
+  return n;
+}
+
+int ExperimentSpec::trial_count() const {
+  return map_count() * problems_per_map * static_cast<int>(frontends.size()) *
+         static_cast<int>(backends.size());
+}
+
+nlohmann::json ExperimentSpec::to_json() const {
+  json maps_json = json::array();
+  for (const auto& m : maps) {
+    json e{{"kind", m.kind}, {"count", m.count}};
+    if (m.kind == "file")
+      e["files"] = m.files;
+    else
+      e["params"] = m.params;
+    maps_json.push_back(e);
+  }
+  json j{{"name", name},
+         {"seed", seed},
+         {"maps", maps_json},
+         {"problems_per_map", problems_per_map},
+         {"frontends", frontends},
+         {"backends", backends},
+         {"frontend_params", frontend_params},
+         {"backend_params", backend_params},
+         {"robot", mpb::to_json(robot)},
+         {"resolution", resolution},
+         {"inflation", inflation},
+         {"goal_threshold", goal_threshold},
+         {"min_problem_distance", min_problem_distance},
+         {"simulate", simulate},
+         {"threads", threads}};
+  if (budget.iterations)
+    j["budget_iters"] = *budget.iterations;
+  else
+    j["budget_ms"] = budget.time_ms;
+  return j;
+}
+
+Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j) {
+  auto fail = [](std::string message) -> Result<ExperimentSpec> {
+    return Error{"invalid_spec", std::move(message)};
+  };
+  if (!j.is_object()) return fail("the experiment spec must be a JSON object");
+  ExperimentSpec spec;
+  Reader r(j, "");
+  if (auto e = r.check_keys({"name", "seed", "maps", "problems_per_map", "frontends", "backends",
+                             "frontend_params", "backend_params", "robot", "resolution",
+                             "inflation", "goal_threshold", "min_problem_distance", "budget_ms",
+                             "budget_iters", "simulate", "threads"}))
+    return fail(*e);
+  if (auto e = r.string("name", spec.name)) return fail(*e);
+  if (spec.name.empty() || spec.name.size() > 200)
+    return fail("'name' must be 1 to 200 characters");
+  if (auto e = r.integer("seed", 0, 9007199254740991.0, spec.seed)) return fail(*e);
+
+  if (!j.contains("maps") || !j["maps"].is_array() || j["maps"].empty())
+    return fail("'maps' must be a non-empty array of map sets");
+  for (size_t i = 0; i < j["maps"].size(); ++i) {
+    MapSetSpec m;
+    if (auto e = parse_map_set(j["maps"][i], i, m)) return fail(*e);
+    spec.maps.push_back(std::move(m));
+  }
+  if (spec.map_count() > kMaxMaps)
+    return fail("an experiment may have at most " + std::to_string(kMaxMaps) + " maps");
+  if (auto e = r.integer("problems_per_map", 1, 1000, spec.problems_per_map)) return fail(*e);
+  if (auto e = r.names("frontends", frontend_names(), spec.frontends)) return fail(*e);
+  if (auto e = r.names("backends", backend_names(), spec.backends)) return fail(*e);
+  if (auto e = check_planner_params(
+          j, "frontend_params", spec.frontends,
+          [](const std::string& n, const json& p) { return make_frontend(n, p); },
+          spec.frontend_params))
+    return fail(*e);
+  if (auto e = check_planner_params(
+          j, "backend_params", spec.backends,
+          [](const std::string& n, const json& p) { return make_backend(n, p); },
+          spec.backend_params))
+    return fail(*e);
+  if (j.contains("robot"))
+    if (auto e = robot_limits_from_json(j["robot"], spec.robot)) return fail(*e);
+  if (auto e = r.number("resolution", 0.02, 1.0, spec.resolution)) return fail(*e);
+  if (auto e = r.number("inflation", 0.0, 2.0, spec.inflation)) return fail(*e);
+  if (auto e = r.number("goal_threshold", 0.0, 10.0, spec.goal_threshold)) return fail(*e);
+  if (auto e = r.number("min_problem_distance", 0.0, 1000.0, spec.min_problem_distance))
+    return fail(*e);
+  if (j.contains("budget_ms") && j.contains("budget_iters"))
+    return fail("give either 'budget_ms' or 'budget_iters', not both");
+  if (auto e = r.number("budget_ms", 1.0, 600000.0, spec.budget.time_ms)) return fail(*e);
+  if (j.contains("budget_iters")) {
+    int64_t iters = 0;
+    if (auto e = r.integer("budget_iters", 1, 1e9, iters)) return fail(*e);
+    spec.budget.iterations = iters;
+  }
+  if (j.contains("simulate")) {
+    if (!j["simulate"].is_boolean()) return fail("'simulate' must be true or false");
+    spec.simulate = j["simulate"].get<bool>();
+  }
+  if (auto e = r.integer("threads", 0, 256, spec.threads)) return fail(*e);
+  const long long trials = static_cast<long long>(spec.map_count()) * spec.problems_per_map *
+                           static_cast<long long>(spec.frontends.size()) *
+                           static_cast<long long>(spec.backends.size());
+  if (trials > kMaxTrials)
+    return fail("the experiment has " + std::to_string(trials) + " trials; at most " +
+                std::to_string(kMaxTrials) + " are allowed");
+  return spec;
+}
+
+Result<ExperimentSpec> parse_experiment_spec_text(const std::string& text) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    return Error{"invalid_json", std::string("the experiment spec is not valid JSON: ") + e.what()};
+  }
+  return parse_experiment_spec(j);
+}
+
+}  // namespace mpb
