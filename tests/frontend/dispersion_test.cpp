@@ -116,7 +116,7 @@ TEST(Lattice, EdgesJoinVerticesToTiledVerticesCheapestFirst) {
     EXPECT_LE(static_cast<int>(lattice.edges[i].size()), params.max_degree);
     double previous = 0;
     for (const LatticeEdge& e : lattice.edges[i]) {
-      const Primitive& m = e.primitive;
+      const LatticePrimitive& m = e.primitive;
       EXPECT_EQ(m.p0, lattice.vertices[i].p);
       EXPECT_EQ(m.v0, lattice.vertices[i].v);
       const LatticeState& to = lattice.vertices[e.target];

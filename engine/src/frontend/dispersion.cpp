@@ -38,11 +38,11 @@ uint64_t node_key(int vertex, const Eigen::Vector3i& tile) {
 // Pieces a primitive is cut into, for collision checks and for the returned states. A chord
 // of a piece of duration h strays at most a_max h^2 / 8 from the curve: at most 2.5 mm for the
 // paper's limits with h <= 0.1 s, far inside the 0.3 m inflation.
-int pieces(const Primitive& m, double step) {
+int pieces(const LatticePrimitive& m, double step) {
   return std::max(1, static_cast<int>(std::ceil(m.duration / step - 1e-9)));
 }
 
-bool primitive_free(const VoxelMap& map, const Primitive& m, const Eigen::Vector3d& offset,
+bool primitive_free(const VoxelMap& map, const LatticePrimitive& m, const Eigen::Vector3d& offset,
                     double step) {
   const int n = pieces(m, step);
   Eigen::Vector3d previous = offset + m.position(0);
@@ -221,7 +221,7 @@ FrontEndResult DispersionFrontEnd::plan(const FrontEndRequest& request) {
     double t0 = 0;
     for (size_t c = 1; c < chain.size(); ++c) {
       const Node& from = nodes[chain[c - 1]];
-      const Primitive& m = lattice->edges[from.vertex][nodes[chain[c]].edge].primitive;
+      const LatticePrimitive& m = lattice->edges[from.vertex][nodes[chain[c]].edge].primitive;
       const Eigen::Vector3d o = offset(from.tile);
       const int n = pieces(m, step);
       for (int k = 0; k < n; ++k) {

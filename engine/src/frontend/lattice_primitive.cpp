@@ -19,7 +19,7 @@ void coefficients(const LatticeState& from, const LatticeState& to, double T, Ei
   c2 = (3 * d - e * T) / (T * T);
 }
 
-bool feasible(const Primitive& m, const PrimitiveLimits& limits) {
+bool feasible(const LatticePrimitive& m, const PrimitiveLimits& limits) {
   const double a_peak = std::max(m.acceleration(0).norm(), m.acceleration(m.duration).norm());
   if (a_peak > limits.a_max) return false;
   const double h = m.duration / kSpeedSamples;
@@ -42,10 +42,10 @@ double primitive_cost_lower_bound(const LatticeState& from, const LatticeState& 
   return limits.rho * std::max(t, kShortestDuration);
 }
 
-std::optional<Primitive> solve_primitive(const LatticeState& from, const LatticeState& to,
-                                         const PrimitiveLimits& limits) {
-  std::optional<Primitive> best;
-  Primitive m;
+std::optional<LatticePrimitive> solve_primitive(const LatticeState& from, const LatticeState& to,
+                                                const PrimitiveLimits& limits) {
+  std::optional<LatticePrimitive> best;
+  LatticePrimitive m;
   m.p0 = from.p;
   m.v0 = from.v;
   for (double T = primitive_cost_lower_bound(from, to, limits) / limits.rho;

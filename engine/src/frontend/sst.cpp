@@ -197,7 +197,7 @@ ParamSpecs SstFrontEnd::param_specs() {
        false,
        {}},
       {"velocity_weight",
-       0.3,
+       0.1,
        0.0,
        5.0,
        "s; metric = sqrt(|dp|^2 + (w |dv|)^2), so 1 m/s counts as w metres",
@@ -211,7 +211,7 @@ ParamSpecs SstFrontEnd::param_specs() {
        false,
        {}},
       {"min_steps", 2, 1, 1000, "shortest control duration, in steps", true, {}},
-      {"max_steps", 20, 1, 1000, "longest control duration, in steps", true, {}},
+      {"max_steps", 40, 1, 1000, "longest control duration, in steps", true, {}},
   };
 }
 

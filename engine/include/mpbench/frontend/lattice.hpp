@@ -25,11 +25,11 @@ namespace mpb {
 struct LatticeParams {
   PrimitiveLimits limits;
   double half_extent = 1.0;  // m; L, vertex positions lie in [-L, L]^3, the tile period is 2L
-  int vertices = 64;         // lattice vertices, the zero state first
+  int vertices = 128;        // lattice vertices, the zero state first
   int samples = 3000;        // dense states the dispersion is measured on
   // Sampled (and so vertex) speeds are at most speed_fraction * v_max: a state at full speed
   // can hardly be reached or left by a primitive that must stay below v_max throughout.
-  double speed_fraction = 0.6;
+  double speed_fraction = 0.3;
   double edge_factor = 1.5;  // keep edges with cost <= edge_factor * dispersion
   int max_degree = 64;       // at most this many edges per vertex, cheapest first
   uint64_t seed = 1;         // of the dense sample set
@@ -42,7 +42,7 @@ struct LatticeParams {
 struct LatticeEdge {
   int target = 0;                                  // vertex index
   Eigen::Vector3i tile = Eigen::Vector3i::Zero();  // the target's tile offset, in periods
-  Primitive primitive;                             // from the source vertex (tile 0) to the target
+  LatticePrimitive primitive;                      // from the source vertex (tile 0) to the target
   bool operator==(const LatticeEdge&) const = default;
 };
 

@@ -23,7 +23,7 @@ struct PrimitiveLimits {
   double max_duration = 3;  // s; longer connections are not primitives
 };
 
-struct Primitive {
+struct LatticePrimitive {
   Eigen::Vector3d p0 = Eigen::Vector3d::Zero(), v0 = Eigen::Vector3d::Zero();
   Eigen::Vector3d c2 = Eigen::Vector3d::Zero(), c3 = Eigen::Vector3d::Zero();
   double duration = 0;
@@ -32,7 +32,7 @@ struct Primitive {
   Eigen::Vector3d position(double t) const { return p0 + t * (v0 + t * (c2 + t * c3)); }
   Eigen::Vector3d velocity(double t) const { return v0 + t * (2 * c2 + 3 * t * c3); }
   Eigen::Vector3d acceleration(double t) const { return 2 * c2 + 6 * t * c3; }
-  bool operator==(const Primitive&) const = default;
+  bool operator==(const LatticePrimitive&) const = default;
 };
 
 // A cost no primitive from `from` to `to` can beat: rho times the shortest time the limits
@@ -44,7 +44,7 @@ double primitive_cost_lower_bound(const LatticeState& from, const LatticeState& 
 // lower bound up to max_duration; nothing when none is feasible. The velocity bound is checked
 // rigorously (sampled speeds plus the Lipschitz slack ||a|| h / 2 between samples), the
 // acceleration bound exactly (a is linear in t, so its norm peaks at an end).
-std::optional<Primitive> solve_primitive(const LatticeState& from, const LatticeState& to,
-                                         const PrimitiveLimits& limits);
+std::optional<LatticePrimitive> solve_primitive(const LatticeState& from, const LatticeState& to,
+                                                const PrimitiveLimits& limits);
 
 }  // namespace mpb
