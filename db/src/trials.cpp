@@ -7,6 +7,8 @@ namespace mpb::db {
 const std::vector<TrialColumn>& trial_columns() {
   using T = ColumnType;
   static const std::vector<TrialColumn> columns = {
+      {"task_index", T::integer},
+      {"backend_index", T::integer},
       {"map_index", T::integer},
       {"map_kind", T::text},
       {"map_seed", T::integer},
@@ -19,12 +21,15 @@ const std::vector<TrialColumn>& trial_columns() {
       {"frontend_ms", T::real},
       {"frontend_length_m", T::real},
       {"frontend_expansions", T::integer},
+      {"frontend_duration_s", T::real},
       {"corridor_ms", T::real},
       {"polytopes", T::integer},
       {"backend_success", T::boolean},
       {"backend_reason", T::text},
       {"backend_ms", T::real},
       {"backend_iterations", T::integer},
+      {"backend_cost", T::real},
+      {"backend_violation", T::real},
       {"success", T::boolean},
       {"collision", T::boolean},
       {"failure_stage", T::text},
@@ -35,6 +40,7 @@ const std::vector<TrialColumn>& trial_columns() {
       {"rpm3_mean", T::real},
       {"max_speed", T::real},
       {"max_thrust", T::real},
+      {"min_clearance_m", T::real},
   };
   return columns;
 }
@@ -124,13 +130,27 @@ void bind_filter(Statement& st, int64_t experiment_id, const TrialFilter& f) {
 
 }  // namespace
 
+std::string map_uid_of(const nlohmann::json& line) {
+  for (const char* key : {"map_uid", "map_id"})
+    if (auto it = line.find(key); it != line.end() && !it->is_null())
+      return it->is_string() ? it->get<std::string>() : it->dump();
+  return "";
+}
+
+std::vector<nlohmann::json> trial_lines(Connection& c, int64_t experiment_id,
+                                        const TrialFilter& f) {
+  Statement st(c, std::string("SELECT line FROM trials") + kWhere + " ORDER BY id");
+  bind_filter(st, experiment_id, f);
+  std::vector<nlohmann::json> out;
+  while (st.step()) out.push_back(nlohmann::json::parse(st.text(0), nullptr, false));
+  return out;
+}
+
 std::optional<int64_t> insert_trial(Connection& c, int64_t experiment_id,
                                     std::optional<int64_t> task_id,
                                     std::optional<int64_t> map_row_id, const nlohmann::json& line) {
   Statement st(c, insert_sql());
-  std::string uid;
-  if (auto it = line.find("map_id"); it != line.end())
-    uid = it->is_string() ? it->get<std::string>() : it->dump();
+  const std::string uid = map_uid_of(line);
   st.bind(1, experiment_id).bind(2, task_id).bind(3, map_row_id).bind(4, uid);
   st.bind(5, line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   int i = 6;

@@ -31,7 +31,10 @@ struct TrialFilter {
   int64_t offset = 0;
 };
 
-// Inserts a trial for `line` (a result line: map_id is the map's content id). Returns the new
+// The map's content id of a result line: "map_uid" (or "map_id" when it is a string).
+std::string map_uid_of(const nlohmann::json& line);
+
+// Inserts a trial for `line` (a result line; see map_uid_of). Returns the new
 // row id, or nullopt when a trial with the same identity exists.
 std::optional<int64_t> insert_trial(Connection& c, int64_t experiment_id,
                                     std::optional<int64_t> task_id,
@@ -41,6 +44,8 @@ std::optional<int64_t> insert_trial(Connection& c, int64_t experiment_id,
 // map_uid (the content id).
 std::optional<nlohmann::json> get_trial(Connection& c, int64_t trial_id);
 std::vector<nlohmann::json> list_trials(Connection& c, int64_t experiment_id, const TrialFilter& f);
+// The stored result lines, in id order, for summaries (filters as list_trials, no paging).
+std::vector<nlohmann::json> trial_lines(Connection& c, int64_t experiment_id, const TrialFilter& f);
 int64_t count_trials_matching(Connection& c, int64_t experiment_id, const TrialFilter& f);
 // Cheap fingerprint that changes whenever the experiment's trials change (count, max id; ids
 // are never reused thanks to AUTOINCREMENT). experiment_id 0: all trials.

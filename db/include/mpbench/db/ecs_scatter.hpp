@@ -1,0 +1,21 @@
+#pragma once
+// The ECS scatter, aggregated in SQL. (Tables I and II come from the engine's
+// summarize_lines over trial_lines(), so the CLI and the server report the same numbers.)
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "mpbench/db/sqlite.hpp"
+#include "mpbench/db/trials.hpp"
+
+namespace mpb::db {
+
+// {"maps":[{"id","kind","density","clutter","structure","pairs_total","pairs_succeeded"}...]}
+// experiment_id 0: every map with an ECS and all trials; otherwise the maps that experiment ran.
+nlohmann::json ecs_scatter(Connection& c, int64_t experiment_id);
+
+// Changes whenever a map or an ECS row is added or removed (for response caches).
+std::string maps_version(Connection& c);
+
+}  // namespace mpb::db

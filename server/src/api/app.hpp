@@ -1,0 +1,79 @@
+#pragma once
+// What every handler sees: the database, the queue, the event hub, caches and the config.
+// Private to the server library; handlers are declared here and registered in routes.cpp.
+// Eigen before httplib: httplib pulls in <resolv.h>, whose macro `_res` breaks Eigen's headers.
+#include <httplib.h>
+#include <Eigen/Dense>
+
+#include <atomic>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "mpbench/db/database.hpp"
+#include "mpbench/server/api_error.hpp"
+#include "mpbench/server/config.hpp"
+#include "mpbench/server/event_hub.hpp"
+#include "mpbench/server/job_queue.hpp"
+#include "mpbench/server/response_cache.hpp"
+
+namespace mpb::server {
+
+struct App {
+  ServerConfig config;
+  db::Database& db;
+  JobQueue& queue;
+  EventHub& events;
+  ResponseCache cache;
+  std::atomic<bool> stopping{false};
+};
+
+using Handler = void (*)(App&, const httplib::Request&, httplib::Response&);
+
+// Helpers shared by handlers.
+void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200);
+nlohmann::json parse_body(const httplib::Request& req);  // 400 on malformed JSON
+int64_t path_id(const httplib::Request& req, size_t index = 1);
+// Query parameters: absent -> fallback; malformed or out of range -> 400 naming the parameter.
+int64_t query_int(const httplib::Request& req, const std::string& name, int64_t fallback,
+                  int64_t min, int64_t max);
+std::string query_str(const httplib::Request& req, const std::string& name);
+
+// Handlers, one per route (routes.cpp holds the table).
+void get_health(App&, const httplib::Request&, httplib::Response&);
+void get_planners(App&, const httplib::Request&, httplib::Response&);
+void get_openapi(App&, const httplib::Request&, httplib::Response&);
+void list_maps(App&, const httplib::Request&, httplib::Response&);
+void post_map(App&, const httplib::Request&, httplib::Response&);
+void upload_map(App&, const httplib::Request&, httplib::Response&);
+void get_map(App&, const httplib::Request&, httplib::Response&);
+void get_map_voxels(App&, const httplib::Request&, httplib::Response&);
+void post_experiment(App&, const httplib::Request&, httplib::Response&);
+void list_experiments(App&, const httplib::Request&, httplib::Response&);
+void get_experiment(App&, const httplib::Request&, httplib::Response&);
+void cancel_experiment(App&, const httplib::Request&, httplib::Response&);
+void delete_experiment(App&, const httplib::Request&, httplib::Response&);
+void list_trials(App&, const httplib::Request&, httplib::Response&);
+void get_summary(App&, const httplib::Request&, httplib::Response&);
+void get_results_csv(App&, const httplib::Request&, httplib::Response&);
+void get_ompl_export(App&, const httplib::Request&, httplib::Response&);
+void get_trial(App&, const httplib::Request&, httplib::Response&);
+void get_ecs(App&, const httplib::Request&, httplib::Response&);
+void get_events(App&, const httplib::Request&, httplib::Response&);
+void get_static(App&, const httplib::Request&, httplib::Response&);
+
+// The route table (also the source of /api/openapi.json).
+struct Route {
+  const char* method;  // "GET", "POST", "DELETE"
+  const char* path;    // OpenAPI style: /api/maps/{id}
+  Handler handler;
+  const char* summary;
+  int success_status;
+};
+const std::vector<Route>& routes();
+void register_routes(httplib::Server& server, App& app);
+// Bearer-token check, run before routing (and before the body is read).
+httplib::Server::HandlerResponse check_access(const App& app, const httplib::Request& req,
+                                              httplib::Response& res);
+
+}  // namespace mpb::server

@@ -1,0 +1,153 @@
+// Results: trials (paged, filtered), summary (Tables I and II), CSV, OMPL export, one trial
+// with its trajectories, and the ECS scatter.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app.hpp"
+#include "mpbench/db/ecs_scatter.hpp"
+#include "mpbench/db/experiments.hpp"
+#include "mpbench/db/ompl_export.hpp"
+#include "mpbench/db/trials.hpp"
+#include "mpbench/experiment/summary.hpp"
+#include "mpbench/server/csv.hpp"
+
+namespace mpb::server {
+
+namespace {
+
+void require_experiment(App& app, int64_t id) {
+  const bool found =
+      app.db.read([&](db::Connection& c) { return db::get_experiment(c, id).has_value(); });
+  if (!found) throw ApiError(ErrorCode::not_found, "no experiment " + std::to_string(id));
+}
+
+db::TrialFilter filter_of(const httplib::Request& req) {
+  db::TrialFilter f;
+  f.map_kind = query_str(req, "map_kind");
+  f.frontend = query_str(req, "frontend");
+  f.backend = query_str(req, "backend");
+  if (req.has_param("success")) {
+    const std::string s = req.get_param_value("success");
+    if (s == "true" || s == "1")
+      f.success = true;
+    else if (s == "false" || s == "0")
+      f.success = false;
+    else
+      throw ApiError(ErrorCode::bad_request, "success must be true or false, got '" + s + "'");
+  }
+  f.after = query_int(req, "after", 0, 0, INT64_MAX);
+  f.limit = query_int(req, "limit", 100, 1, 10000);
+  f.offset = query_int(req, "offset", 0, 0, INT64_MAX);
+  return f;
+}
+
+std::string version_text(std::pair<int64_t, int64_t> v) {
+  return std::to_string(v.first) + ":" + std::to_string(v.second);
+}
+
+}  // namespace
+
+void list_trials(App& app, const httplib::Request& req, httplib::Response& res) {
+  const int64_t id = path_id(req);
+  require_experiment(app, id);
+  const auto f = filter_of(req);
+  nlohmann::json trials = nlohmann::json::array();
+  int64_t total = 0;
+  app.db.read([&](db::Connection& c) {
+    for (auto& t : db::list_trials(c, id, f)) trials.push_back(std::move(t));
+    total = db::count_trials_matching(c, id, f);
+  });
+  send_json(res, {{"trials", std::move(trials)}, {"total", total}});
+}
+
+void get_summary(App& app, const httplib::Request& req, httplib::Response& res) {
+  const int64_t id = path_id(req);
+  require_experiment(app, id);
+  auto f = filter_of(req);
+  f.after = 0;
+  const std::string key =
+      "summary:" + std::to_string(id) + ":" + f.map_kind + ":" + f.frontend + ":" + f.backend;
+  const auto version = app.db.read([&](db::Connection& c) { return db::trials_version(c, id); });
+  const std::string body = app.cache.get(key, version_text(version), [&] {
+    const auto lines = app.db.read([&](db::Connection& c) { return db::trial_lines(c, id, f); });
+    auto summary = summarize_lines(lines);
+    summary["experiment_id"] = id;
+    return summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  });
+  res.set_content(body, "application/json");
+}
+
+void get_results_csv(App& app, const httplib::Request& req, httplib::Response& res) {
+  const int64_t id = path_id(req);
+  require_experiment(app, id);
+  std::string out = csv_header();
+  db::TrialFilter f = filter_of(req);
+  f.limit = 10000;
+  f.offset = 0;
+  // Pages by id so memory holds one page of parsed trials at a time.
+  for (;;) {
+    auto page = app.db.read([&](db::Connection& c) { return db::list_trials(c, id, f); });
+    for (const auto& t : page) out += csv_row(t);
+    if (page.size() < static_cast<size_t>(f.limit)) break;
+    f.after = page.back()["id"].get<int64_t>();
+  }
+  res.set_header("Content-Disposition",
+                 "attachment; filename=\"experiment-" + std::to_string(id) + ".csv\"");
+  res.set_content(out, "text/csv; charset=utf-8");
+}
+
+void get_ompl_export(App& app, const httplib::Request& req, httplib::Response& res) {
+  const int64_t id = path_id(req);
+  require_experiment(app, id);
+  namespace fs = std::filesystem;
+  static std::atomic<uint64_t> counter{0};
+  const fs::path tmp = fs::temp_directory_path() / ("mpbench-ompl-" + std::to_string(::getpid()) +
+                                                    "-" + std::to_string(++counter) + ".db");
+  std::string bytes;
+  try {
+    app.db.read([&](db::Connection& c) { db::export_ompl(c, id, tmp.string()); });
+    std::ifstream in(tmp, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    bytes = s.str();
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  res.set_header("Content-Disposition",
+                 "attachment; filename=\"experiment-" + std::to_string(id) + "-ompl.db\"");
+  res.set_content(bytes, "application/x-sqlite3");
+}
+
+void get_trial(App& app, const httplib::Request& req, httplib::Response& res) {
+  const int64_t id = path_id(req);
+  std::optional<nlohmann::json> trial, artifacts;
+  app.db.read([&](db::Connection& c) {
+    trial = db::get_trial(c, id);
+    if (trial) artifacts = db::get_trajectory(c, id);
+  });
+  if (!trial) throw ApiError(ErrorCode::not_found, "no trial " + std::to_string(id));
+  (*trial)["artifacts"] = artifacts ? *artifacts : nlohmann::json(nullptr);
+  send_json(res, *trial);
+}
+
+void get_ecs(App& app, const httplib::Request& req, httplib::Response& res) {
+  const int64_t id = query_int(req, "experiment_id", 0, 0, INT64_MAX);
+  if (id != 0) require_experiment(app, id);
+  std::string version;
+  app.db.read([&](db::Connection& c) {
+    version = version_text(db::trials_version(c, id)) + "/" + db::maps_version(c);
+  });
+  const std::string body = app.cache.get("ecs:" + std::to_string(id), version, [&] {
+    return app.db.read([&](db::Connection& c) { return db::ecs_scatter(c, id); }).dump();
+  });
+  res.set_content(body, "application/json");
+}
+
+}  // namespace mpb::server

@@ -1,0 +1,84 @@
+// Health, planner descriptions, server-sent events and the dashboard's static files.
+#include <fstream>
+#include <sstream>
+
+#include "app.hpp"
+#include "mpbench/backend/registry.hpp"
+#include "mpbench/db/tasks.hpp"
+#include "mpbench/frontend/registry.hpp"
+#include "mpbench/map/environment.hpp"
+#include "mpbench/server/static_files.hpp"
+
+namespace mpb::server {
+
+void get_health(App& app, const httplib::Request&, httplib::Response& res) {
+  const auto n = app.db.read([](db::Connection& c) { return db::count_all_tasks(c); });
+  send_json(res, {{"status", "ok"},
+                  {"version", "0.1.0"},
+                  {"db", app.config.db_path},
+                  {"workers", app.queue.workers()},
+                  {"queue", {{"queued", n.queued}, {"running", n.running}}}});
+}
+
+namespace {
+
+template <typename ParamsFn>
+nlohmann::json describe(const std::vector<std::string>& names, ParamsFn params, const char* key) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& name : names) {
+    auto specs = params(name);
+    out.push_back(
+        {{key, name}, {"params", specs ? describe_params(*specs) : nlohmann::json::array()}});
+  }
+  return out;
+}
+
+}  // namespace
+
+void get_planners(App&, const httplib::Request&, httplib::Response& res) {
+  send_json(res, {{"frontends", describe(frontend_names(), frontend_params, "name")},
+                  {"backends", describe(backend_names(), backend_params, "name")},
+                  {"generators", describe(generator_kinds(), generator_params, "kind")}});
+}
+
+void get_events(App& app, const httplib::Request&, httplib::Response& res) {
+  auto sub = app.events.subscribe();
+  res.set_header("Cache-Control", "no-cache");
+  res.set_header("X-Accel-Buffering", "no");
+  res.set_chunked_content_provider(
+      "text/event-stream",
+      [&app, sub, first = true](size_t, httplib::DataSink& sink) mutable {
+        if (first) {
+          first = false;
+          const std::string hello = "retry: 2000\n: connected\n\n";
+          return sink.write(hello.data(), hello.size());
+        }
+        if (app.stopping || sub->closed()) return false;
+        auto e = sub->next(std::chrono::milliseconds(10000));
+        // A comment line every 10 s keeps proxies from closing an idle stream and lets us notice
+        // a client that went away.
+        const std::string chunk =
+            e ? "event: " + e->name + "\ndata: " + e->data + "\n\n" : std::string(": ping\n\n");
+        if (app.stopping || (!e && sub->closed())) return false;
+        return sink.write(chunk.data(), chunk.size());
+      },
+      [&app, sub](bool) { app.events.unsubscribe(sub); });
+}
+
+void get_static(App& app, const httplib::Request& req, httplib::Response& res) {
+  if (req.path.rfind("/api/", 0) == 0 || req.path == "/api")
+    throw ApiError(ErrorCode::not_found, "no route for GET " + req.path);
+  if (app.config.web_root.empty())
+    throw ApiError(ErrorCode::not_found, "this server has no web root (start it with --web DIR)");
+  auto file = resolve_static_path(app.config.web_root, req.path);
+  if (!file) throw ApiError(ErrorCode::not_found, "no file " + req.path);
+  std::ifstream in(*file, std::ios::binary);
+  if (!in) throw ApiError(ErrorCode::not_found, "no file " + req.path);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  // Modules change during development; let the browser revalidate instead of guessing.
+  res.set_header("Cache-Control", "no-cache");
+  res.set_content(bytes.str(), mime_type(file->string()).c_str());
+}
+
+}  // namespace mpb::server

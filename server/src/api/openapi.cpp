@@ -1,0 +1,111 @@
+// /api/openapi.json, generated from the route table, so the document lists exactly the routes
+// the server registers. Schemas stay prose (docs/api.md); this is the index of operations.
+#include <regex>
+
+#include "app.hpp"
+
+namespace mpb::server {
+
+namespace {
+
+// Query parameters per route path; the table in docs/api.md is the source.
+nlohmann::json query_params(const std::string& method, const std::string& path) {
+  auto q = [](const char* name, const char* type, const char* help) {
+    return nlohmann::json{{"name", name},
+                          {"in", "query"},
+                          {"required", false},
+                          {"description", help},
+                          {"schema", {{"type", type}}}};
+  };
+  nlohmann::json out = nlohmann::json::array();
+  if (method != "GET" && path != "/api/maps/upload") return out;
+  if (path == "/api/maps") {
+    out.push_back(q("limit", "integer", "page size, 1-10000 (100)"));
+    out.push_back(q("offset", "integer", "rows to skip"));
+    out.push_back(q("kind", "string", "maze, obstacle or real"));
+  } else if (path == "/api/maps/upload") {
+    out.push_back(q("format", "string", "pcd, ply or xyz"));
+    out.push_back(q("crop", "string", "x0,y0,z0,x1,y1,z1 (m)"));
+    out.push_back(q("resolution", "number", "planning grid, 0.02-1 m (0.1)"));
+    out.push_back(q("name", "string", "a label"));
+  } else if (path == "/api/experiments/{id}/trials" || path == "/api/experiments/{id}/summary" ||
+             path == "/api/experiments/{id}/results.csv") {
+    out.push_back(q("map_kind", "string", "only this map kind"));
+    out.push_back(q("frontend", "string", "only this front-end"));
+    out.push_back(q("backend", "string", "only this back-end"));
+    if (path == "/api/experiments/{id}/trials") {
+      out.push_back(q("success", "boolean", "only (un)successful trials"));
+      out.push_back(q("after", "integer", "only trials with a larger id"));
+      out.push_back(q("limit", "integer", "page size, 1-10000 (100)"));
+      out.push_back(q("offset", "integer", "rows to skip"));
+    }
+  } else if (path == "/api/ecs") {
+    out.push_back(q("experiment_id", "integer", "count successes over this experiment only"));
+  } else if (path == "/api/events") {
+    out.push_back(q("token", "string", "bearer token (EventSource cannot send headers)"));
+  }
+  return out;
+}
+
+std::string content_type(const std::string& path) {
+  if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0) return "text/csv";
+  if (path.find("/export/ompl") != std::string::npos) return "application/x-sqlite3";
+  if (path == "/api/events") return "text/event-stream";
+  return "application/json";
+}
+
+}  // namespace
+
+void get_openapi(App& app, const httplib::Request&, httplib::Response& res) {
+  nlohmann::json paths = nlohmann::json::object();
+  const nlohmann::json error = {
+      {"description", "error"},
+      {"content", {{"application/json", {{"schema", {{"$ref", "#/components/schemas/Error"}}}}}}}};
+  for (const auto& r : routes()) {
+    std::string method = r.method;
+    for (auto& ch : method) ch = static_cast<char>(std::tolower(ch));
+    nlohmann::json op = {{"summary", r.summary},
+                         {"operationId", std::string(r.method) + " " + r.path},
+                         {"responses", nlohmann::json::object()}};
+    nlohmann::json params = query_params(r.method, r.path);
+    if (std::string(r.path).find("{id}") != std::string::npos)
+      params.push_back(
+          {{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "integer"}}}});
+    if (!params.empty()) op["parameters"] = params;
+    nlohmann::json ok = {{"description", "success"}};
+    if (r.success_status != 204) ok["content"] = {{content_type(r.path), nlohmann::json::object()}};
+    op["responses"][std::to_string(r.success_status)] = ok;
+    op["responses"]["default"] = error;
+    const bool write = std::string(r.method) != "GET";
+    if (write || app.config.private_reads) op["security"] = {{{"bearer", nlohmann::json::array()}}};
+    if (write && std::string(r.path) != "/api/maps/upload" && std::string(r.method) == "POST" &&
+        std::string(r.path).find("cancel") == std::string::npos)
+      op["requestBody"] = {{"required", true},
+                           {"content", {{"application/json", nlohmann::json::object()}}}};
+    if (std::string(r.path) == "/api/maps/upload")
+      op["requestBody"] = {{"required", true},
+                           {"content", {{"application/octet-stream", nlohmann::json::object()}}}};
+    paths[r.path][method] = op;
+  }
+  nlohmann::json doc = {
+      {"openapi", "3.0.3"},
+      {"info",
+       {{"title", "mpbench"},
+        {"version", "0.1.0"},
+        {"description",
+         "Quadrotor motion-planner benchmark server; docs/api.md has the schemas."}}},
+      {"paths", paths},
+      {"components",
+       {{"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}},
+        {"schemas",
+         {{"Error",
+           {{"type", "object"},
+            {"properties",
+             {{"error",
+               {{"type", "object"},
+                {"properties",
+                 {{"code", {{"type", "string"}}}, {"message", {{"type", "string"}}}}}}}}}}}}}}}};
+  send_json(res, doc);
+}
+
+}  // namespace mpb::server
