@@ -7,12 +7,15 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "mpbench/core/rng.hpp"
 #include "mpbench/frontend/dispersion.hpp"
 #include "mpbench/frontend/lattice.hpp"
 #include "mpbench/frontend/lattice_cache.hpp"
 #include "mpbench/frontend/lattice_primitive.hpp"
+#include "mpbench/map/environment.hpp"
+#include "mpbench/map/problems.hpp"
 
 namespace mpb {
 namespace {
@@ -229,6 +232,21 @@ VoxelMap two_walls() {
   return map.inflated(0.3);
 }
 
+// A default 20 x 10 x 5 m generated map (0.1 m voxels, 0.3 m inflation) and its first problem.
+struct GeneratedCase {
+  VoxelMap map;
+  Problem problem;
+};
+GeneratedCase generated_case(const std::string& kind, uint64_t seed) {
+  auto env = generate_environment(kind, nullptr, seed);
+  EXPECT_TRUE(env.ok()) << env.error().message;
+  GeneratedCase c{env->rasterize(0.1).inflated(0.3), {}};
+  const auto problems = sample_problems(c.map, env->record, 1, seed);
+  EXPECT_EQ(problems.size(), 1u);
+  if (!problems.empty()) c.problem = problems[0];
+  return c;
+}
+
 FrontEndRequest request_on(const VoxelMap& map, Eigen::Vector3d start, Eigen::Vector3d goal) {
   FrontEndRequest r;
   r.map = &map;
@@ -321,6 +339,19 @@ TEST_F(DispersionPlanner, BadStartOrGoalGivesTheMatchingStatus) {
             FrontEndStatus::start_in_collision);
   EXPECT_EQ(planner->plan(request_on(map, {1, 1, 0.8}, {11, 4, 2.2})).status,
             FrontEndStatus::goal_in_collision);
+}
+
+TEST_F(DispersionPlanner, SolvesAGeneratedMazeAndObstacleMapWithTheDefaultLattice) {
+  auto values = resolve_params(DispersionFrontEnd::param_specs(), nullptr, "dispersion");
+  ASSERT_TRUE(values.ok());
+  DispersionFrontEnd planner(*values);
+  // The same fixed generated maps as the sampling planners' tests.
+  for (const auto& [kind, seed] : {std::pair<std::string, int>{"maze", 21}, {"obstacle", 24}}) {
+    const GeneratedCase c = generated_case(kind, seed);
+    const auto request = request_on(c.map, c.problem.start, c.problem.goal);
+    SCOPED_TRACE(kind);
+    expect_feasible_plan(request, planner.plan(request));
+  }
 }
 
 }  // namespace

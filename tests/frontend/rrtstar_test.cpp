@@ -1,11 +1,15 @@
 // RRT* front-end: collision-free exact paths, determinism under an iteration budget, statuses.
 #include <gtest/gtest.h>
 
+#include <string>
 #include <thread>
+#include <utility>
 
 #include "mpbench/core/rng.hpp"
 #include "mpbench/frontend/registry.hpp"
 #include "mpbench/frontend/rrtstar.hpp"
+#include "mpbench/map/environment.hpp"
+#include "mpbench/map/problems.hpp"
 
 namespace mpb {
 namespace {
@@ -35,6 +39,21 @@ VoxelMap random_boxes(uint64_t seed) {
     }
   }
   return map.inflated(0.3);
+}
+
+// A default 20 x 10 x 5 m generated map (0.1 m voxels, 0.3 m inflation) and its first problem.
+struct GeneratedCase {
+  VoxelMap map;
+  Problem problem;
+};
+GeneratedCase generated_case(const std::string& kind, uint64_t seed) {
+  auto env = generate_environment(kind, nullptr, seed);
+  EXPECT_TRUE(env.ok()) << env.error().message;
+  GeneratedCase c{env->rasterize(0.1).inflated(0.3), {}};
+  const auto problems = sample_problems(c.map, env->record, 1, seed);
+  EXPECT_EQ(problems.size(), 1u);
+  if (!problems.empty()) c.problem = problems[0];
+  return c;
 }
 
 FrontEndRequest request_on(const VoxelMap& map, Eigen::Vector3d start, Eigen::Vector3d goal,
@@ -149,6 +168,17 @@ TEST(RrtStar, RejectsOutOfRangeParameters) {
   EXPECT_FALSE(make_frontend("rrtstar", {{"range", 0.0}}).ok());
   EXPECT_FALSE(make_frontend("rrtstar", {{"no_such_knob", 1}}).ok());
   EXPECT_TRUE(make_frontend("rrtstar", {{"goal_bias", 0.2}}).ok());
+}
+
+TEST(RrtStar, SolvesAGeneratedMazeAndObstacleMap) {
+  // Sampling planners are only probabilistically complete: (maze, 21) and (obstacle, 24) are
+  // fixed maps the budget solves, so the test checks the plan, not luck.
+  for (const auto& [kind, seed] : {std::pair<std::string, int>{"maze", 21}, {"obstacle", 24}}) {
+    const GeneratedCase c = generated_case(kind, seed);
+    const auto request = request_on(c.map, c.problem.start, c.problem.goal, 3000);
+    SCOPED_TRACE(kind);
+    expect_valid_path(request, make_rrtstar()->plan(request));
+  }
 }
 
 }  // namespace

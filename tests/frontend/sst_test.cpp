@@ -1,9 +1,13 @@
 // SST front-end: dynamically feasible, collision-free double-integrator plans; determinism.
 #include <gtest/gtest.h>
 
+#include <string>
 #include <thread>
+#include <utility>
 
 #include "mpbench/frontend/sst.hpp"
+#include "mpbench/map/environment.hpp"
+#include "mpbench/map/problems.hpp"
 
 namespace mpb {
 namespace {
@@ -18,6 +22,21 @@ VoxelMap wall_with_window() {
         if (!window) map.set_occupied({x, y, z});
       }
   return map.inflated(0.3);
+}
+
+// A default 20 x 10 x 5 m generated map (0.1 m voxels, 0.3 m inflation) and its first problem.
+struct GeneratedCase {
+  VoxelMap map;
+  Problem problem;
+};
+GeneratedCase generated_case(const std::string& kind, uint64_t seed) {
+  auto env = generate_environment(kind, nullptr, seed);
+  EXPECT_TRUE(env.ok()) << env.error().message;
+  GeneratedCase c{env->rasterize(0.1).inflated(0.3), {}};
+  const auto problems = sample_problems(c.map, env->record, 1, seed);
+  EXPECT_EQ(problems.size(), 1u);
+  if (!problems.empty()) c.problem = problems[0];
+  return c;
 }
 
 std::unique_ptr<FrontEnd> make_sst(const nlohmann::json& params = nullptr) {
@@ -132,6 +151,17 @@ TEST(Sst, BadStartOrGoalGivesTheMatchingStatus) {
                 ->plan(request_on(map, {1, 2, 1.5}, {7, 2, 1.5}, 100))
                 .status,
             FrontEndStatus::invalid_input);
+}
+
+TEST(Sst, SolvesAGeneratedMazeAndObstacleMap) {
+  // Sampling planners are only probabilistically complete: (maze, 21) and (obstacle, 24) are
+  // fixed maps the budget solves, so the test checks the plan, not luck.
+  for (const auto& [kind, seed] : {std::pair<std::string, int>{"maze", 21}, {"obstacle", 24}}) {
+    const GeneratedCase c = generated_case(kind, seed);
+    const auto request = request_on(c.map, c.problem.start, c.problem.goal, 30000);
+    SCOPED_TRACE(kind);
+    expect_feasible_plan(request, make_sst()->plan(request), 0.05);
+  }
 }
 
 }  // namespace
