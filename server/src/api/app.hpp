@@ -2,8 +2,9 @@
 // What every handler sees: the database, the queue, the event hub, caches and the config.
 // Private to the server library; handlers are declared here and registered in routes.cpp.
 // Eigen before httplib: httplib pulls in <resolv.h>, whose macro `_res` breaks Eigen's headers.
-#include <httplib.h>
 #include <Eigen/Dense>
+// (keep this order)
+#include <httplib.h>
 
 #include <atomic>
 #include <string>
