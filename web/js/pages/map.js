@@ -27,6 +27,7 @@ export function mount(root, initialView) {
   let experiment = null; // the experiment whose trials are listed
   let mapTrials = []; // trials of this map in that experiment (scalars only)
   const trialCache = new Map(); // id -> Trial with artifacts
+  let voxelNote = ''; // why there are no voxels, when there are none
 
   const infoEl = h('div', { class: 'map-info' }, h('p', { class: 'loading' }, 'Loading map…'));
   const experimentSelect = h('select', { name: 'experiment', onchange: (e) => go({ experiment: Number(e.target.value) || null, trials: [], selected: null }) });
@@ -55,7 +56,9 @@ export function mount(root, initialView) {
       h('p', { class: 'meta' }, `${displayName(map.kind)} · seed ${map.seed} · ${(map.size ?? []).join(' × ')} m · ${map.resolution} m cells`),
       h('p', { class: 'meta', 'data-testid': 'ecs-values' },
         `density ${formatFixed(e.density, 4)} · clutter ${formatFixed(e.clutter, 4)} · structure ${formatFixed(e.structure, 4)}`),
-      h('p', { class: 'meta', 'data-testid': 'voxel-count' }, `${voxelMesh?.userData.voxels ?? 0} occupied voxels in ${voxelMesh?.userData.total ?? 0} boxes`));
+      h('p', { class: 'meta', 'data-testid': 'voxel-count' }, voxelMesh
+        ? `${voxelMesh.userData.voxels} occupied voxels in ${voxelMesh.userData.total} boxes`
+        : `no voxels: ${voxelNote}`));
   }
 
   function renderToggles() {
@@ -204,17 +207,23 @@ export function mount(root, initialView) {
   }
 
   async function start() {
-    try {
-      const [m, voxels] = await Promise.all([getMap(mapId), getVoxels(mapId)]);
-      map = m;
-      voxelMesh = buildVoxelMesh(voxels, { opacity: 0.35 });
-      viewer.setVoxels([voxelMesh]);
+    // The map record and its voxels separately: maps imported from result lines have no
+    // voxels, and the page still shows their ECS, trials and trajectories.
+    const [m, voxels] = await Promise.allSettled([getMap(mapId), getVoxels(mapId)]);
+    if (m.status === 'fulfilled') {
+      map = m.value;
       const o = new THREE.Vector3(...map.origin);
       viewer.frameBox(o, o.clone().add(new THREE.Vector3(...map.size)));
-      renderInfo();
-    } catch (err) {
-      errorEl.textContent = `Cannot load map ${mapId}: ${err.message}`;
+    } else {
+      errorEl.textContent = `Cannot load map ${mapId}: ${m.reason.message}`;
     }
+    if (voxels.status === 'fulfilled') {
+      voxelMesh = buildVoxelMesh(voxels.value, { opacity: 0.35 });
+      viewer.setVoxels([voxelMesh]);
+    } else {
+      voxelNote = voxels.reason.message;
+    }
+    if (map) renderInfo();
     await refresh();
     viewerEl.dataset.ready = '1';
     markDrawn('map');
