@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "mpbench/map/distance_transform.hpp"
+#include "mpbench/sim/spatial_sampling.hpp"
 
 namespace mpb {
 
@@ -70,21 +71,6 @@ double ClearanceMap::clearance(const Eigen::Vector3d& p, double horizon) const {
   return std::min(std::max(horizon, bound), cap_m_);
 }
 
-namespace {
-
-// d^m/ds^m of one piece at s (Horner on the m-th derivative's coefficients).
-Eigen::Vector3d piece_derivative(const Trajectory::Coefficients& c, double s, int m) {
-  Eigen::Vector3d out = Eigen::Vector3d::Zero();
-  for (int k = static_cast<int>(c.cols()) - 1; k >= m; --k) {
-    double factor = 1;
-    for (int r = 0; r < m; ++r) factor *= (k - r);
-    out = out * s + factor * c.col(k);
-  }
-  return out;
-}
-
-}  // namespace
-
 CollisionReport ClearanceMap::check(const Trajectory& traj, double robot_radius,
                                     double max_step_m) const {
   Accumulator acc{robot_radius, robot_radius + 2 * map_.resolution(), {}};
@@ -93,39 +79,7 @@ CollisionReport ClearanceMap::check(const Trajectory& traj, double robot_radius,
     acc.report.min_clearance_m = 0;
     return acc.report;
   }
-  double t0 = 0;
-  for (int i = 0; i < traj.pieces(); ++i) {
-    const Trajectory::Coefficients& c = traj.piece_coefficients(i);
-    const double T = traj.piece_duration(i);
-    const int degree = static_cast<int>(c.cols()) - 1;
-    std::vector<double> norms(static_cast<size_t>(degree) + 1, 0.0);  // ||p^(m)(s)|| / (m-1)!
-    double s = 0;
-    while (true) {
-      acc.add(*this, piece_derivative(c, s, 0), t0 + s);
-      if (s >= T) break;
-      // |v(s + h')| <= sum_m ||p^(m)(s)|| h^(m-1) / (m-1)! for h' in [0, h]: the velocity's
-      // Taylor expansion is finite, so this bounds the path length h * B(h) rigorously.
-      double fact = 1;
-      for (int m = 1; m <= degree; ++m) {
-        if (m > 1) fact *= (m - 1);
-        norms[m] = piece_derivative(c, s, m).norm() / fact;
-      }
-      auto bound = [&](double h) {
-        double b = 0;
-        for (int m = degree; m >= 1; --m) b = b * h + norms[m];
-        return b;
-      };
-      double h = T - s;
-      if (h * bound(h) > max_step_m) {
-        h = max_step_m / bound(h);  // now h B(h) <= max_step since B only grows with h
-        const double longer = max_step_m / bound(h);
-        if (longer * bound(longer) <= max_step_m) h = longer;
-      }
-      // (A step too small to advance s would mean a speed near 1e300: move by one ulp.)
-      s = T - s <= h ? T : std::max(s + h, std::nextafter(s, T));
-    }
-    t0 += T;
-  }
+  for (const double t : spatial_sample_times(traj, max_step_m)) acc.add(*this, traj.position(t), t);
   if (!std::isfinite(acc.report.min_clearance_m)) acc.report.min_clearance_m = cap_m_;
   return acc.report;
 }

@@ -41,11 +41,11 @@ class ClearanceMap {
   // lower bound >= horizon (capped at the map diagonal). 0 outside the map.
   double clearance(const Eigen::Vector3d& p, double horizon) const;
 
-  // Samples t so that the path between consecutive samples is at most max_step_m long: the step
-  // shrinks with the speed, bounded rigorously on each polynomial piece by the Taylor expansion
-  // of the velocity. So every point of the path is within max_step_m / 2 of a sample, and a
-  // wall thicker than max_step_m cannot slip between samples. A sample collides when its
-  // clearance is below robot_radius or it lies outside the map.
+  // Samples t at spatial_sample_times(t, max_step_m) (sim/spatial_sampling.hpp): the path
+  // between consecutive samples is at most max_step_m long, so every point of the path is
+  // within max_step_m / 2 of a sample and a wall thicker than max_step_m cannot slip between
+  // samples. A sample collides when its clearance is below robot_radius or it lies outside
+  // the map.
   CollisionReport check(const Trajectory& t, double robot_radius, double max_step_m = 0.05) const;
 
   // The same for a polyline (e.g. the flown samples of a simulation): every segment is split
