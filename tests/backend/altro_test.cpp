@@ -315,16 +315,26 @@ TEST(AltroBenchmark, DISABLED_DefaultMaps) {
       req.map = &m.inflated;
       req.corridor = &*corridor;
       req.frontend = &fe;
-      AltroBackEnd altro{AltroOptions{}};
-      const BackEndResult r = altro.optimize(req);
+      // Five identical solves; the median time resists the other jobs on this machine.
+      std::vector<double> runs;
+      AltroSolution sol;
+      for (int rep = 0; rep < 5; ++rep) {
+        sol = AltroBackEnd{AltroOptions{}}.solve(req);
+        runs.push_back(sol.result.time_ms);
+      }
+      std::sort(runs.begin(), runs.end());
+      BackEndResult& r = sol.result;
+      r.time_ms = runs[2];
       ++problems;
       solved += r.success();
       iterations += r.iterations;
       ms.push_back(r.time_ms);
-      std::printf("%s seed %2d: %-20s %7.2f ms %3d it  viol %.1e  T %.1f s  %zu polytopes\n", kind,
-                  static_cast<int>(seed), std::string(to_string(r.status)).c_str(), r.time_ms,
-                  r.iterations, r.max_violation, r.trajectory.duration(),
-                  corridor->polytopes.size());
+      std::printf(
+          "%s seed %2d: %-14s %6.2f ms %3d it (%2d bw %2d fw %d AL) viol %.1e goal %.3f m  "
+          "T %4.1f s  %zu polytopes\n",
+          kind, static_cast<int>(seed), std::string(to_string(r.status)).c_str(), r.time_ms,
+          r.iterations, sol.work.backward_passes, sol.work.rollouts, sol.outer_iterations,
+          r.max_violation, sol.goal_error, r.trajectory.duration(), corridor->polytopes.size());
     }
     std::sort(ms.begin(), ms.end());
     std::printf("%s: %d/%d solved, median %.2f ms, max %.2f ms, mean iterations %.1f\n", kind,

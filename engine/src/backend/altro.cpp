@@ -51,6 +51,13 @@ ParamSpecs AltroBackEnd::param_specs() {
        "largest violation (m, N, m/s) still counted as solved",
        false,
        {}},
+      {"goal_tolerance",
+       d.goal_tolerance,
+       1e-3,
+       10,
+       "m; largest final distance to the goal",
+       false,
+       {}},
       {"max_outer",
        static_cast<double>(d.max_outer_iterations),
        1,
@@ -90,6 +97,7 @@ AltroBackEnd::AltroBackEnd(const ParamValues& v) {
   options_.weights.terminal_velocity = v.get("w_terminal") / 10;
   options_.weights.terminal_rate = v.get("w_terminal") / 100;
   options_.constraint_tolerance = v.get("constraint_tolerance");
+  options_.goal_tolerance = v.get("goal_tolerance");
   options_.max_outer_iterations = v.get_int("max_outer");
   options_.ilqr.max_iterations = v.get_int("max_inner");
   options_.max_iterations = v.get_int("max_iterations");
@@ -135,6 +143,7 @@ AltroSolution AltroBackEnd::solve(const BackEndRequest& request) const {
   bool solved = false, stalled = false;
   double violation = constraints.max_violation(X, U);
   for (int outer = 0; outer < options_.max_outer_iterations; ++outer) {
+    ++solution.outer_iterations;
     const IlqrStatus inner = ilqr.solve(dynamics, cost, constraints, X, U, options_.ilqr,
                                         options_.max_iterations - iterations, iterations);
     violation = constraints.max_violation(X, U);
@@ -169,7 +178,12 @@ AltroSolution AltroBackEnd::solve(const BackEndRequest& request) const {
   result.max_violation = violation;
   if (!finite) return fail(BackEndStatus::crash, "altro: the solve diverged to non-finite states");
   result.trajectory = Trajectory::from_knots(t, p, v, a);
-  if (solved) {
+  solution.goal_error = (X.back().p - ref.goal).norm();
+  if (solved && solution.goal_error > options_.goal_tolerance) {
+    result.status = BackEndStatus::infeasible;
+    result.reason =
+        "altro: feasible but ends " + std::to_string(solution.goal_error) + " m from the goal";
+  } else if (solved) {
     result.status = BackEndStatus::solved;
   } else if (stalled || iterations < options_.max_iterations) {
     result.status = BackEndStatus::constraint_violation;
@@ -183,6 +197,7 @@ AltroSolution AltroBackEnd::solve(const BackEndRequest& request) const {
   solution.states = std::move(X);
   solution.thrusts = std::move(U);
   solution.dt = ref.dt;
+  solution.work = ilqr.work();
   result.time_ms = clock.elapsed_ms();
   return solution;
 }

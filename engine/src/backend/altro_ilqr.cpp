@@ -29,6 +29,7 @@ bool IlqrSolver::backward_pass(const AltroCost& cost, const AltroConstraints& co
                                const std::vector<QuadrotorState>& X,
                                const std::vector<Eigen::Vector4d>& U) {
   const int N = knots_ - 1;
+  ++work_.backward_passes;
   AltroError Vx, lx;
   AltroStateMatrix Vxx, lxx;
   Eigen::Vector4d lu;
@@ -94,6 +95,7 @@ IlqrStatus IlqrSolver::solve(const AltroDynamics& dynamics, const AltroCost& cos
       }
       double alpha = 1.0;
       for (int ls = 0; ls < opt.line_search_steps && !accepted; ++ls, alpha *= 0.5) {
+        ++work_.rollouts;
         X_try_[0] = X[0];
         for (int k = 0; k < N; ++k) {
           U_try_[k] = U[k] + K_[k] * state_error(X_try_[k], X[k]) + alpha * d_[k];

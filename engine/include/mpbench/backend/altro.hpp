@@ -23,6 +23,9 @@ struct AltroOptions {
   double constraint_tolerance = 1e-3;  // m, N, m/s: largest violation still counted as solved
   int max_outer_iterations = 15;       // augmented Lagrangian updates
   int max_iterations = 300;            // iLQR iterations in total (the deterministic cap)
+  // m; the goal is a soft (terminal) cost, so a feasible solve that ends farther than this from
+  // the plan's end is reported as `infeasible` rather than `solved`.
+  double goal_tolerance = 0.3;
 };
 
 // The solver's own view of a solve: the knot states and rotor thrusts behind the Trajectory.
@@ -31,6 +34,9 @@ struct AltroSolution {
   std::vector<QuadrotorState> states;    // one per knot, dt apart
   std::vector<Eigen::Vector4d> thrusts;  // one per interval (knots - 1), N per rotor
   double dt = 0;
+  IlqrWork work;
+  int outer_iterations = 0;
+  double goal_error = 0;  // m, last knot to the terminal target
 };
 
 class AltroBackEnd : public BackEnd {

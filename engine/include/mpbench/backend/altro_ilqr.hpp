@@ -27,6 +27,13 @@ struct IlqrOptions {
 
 enum class IlqrStatus { converged, max_iterations, stalled };
 
+// Work done, for diagnosing slow solves (each backward pass is N Riccati steps, each rollout N
+// RK4 steps).
+struct IlqrWork {
+  int backward_passes = 0;
+  int rollouts = 0;
+};
+
 class IlqrSolver {
  public:
   // Allocates every per-knot buffer for a horizon of `knots` states.
@@ -39,6 +46,8 @@ class IlqrSolver {
                    std::vector<Eigen::Vector4d>& U, const IlqrOptions& options, int budget,
                    int& iterations);
 
+  const IlqrWork& work() const { return work_; }
+
   // Augmented objective of a trajectory.
   static double objective(const AltroCost& cost, const AltroConstraints& constraints,
                           const std::vector<QuadrotorState>& X,
@@ -49,6 +58,7 @@ class IlqrSolver {
                      const std::vector<QuadrotorState>& X, const std::vector<Eigen::Vector4d>& U);
   int knots_;
   double rho_ = 0;
+  IlqrWork work_;
   double expected_linear_ = 0, expected_quadratic_ = 0;  // dJ(alpha) = a lin + a^2 quad
   std::vector<AltroStateMatrix> A_;
   std::vector<AltroInputMatrix> B_;
