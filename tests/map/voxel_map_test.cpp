@@ -31,10 +31,12 @@ TEST(VoxelMap, SegmentQueryFindsAThinWall) {
   VoxelMap map(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(20, 20, 20));
   for (int y = 0; y < 20; ++y)
     for (int z = 0; z < 20; ++z) map.set_occupied(Eigen::Vector3i(10, y, z));
-  EXPECT_FALSE(map.segment_free(Eigen::Vector3d(0.05, 0.05, 0.05), Eigen::Vector3d(1.95, 1.9, 1.7)));
+  EXPECT_FALSE(
+      map.segment_free(Eigen::Vector3d(0.05, 0.05, 0.05), Eigen::Vector3d(1.95, 1.9, 1.7)));
   EXPECT_TRUE(map.segment_free(Eigen::Vector3d(0.05, 0.05, 0.05), Eigen::Vector3d(0.95, 1.9, 1.7)));
   // A diagonal that only grazes the wall's corner cell still hits it.
-  EXPECT_FALSE(map.segment_free(Eigen::Vector3d(0.95, 0.05, 0.05), Eigen::Vector3d(1.15, 0.25, 0.05)));
+  EXPECT_FALSE(
+      map.segment_free(Eigen::Vector3d(0.95, 0.05, 0.05), Eigen::Vector3d(1.15, 0.25, 0.05)));
 }
 
 TEST(DistanceTransform, MatchesBruteForceOnRandomGrids) {
@@ -63,6 +65,29 @@ TEST(VoxelMap, InflationEqualsBruteForceBallTest) {
                  (map.to_center(map.unlinear(m)) - map.to_center(map.unlinear(k))).norm() <=
                      radius + 1e-9;
       EXPECT_EQ(inflated.occupied(k), expect) << "seed " << seed << " cell " << k;
+    }
+  }
+}
+
+// Radii exactly on lattice distances (sqrt 2, sqrt 5 cells) and beyond the windowed method's
+// reach, so both inflation paths are checked against the brute-force ball test.
+TEST(VoxelMap, InflationEqualsBruteForceAtLatticeAndLargeRadii) {
+  const double res = 0.1;
+  for (double r_cells : {1.0, std::sqrt(2.0), std::sqrt(5.0), 3.0, 12.5, 14.0}) {
+    VoxelMap map =
+        random_map(static_cast<uint64_t>(r_cells * 100), Eigen::Vector3i(31, 17, 9), 0.002);
+    map.set_occupied(Eigen::Vector3i(15, 8, 4));
+    const double radius = r_cells * res;
+    const VoxelMap inflated = map.inflated(radius);
+    std::vector<Eigen::Vector3i> occupied;
+    for (size_t m = 0; m < map.cell_count(); ++m)
+      if (map.occupied(m)) occupied.push_back(map.unlinear(m));
+    for (size_t k = 0; k < map.cell_count(); ++k) {
+      const Eigen::Vector3i c = map.unlinear(k);
+      bool expect = false;
+      for (const auto& o : occupied)
+        expect = expect || double((o - c).squaredNorm()) <= r_cells * r_cells + 1e-9;
+      ASSERT_EQ(inflated.occupied(k), expect) << "r " << r_cells << " cell " << c.transpose();
     }
   }
 }

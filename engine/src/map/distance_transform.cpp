@@ -40,12 +40,28 @@ std::vector<double> squared_distance_transform(const std::vector<uint8_t>& seeds
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const int nx = dims.x(), ny = dims.y(), nz = dims.z();
   std::vector<double> grid(seeds.size());
-  for (size_t k = 0; k < seeds.size(); ++k) grid[k] = seeds[k] ? 0.0 : kInf;
+  if (seeds.empty()) return grid;
+  // First axis: with 0/1 seeds the 1-D transform is the squared distance to the nearest seed of
+  // the row, which two sweeps find without building the envelope or gathering a line.
+  for (size_t row = 0; row < static_cast<size_t>(ny) * nz; ++row) {
+    const uint8_t* s = seeds.data() + row * nx;
+    double* g = grid.data() + row * nx;
+    int last = -1;  // the nearest seed at or before i
+    for (int i = 0; i < nx; ++i) {
+      if (s[i]) last = i;
+      g[i] = last < 0 ? kInf : double(i - last) * (i - last);
+    }
+    last = -1;  // the nearest seed at or after i
+    for (int i = nx - 1; i >= 0; --i) {
+      if (s[i]) last = i;
+      if (last >= 0) g[i] = std::min(g[i], double(last - i) * (last - i));
+    }
+  }
 
   const int n_max = std::max({nx, ny, nz});
   std::vector<double> f(n_max), d(n_max), z(n_max + 1);
   std::vector<int> v(n_max);
-  // One pass per axis: gather a line, transform it, scatter it back.
+  // The other axes: gather a line, transform it, scatter it back.
   auto pass = [&](int n, size_t stride, auto&& line_starts) {
     line_starts([&](size_t base) {
       for (int i = 0; i < n; ++i) f[i] = grid[base + i * stride];
@@ -54,10 +70,6 @@ std::vector<double> squared_distance_transform(const std::vector<uint8_t>& seeds
     });
   };
   const size_t sx = 1, sy = static_cast<size_t>(nx), sz = static_cast<size_t>(nx) * ny;
-  pass(nx, sx, [&](auto&& run) {
-    for (int zi = 0; zi < nz; ++zi)
-      for (int yi = 0; yi < ny; ++yi) run(yi * sy + zi * sz);
-  });
   pass(ny, sy, [&](auto&& run) {
     for (int zi = 0; zi < nz; ++zi)
       for (int xi = 0; xi < nx; ++xi) run(xi * sx + zi * sz);

@@ -126,7 +126,7 @@ std::string encode_mpmap(const VoxelMap& map) {
   uLongf compressed_size = compressBound(static_cast<uLong>(packed.size()));
   std::string compressed(compressed_size, '\0');
   compress2(reinterpret_cast<Bytef*>(compressed.data()), &compressed_size,
-            reinterpret_cast<const Bytef*>(packed.data()), static_cast<uLong>(packed.size()), 9);
+            reinterpret_cast<const Bytef*>(packed.data()), static_cast<uLong>(packed.size()), 6);
   compressed.resize(compressed_size);
   put<uint64_t>(out, static_cast<uint64_t>(occ.size()));
   put<uint32_t>(out, static_cast<uint32_t>(compressed.size()));

@@ -90,7 +90,7 @@ Primitive make_shape(int kind, const Eigen::Vector2d& xy, const ShapeContext& c,
     case 3: {  // a vertical ring (torus) to fly through, facing a random horizontal direction
       Ring ring;
       ring.major_radius = s / 2;
-      ring.minor_radius = std::max(0.05, rng.uniform(0.1, 0.25) * ring.major_radius);
+      ring.minor_radius = std::max(0.1, rng.uniform(0.15, 0.3) * ring.major_radius);
       const double yaw = rng.uniform(0, 2 * std::numbers::pi);
       // Local z (the normal) horizontal: rotate the x axis up to z, then yaw.
       ring.rotation =
@@ -104,8 +104,8 @@ Primitive make_shape(int kind, const Eigen::Vector2d& xy, const ShapeContext& c,
       Gate gate;
       gate.half_width = s / 2;
       gate.half_height = rng.uniform(0.7, 1.3) * s / 2;
-      gate.bar = std::max(0.1, 0.15 * s);
-      gate.half_depth = gate.bar / 2;
+      gate.bar = std::max(0.15, 0.2 * s);
+      gate.half_depth = gate.bar;  // as deep as two bars: a solid frame, not a sheet
       gate.rotation = yaw_rotation(rng.uniform(0, 2 * std::numbers::pi));
       gate.center = Eigen::Vector3d(xy.x(), xy.y(), fit_height(rng, gate.half_height, c.size.z()));
       return gate;
@@ -138,7 +138,7 @@ ParamSpecs obstacle_params() {
                      false,
                      {}});
   specs.push_back({"scale",
-                   0.3,
+                   0.4,
                    0.02,
                    2.0,
                    "largest shape size as a fraction of the map height (size_z)",
@@ -163,7 +163,7 @@ ParamSpecs obstacle_params() {
   specs.push_back({"floor", 0.0, 0.0, 1.0, "1: add a 0.2 m floor slab", true, {}});
   specs.push_back({"ceiling", 0.0, 0.0, 1.0, "1: add a 0.2 m ceiling slab", true, {}});
   specs.push_back({"max_shapes",
-                   400.0,
+                   2000.0,
                    1.0,
                    100000.0,
                    "placement attempts per kind before giving up on its share",

@@ -100,7 +100,93 @@ size_t scalar_size(uint8_t datatype) {
   }
 }
 
+// PCL's reader trusts the header (garbage without one crashes it), so the header and the
+// payload size are checked here first. Returns the point count, or an error.
+Result<size_t> check_pcd_header(std::string_view bytes) {
+  auto fail = [](const std::string& m) { return cloud_error("pcd", m); };
+  std::vector<std::string> fields, sizes, types, counts;
+  long long width = -1, height = 1, points = -1;
+  std::string data;
+  size_t pos = 0;
+  while (data.empty()) {
+    if (pos >= bytes.size()) return fail("not a PCD file (no DATA line in the header)");
+    size_t eol = bytes.find('\n', pos);
+    if (eol == std::string_view::npos) eol = bytes.size();
+    std::string line(bytes.substr(pos, eol - pos));
+    pos = eol + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    std::vector<std::string> values;
+    for (std::string v; ls >> v;) values.push_back(v);
+    auto number = [&](long long& out) {
+      if (values.size() != 1) return false;
+      char* end = nullptr;
+      out = std::strtoll(values[0].c_str(), &end, 10);
+      return *end == '\0' && out >= 0;
+    };
+    if (key == "VERSION" || key == "VIEWPOINT") continue;
+    if (key == "FIELDS")
+      fields = values;
+    else if (key == "SIZE")
+      sizes = values;
+    else if (key == "TYPE")
+      types = values;
+    else if (key == "COUNT")
+      counts = values;
+    else if (key == "WIDTH") {
+      if (!number(width)) return fail("bad WIDTH");
+    } else if (key == "HEIGHT") {
+      if (!number(height)) return fail("bad HEIGHT");
+    } else if (key == "POINTS") {
+      if (!number(points)) return fail("bad POINTS");
+    } else if (key == "DATA") {
+      data = values.empty() ? "?" : values[0];
+    } else
+      return fail("not a PCD file (unexpected header line '" + line.substr(0, 40) + "')");
+  }
+  if (fields.empty() || sizes.size() != fields.size() || types.size() != fields.size() ||
+      (!counts.empty() && counts.size() != fields.size()))
+    return fail("FIELDS, SIZE, TYPE and COUNT must list the same number of entries");
+  if (width < 0) return fail("no WIDTH in the header");
+  const long long n = points >= 0 ? points : width * height;
+  if (n != width * height) return fail("POINTS differs from WIDTH x HEIGHT");
+  size_t point_step = 0;
+  for (size_t f = 0; f < fields.size(); ++f) {
+    const long long size = std::atoll(sizes[f].c_str());
+    const long long count = counts.empty() ? 1 : std::atoll(counts[f].c_str());
+    if (size != 1 && size != 2 && size != 4 && size != 8)
+      return fail("bad SIZE '" + sizes[f] + "'");
+    if (count < 1 || count > 1 << 16) return fail("bad COUNT");
+    point_step += static_cast<size_t>(size * count);
+  }
+  const size_t payload = bytes.size() - std::min(pos, bytes.size());
+  const size_t needed = static_cast<size_t>(n) * point_step;
+  if (data == "binary") {
+    if (payload < needed) return fail("binary data is truncated");
+  } else if (data == "binary_compressed") {
+    if (n > 0) {
+      if (payload < 8) return fail("compressed data is truncated");
+      uint32_t compressed = 0, raw = 0;
+      std::memcpy(&compressed, bytes.data() + pos, 4);
+      std::memcpy(&raw, bytes.data() + pos + 4, 4);
+      if (compressed > payload - 8) return fail("compressed data is truncated");
+      if (raw != needed) return fail("compressed data does not match the point count");
+    }
+  } else if (data != "ascii") {
+    return fail("unknown DATA '" + data + "' (ascii, binary or binary_compressed)");
+  }
+  return static_cast<size_t>(n);
+}
+
 Result<Points> read_pcd_file(const std::string& path) {
+  auto bytes = read_file_bytes(path);
+  if (!bytes) return bytes.error();
+  auto count = check_pcd_header(*bytes);
+  if (!count) return count.error();
+  if (*count == 0) return Points{};
   // PCL reports problems on the console; we return them as errors instead.
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   pcl::PCLPointCloud2 cloud;

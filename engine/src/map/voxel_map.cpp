@@ -26,8 +26,8 @@ VoxelMap VoxelMap::covering(const Eigen::Vector3d& origin, const Eigen::Vector3d
 }
 
 size_t VoxelMap::occupied_count() const {
-  return static_cast<size_t>(std::count_if(occupancy_.begin(), occupancy_.end(),
-                                           [](uint8_t c) { return c != 0; }));
+  return static_cast<size_t>(
+      std::count_if(occupancy_.begin(), occupancy_.end(), [](uint8_t c) { return c != 0; }));
 }
 
 bool VoxelMap::contains(const Eigen::Vector3d& p) const {
@@ -88,12 +88,89 @@ bool VoxelMap::segment_free(const Eigen::Vector3d& a, const Eigen::Vector3d& b) 
   return true;
 }
 
+namespace {
+
+// Inflation by a small radius (a few cells, the usual case: 0.3 m at 0.1 m) without a full
+// distance transform: the squared distance to the nearest occupied centre is
+// min over offsets (i, j, k) of i^2 + j^2 + k^2, so it separates into a per-row distance along
+// x (two sweeps), then windowed minima over |j|, |k| <= floor(r) along y and z. Each window
+// step is one contiguous pass over a row or plane, which the compiler vectorises. Exact: any
+// offset beyond floor(r) on one axis is already farther than r.
+std::vector<uint8_t> inflate_small(const std::vector<uint8_t>& occ, const Eigen::Vector3i& dims,
+                                   int reach, double limit) {
+  using D2 = uint16_t;  // squared distances in cells stay below 3 (reach + 1)^2 <= 507
+  const size_t nx = static_cast<size_t>(dims.x()), ny = static_cast<size_t>(dims.y()),
+               nz = static_cast<size_t>(dims.z());
+  const size_t plane = nx * ny;
+  const int far = reach + 1;  // "no occupied cell within reach along x"
+  // 1) squared distance along x to the nearest occupied cell of the same row, capped.
+  std::vector<D2> gx(occ.size());
+  for (size_t row = 0; row < ny * nz; ++row) {
+    const uint8_t* o = occ.data() + row * nx;
+    D2* g = gx.data() + row * nx;
+    int d = far;
+    for (size_t x = 0; x < nx; ++x) {
+      d = o[x] ? 0 : std::min(d + 1, far);
+      g[x] = static_cast<D2>(d);
+    }
+    d = far;
+    for (size_t x = nx; x-- > 0;) {
+      d = o[x] ? 0 : std::min(d + 1, far);
+      g[x] = static_cast<D2>(std::min<int>(g[x], d));
+    }
+    for (size_t x = 0; x < nx; ++x) g[x] = static_cast<D2>(g[x] * g[x]);
+  }
+  // out[i] = min(out[i], in[i] + add): one contiguous, vectorisable pass.
+  auto relax = [](D2* __restrict out, const D2* __restrict in, size_t n, D2 add) {
+    for (size_t i = 0; i < n; ++i) {
+      const D2 v = static_cast<D2>(in[i] + add);
+      out[i] = v < out[i] ? v : out[i];
+    }
+  };
+  // 2) along y, plane by plane: gy = min_j j^2 + gx(y + j).
+  std::vector<D2> gy(gx);
+  for (size_t z = 0; z < nz; ++z)
+    for (size_t y = 0; y < ny; ++y) {
+      D2* out = gy.data() + z * plane + y * nx;
+      for (int j = 1; j <= reach; ++j) {
+        const D2 jj = static_cast<D2>(j * j);
+        if (y + j < ny) relax(out, gx.data() + z * plane + (y + j) * nx, nx, jj);
+        if (y >= static_cast<size_t>(j)) relax(out, gx.data() + z * plane + (y - j) * nx, nx, jj);
+      }
+    }
+  // 3) along z, one plane at a time so the running minimum stays in cache, then the threshold.
+  std::vector<uint8_t> result(occ.size());
+  std::vector<D2> d2(plane);
+  const D2 cut = static_cast<D2>(std::floor(limit));
+  for (size_t z = 0; z < nz; ++z) {
+    std::copy_n(gy.data() + z * plane, plane, d2.data());
+    for (int k = 1; k <= reach; ++k) {
+      const D2 kk = static_cast<D2>(k * k);
+      if (z + k < nz) relax(d2.data(), gy.data() + (z + k) * plane, plane, kk);
+      if (z >= static_cast<size_t>(k)) relax(d2.data(), gy.data() + (z - k) * plane, plane, kk);
+    }
+    uint8_t* out = result.data() + z * plane;
+    for (size_t c = 0; c < plane; ++c) out[c] = d2[c] <= cut ? 1 : 0;
+  }
+  return result;
+}
+
+// Above this reach (in cells) the windowed passes cost more than the O(cells) exact EDT.
+constexpr int kMaxWindowReach = 12;  // keeps 3 (reach + 1)^2 inside uint16_t
+
+}  // namespace
+
 VoxelMap VoxelMap::inflated(double radius) const {
   VoxelMap out = *this;
   if (radius <= 0 || occupancy_.empty()) return out;
-  const std::vector<double> d2 = squared_distance_transform(occupancy_, dims_);
   const double r_cells = radius / resolution_;
   const double limit = r_cells * r_cells * (1 + 1e-12);
+  const int reach = static_cast<int>(std::floor(std::sqrt(limit)));
+  if (reach <= kMaxWindowReach) {
+    out.occupancy_ = inflate_small(occupancy_, dims_, reach, limit);
+    return out;
+  }
+  const std::vector<double> d2 = squared_distance_transform(occupancy_, dims_);
   for (size_t k = 0; k < d2.size(); ++k)
     if (d2[k] <= limit) out.occupancy_[k] = 1;
   return out;

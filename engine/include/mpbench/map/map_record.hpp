@@ -12,10 +12,10 @@
 namespace mpb {
 
 struct MapRecord {
-  std::string kind;                         // "maze", "obstacle", "real", or "" for hand-made
+  std::string kind;  // "maze", "obstacle", "real", or "" for hand-made
   nlohmann::json params = nlohmann::json::object();  // resolved generator parameters
   uint64_t seed = 0;
-  std::optional<Problem> fixed_problem;     // maze maps fix their start and goal cells
+  std::optional<Problem> fixed_problem;  // maze maps fix their start and goal cells
 };
 
 }  // namespace mpb

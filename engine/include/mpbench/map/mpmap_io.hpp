@@ -4,7 +4,7 @@
 //   u32 version = 1
 //   i32 nx, ny, nz;  f64 resolution;  f64 origin x, y, z
 //   u32 n, then n bytes: the MapRecord as compact JSON (keys sorted, so deterministic)
-//   u64 cells (= nx ny nz), u32 m, then m bytes: zlib (level 9) of the occupancy bit-packed
+//   u64 cells (= nx ny nz), u32 m, then m bytes: zlib (level 6) of the occupancy bit-packed
 //       8 cells per byte in linear-index order, least significant bit first
 //   u32 CRC-32 of every byte before it
 // The same map always encodes to the same bytes. Decoding checks every length against the

@@ -30,7 +30,7 @@ class VoxelMap {
   bool in_bounds(const Eigen::Vector3i& i) const {
     return (i.array() >= 0).all() && (i.array() < dims_.array()).all();
   }
-  bool contains(const Eigen::Vector3d& p) const;  // inside the box [origin, max_corner)
+  bool contains(const Eigen::Vector3d& p) const;             // inside the box [origin, max_corner)
   Eigen::Vector3i to_index(const Eigen::Vector3d& p) const;  // floor((p - origin) / res)
   Eigen::Vector3d to_center(const Eigen::Vector3i& i) const {
     return origin_ + (i.cast<double>().array() + 0.5).matrix() * resolution_;

@@ -1,0 +1,146 @@
+// The `mpbench map` subcommands, run as a user would: the built binary in a shell.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "mpbench/map/mpmap_io.hpp"
+
+namespace mpb {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+
+class MapCli : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ =
+        fs::temp_directory_path() / ("mpbench_map_cli_" + std::to_string(::getpid()) + "_" +
+                                     testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  CliRun run(const std::string& args) const {
+    const std::string out = path("stdout.txt"), err = path("stderr.txt");
+    const std::string cmd = std::string(MPBENCH_BINARY) + " map " + args + " >" + out + " 2>" + err;
+    const int raw = std::system(cmd.c_str());
+    CliRun r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+  static std::string slurp(const std::string& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  }
+  void write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name), std::ios::binary) << text;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(MapCli, GenInfoEcsExportProblems) {
+  const std::string map = path("maze.mpmap");
+  CliRun gen = run("gen --kind maze --seed 4 --param p=0.2 --out " + map);
+  ASSERT_EQ(gen.status, 0) << gen.err;
+  ASSERT_TRUE(fs::exists(map));
+
+  CliRun info = run("info " + map + " --json");
+  ASSERT_EQ(info.status, 0) << info.err;
+  const auto j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["dims"], nlohmann::json({200, 100, 50}));
+  EXPECT_EQ(j["record"]["kind"], "maze");
+  EXPECT_EQ(j["record"]["params"]["p"], 0.2);
+  EXPECT_EQ(j["record"]["seed"], 4);
+
+  CliRun ecs = run("ecs " + map + " --json");
+  ASSERT_EQ(ecs.status, 0) << ecs.err;
+  const auto e = nlohmann::json::parse(ecs.out);
+  EXPECT_EQ(e["cells"], 125000);
+  EXPECT_EQ(e["radius"], 0.2);
+  for (const char* key : {"density", "clutter", "structure"}) {
+    EXPECT_GT(e[key].get<double>(), 0) << key;
+    EXPECT_LE(e[key].get<double>(), 1) << key;
+  }
+
+  const std::string pcd = path("maze.pcd");
+  CliRun exported = run("export " + map + " --pcd " + pcd);
+  ASSERT_EQ(exported.status, 0) << exported.err;
+  CliRun imported =
+      run("import " + pcd + " --crop 0,0,0,20,10,5 --resolution 0.1 --out " + path("back.mpmap"));
+  ASSERT_EQ(imported.status, 0) << imported.err;
+  EXPECT_EQ(load_mpmap(map)->occupancy(), load_mpmap(path("back.mpmap"))->occupancy());
+
+  CliRun problems = run("problems " + map + " --count 3 --seed 2 --json");
+  ASSERT_EQ(problems.status, 0) << problems.err;
+  const auto p = nlohmann::json::parse(problems.out);
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_EQ(p[0]["start"], nlohmann::json({1.0, 1.0, 2.5}));  // the maze's fixed problem
+  EXPECT_EQ(p[0]["goal"], nlohmann::json({19.0, 9.0, 2.5}));
+}
+
+TEST_F(MapCli, SameSeedSameFile) {
+  ASSERT_EQ(run("gen --kind obstacle --seed 8 --out " + path("a.mpmap")).status, 0);
+  ASSERT_EQ(run("gen --kind obstacle --seed 8 --out " + path("b.mpmap")).status, 0);
+  EXPECT_EQ(slurp(path("a.mpmap")), slurp(path("b.mpmap")));
+}
+
+TEST_F(MapCli, BadInputFailsWithAMessageAndNoOutputFile) {
+  write("garbage.mpmap", "definitely not a map");
+  write("garbage.pcd", "# .PCD v0.7\nFIELDS x y z\nnonsense\n");
+  write("empty.xyz", "# no points\n");
+  write("cloud.xyz", "0 0 0\n1 1 1\n2 2 2\n");
+  ASSERT_EQ(run("gen --kind maze --seed 1 --out " + path("good.mpmap")).status, 0);
+  const std::string good = slurp(path("good.mpmap"));
+  write("truncated.mpmap", good.substr(0, good.size() / 2));
+  const std::string out = path("out.mpmap");
+  const struct {
+    std::string args, expect;
+  } cases[] = {
+      {"gen --kind castle --seed 1 --out " + out, "castle"},
+      {"gen --kind maze --param pp=0.1 --out " + out, "'pp'"},
+      {"gen --kind maze --param size_x=-20 --out " + out, "size_x"},
+      {"gen --kind maze --param p=abc --out " + out, "--param p"},
+      {"gen --kind maze --seed -3 --out " + out, "--seed"},
+      {"gen --kind maze --bogus 1 --out " + out, "--bogus"},
+      {"import " + path("garbage.pcd") + " --out " + out, "pcd"},
+      {"import " + path("empty.xyz") + " --out " + out, "empty"},
+      {"import " + path("cloud.xyz") + " --crop 10,10,10,11,11,11 --out " + out, "contains none"},
+      {"import " + path("cloud.xyz") + " --crop 1,2,3 --out " + out, "--crop"},
+      {"import " + path("missing.ply") + " --out " + out, "missing.ply"},
+      {"ecs " + path("garbage.mpmap"), "magic"},
+      {"ecs " + path("truncated.mpmap"), "truncated"},
+      {"info " + path("missing.mpmap"), "missing.mpmap"},
+      {"export " + path("truncated.mpmap") + " --pcd " + path("out.pcd"), "truncated"},
+      {"problems " + path("good.mpmap"), "--count"},
+      {"frobnicate", "frobnicate"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run(c.args);
+    EXPECT_NE(r.status, 0) << c.args;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << "\nstderr: " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+    EXPECT_FALSE(fs::exists(path("out.pcd"))) << c.args;
+  }
+}
+
+}  // namespace
+}  // namespace mpb

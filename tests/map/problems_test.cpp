@@ -1,0 +1,121 @@
+#include "mpbench/map/problems.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "mpbench/core/rng.hpp"
+#include "mpbench/map/environment.hpp"
+
+namespace mpb {
+namespace {
+
+VoxelMap random_map(uint64_t seed, const Eigen::Vector3i& dims, double fill) {
+  Rng rng(seed);
+  VoxelMap m(Eigen::Vector3d(0.5, -1, 0), 0.5, dims);
+  for (size_t k = 0; k < m.cell_count(); ++k) m.set_occupied(k, rng.bernoulli(fill));
+  return m;
+}
+
+// Reference: repeated relaxation over 26-neighbours until nothing changes.
+std::vector<int> reach_from(const VoxelMap& m, size_t start) {
+  std::vector<int> r(m.cell_count(), 0);
+  r[start] = 1;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (size_t k = 0; k < m.cell_count(); ++k) {
+      if (!r[k]) continue;
+      const Eigen::Vector3i c = m.unlinear(k);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
+            if (m.in_bounds(n) && !m.occupied(n) && !r[m.linear(n)]) {
+              r[m.linear(n)] = 1;
+              changed = true;
+            }
+          }
+    }
+  }
+  return r;
+}
+
+TEST(Problems, ConnectedAndComponentsMatchAReference) {
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    const VoxelMap m = random_map(seed, Eigen::Vector3i(7, 6, 4), 0.45);
+    const auto label = free_components(m);
+    size_t start = 0;
+    while (start < m.cell_count() && m.occupied(start)) ++start;
+    ASSERT_LT(start, m.cell_count());
+    const auto ref = reach_from(m, start);
+    const Eigen::Vector3d a = m.to_center(m.unlinear(start));
+    for (size_t k = 0; k < m.cell_count(); ++k) {
+      const Eigen::Vector3d b = m.to_center(m.unlinear(k));
+      EXPECT_EQ(connected(m, a, b), ref[k] == 1) << "seed " << seed << " cell " << k;
+      if (m.occupied(k))
+        EXPECT_EQ(label[k], -1);
+      else
+        EXPECT_EQ(label[k] == label[start], ref[k] == 1);
+    }
+  }
+}
+
+TEST(Problems, DiagonalStepsConnectButAWallSeparates) {
+  VoxelMap m(Eigen::Vector3d::Zero(), 1.0, Eigen::Vector3i(3, 3, 1));
+  // Free cells only at (0,0) and (1,1) and (2,2): joined corner to corner.
+  for (size_t k = 0; k < m.cell_count(); ++k) {
+    const Eigen::Vector3i i = m.unlinear(k);
+    m.set_occupied(k, i.x() != i.y());
+  }
+  EXPECT_TRUE(connected(m, {0.5, 0.5, 0.5}, {2.5, 2.5, 0.5}));
+  m.set_occupied(Eigen::Vector3i(1, 1, 0));
+  EXPECT_FALSE(connected(m, {0.5, 0.5, 0.5}, {2.5, 2.5, 0.5}));
+  EXPECT_FALSE(connected(m, {0.5, 0.5, 0.5}, {9, 9, 9}));  // outside the map
+}
+
+TEST(Problems, SampledProblemsAreFreeFarApartConnectedAndDeterministic) {
+  const VoxelMap map = generate_environment("obstacle", {{"fraction", 0.15}}, 4)->rasterize(0.2);
+  const VoxelMap inflated = map.inflated(0.3);
+  const auto problems = sample_problems(inflated, map.record, 6, 17, 14.0);
+  ASSERT_EQ(problems.size(), 6u);
+  for (const auto& p : problems) {
+    EXPECT_GE((p.goal - p.start).norm(), 14.0);
+    EXPECT_TRUE(inflated.free(p.start));
+    EXPECT_TRUE(inflated.free(p.goal));
+    EXPECT_TRUE(connected(inflated, p.start, p.goal));
+  }
+  const auto again = sample_problems(inflated, map.record, 6, 17, 14.0);
+  for (size_t i = 0; i < problems.size(); ++i) {
+    EXPECT_EQ(problems[i].start, again[i].start);
+    EXPECT_EQ(problems[i].goal, again[i].goal);
+  }
+  EXPECT_NE(sample_problems(inflated, map.record, 1, 18, 14.0)[0].start, problems[0].start);
+}
+
+TEST(Problems, MazeGivesItsFixedProblemFirst) {
+  auto env = generate_environment("maze", {{"p", 0.1}}, 8);
+  const VoxelMap inflated = env->rasterize(0.1).inflated(0.3);
+  const auto problems = sample_problems(inflated, env->record, 3, 1, 14.0);
+  ASSERT_EQ(problems.size(), 3u);
+  EXPECT_EQ(problems[0].start, env->record.fixed_problem->start);
+  EXPECT_EQ(problems[0].goal, env->record.fixed_problem->goal);
+  for (const auto& p : problems) EXPECT_TRUE(connected(inflated, p.start, p.goal));
+}
+
+TEST(Problems, ReturnsFewerWhenNoPairQualifies) {
+  // A wall splits the map into two 7 m halves: no connected pair is 14 m apart.
+  VoxelMap m(Eigen::Vector3d::Zero(), 0.5, Eigen::Vector3i(30, 10, 4));
+  for (int y = 0; y < 10; ++y)
+    for (int z = 0; z < 4; ++z) m.set_occupied(Eigen::Vector3i(15, y, z));
+  EXPECT_TRUE(sample_problems(m, MapRecord{}, 3, 1, 14.0).empty());
+  EXPECT_EQ(sample_problems(m, MapRecord{}, 3, 1, 2.0).size(), 3u);
+  // A fully blocked map has no problems, not even the fixed one.
+  VoxelMap full(Eigen::Vector3d::Zero(), 0.5, Eigen::Vector3i(4, 4, 4));
+  full.occupancy().assign(full.cell_count(), 1);
+  MapRecord r;
+  r.fixed_problem = Problem{{0.2, 0.2, 0.2}, {1.8, 1.8, 1.8}};
+  EXPECT_TRUE(sample_problems(full, r, 2, 1, 0.0).empty());
+}
+
+}  // namespace
+}  // namespace mpb
