@@ -122,5 +122,22 @@ TEST(ClearanceMap, PolylinesAreSubdividedToTheStep) {
   EXPECT_FALSE(cm.check_path({{0.5, 1, 1}, {0.5, 1.8, 1}}, {}, 0.2).collision);
 }
 
+TEST(ClearanceMap, TheFlownPathOfATrackedLineKeepsThePlannedClearance) {
+  const ClearanceMap cm(wall_map());
+  // Along the wall at 0.25 m from its face; the simulator tracks to well under a millimetre.
+  const Trajectory line =
+      rest_to_rest_quintic(Eigen::Vector3d(1.35, 0.3, 1), Eigen::Vector3d::UnitY(), 1.4, 2);
+  SimOptions options;
+  options.sample_stride = 10;
+  const SimResult flight = simulate(line, QuadrotorParams{}, options);
+  ASSERT_FALSE(flight.diverged);
+  const CollisionReport planned = cm.check(line, 0.2), flown = check_flown(cm, flight, 0.2);
+  EXPECT_FALSE(flown.collision);
+  EXPECT_NEAR(flown.min_clearance_m, planned.min_clearance_m, 1e-3);
+  EXPECT_NEAR(planned.min_clearance_m, 0.25, 1e-9);
+  // A radius above the clearance makes both collide from the start.
+  EXPECT_EQ(check_flown(cm, flight, 0.3).t_first, 0);
+}
+
 }  // namespace
 }  // namespace mpb
