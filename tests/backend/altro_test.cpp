@@ -289,6 +289,34 @@ TEST(Altro, ParamsResolveToTheDefaults) {
   EXPECT_FALSE(resolve_params(AltroBackEnd::param_specs(), bad, "altro").ok());
 }
 
+// The real corridor builder on small fixture maps: every solve is feasible at the knots.
+TEST(Altro, SolvesCorridorsBuiltOnFixtureMaps) {
+  const Eigen::Vector3d size(8, 5, 3);
+  int checked = 0;
+  for (uint64_t seed = 1; checked < 4 && seed < 40; ++seed) {
+    const auto m = seed % 2 ? test::obstacle_map(seed, size, 12) : test::maze_map(seed, size, 2);
+    Rng rng(seed * 7);
+    const Eigen::Vector3d start = test::random_free_point(m.inflated, rng);
+    const Eigen::Vector3d goal = test::random_free_point(m.inflated, rng);
+    if ((goal - start).norm() < 4) continue;
+    const auto path = test::grid_path(m.inflated, start, goal);
+    if (!path) continue;
+    auto corridor = build_corridor(m.inflated, *path);
+    ASSERT_TRUE(corridor.ok()) << corridor.error().message;
+    Problem1 p;
+    p.frontend.status = FrontEndStatus::solved;
+    p.frontend.path = *path;
+    p.corridor = std::move(*corridor);
+    SCOPED_TRACE(seed);
+    const AltroSolution s = AltroBackEnd{AltroOptions{}}.solve(p.request());
+    ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
+    expect_feasible_solution(p, s);
+    EXPECT_LT(s.goal_error, 0.05);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+}
+
 // Not a unit test: the solve-time benchmark of docs/altro.md on default-size 20 x 10 x 5 m maps
 // (obstacle-like and maze-like fixtures, A* grid paths, the real corridor builder). Run with
 //   mpbench_backend_tests --gtest_also_run_disabled_tests --gtest_filter='*AltroBenchmark*'
