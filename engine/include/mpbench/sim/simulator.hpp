@@ -30,7 +30,7 @@ struct SimOptions {
   double divergence_error_m = 2.0;
   // Rotor speed lag (s): omega' = (omega_cmd - omega) / tau, integrated exactly over each step
   // and applied at the step's midpoint speed. 0 (the default) applies the commanded thrust at
-  // once, as the paper's simulator is described; ~0.03 s is typical of 250-class motors.
+  // once (an ideal actuator); ~0.03 s is typical of 250-class motors.
   double motor_time_constant_s = 0;
   Se3Gains gains;
 
