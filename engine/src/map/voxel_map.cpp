@@ -103,23 +103,7 @@ std::vector<uint8_t> inflate_small(const std::vector<uint8_t>& occ, const Eigen:
                nz = static_cast<size_t>(dims.z());
   const size_t plane = nx * ny;
   const int far = reach + 1;  // "no occupied cell within reach along x"
-  // 1) squared distance along x to the nearest occupied cell of the same row, capped.
-  std::vector<D2> gx(occ.size());
-  for (size_t row = 0; row < ny * nz; ++row) {
-    const uint8_t* o = occ.data() + row * nx;
-    D2* g = gx.data() + row * nx;
-    int d = far;
-    for (size_t x = 0; x < nx; ++x) {
-      d = o[x] ? 0 : std::min(d + 1, far);
-      g[x] = static_cast<D2>(d);
-    }
-    d = far;
-    for (size_t x = nx; x-- > 0;) {
-      d = o[x] ? 0 : std::min(d + 1, far);
-      g[x] = static_cast<D2>(std::min<int>(g[x], d));
-    }
-    for (size_t x = 0; x < nx; ++x) g[x] = static_cast<D2>(g[x] * g[x]);
-  }
+  const D2 cut = static_cast<D2>(std::floor(limit));
   // out[i] = min(out[i], in[i] + add): one contiguous, vectorisable pass.
   auto relax = [](D2* __restrict out, const D2* __restrict in, size_t n, D2 add) {
     for (size_t i = 0; i < n; ++i) {
@@ -127,29 +111,51 @@ std::vector<uint8_t> inflate_small(const std::vector<uint8_t>& occ, const Eigen:
       out[i] = v < out[i] ? v : out[i];
     }
   };
-  // 2) along y, plane by plane: gy = min_j j^2 + gx(y + j).
-  std::vector<D2> gy(gx);
-  for (size_t z = 0; z < nz; ++z)
-    for (size_t y = 0; y < ny; ++y) {
-      D2* out = gy.data() + z * plane + y * nx;
-      for (int j = 1; j <= reach; ++j) {
-        const D2 jj = static_cast<D2>(j * j);
-        if (y + j < ny) relax(out, gx.data() + z * plane + (y + j) * nx, nx, jj);
-        if (y >= static_cast<size_t>(j)) relax(out, gx.data() + z * plane + (y - j) * nx, nx, jj);
-      }
-    }
-  // 3) along z, one plane at a time so the running minimum stays in cache, then the threshold.
+  // Planes are processed as a rolling window of 2 reach + 1 planes of the y-pass result, so the
+  // working set stays in cache and no grid-sized temporaries are allocated (page faults on fresh
+  // multi-megabyte buffers cost more than the arithmetic here).
+  const size_t window = static_cast<size_t>(2 * reach + 1);
+  std::vector<D2> gx(plane), ring(window * plane), d2(plane);
   std::vector<uint8_t> result(occ.size());
-  std::vector<D2> d2(plane);
-  const D2 cut = static_cast<D2>(std::floor(limit));
-  for (size_t z = 0; z < nz; ++z) {
-    std::copy_n(gy.data() + z * plane, plane, d2.data());
+  for (size_t z = 0; z < nz + static_cast<size_t>(reach); ++z) {
+    if (z < nz) {
+      // 1) squared distance along x to the nearest occupied cell of the same row, capped.
+      for (size_t y = 0; y < ny; ++y) {
+        const uint8_t* o = occ.data() + z * plane + y * nx;
+        D2* g = gx.data() + y * nx;
+        int d = far;
+        for (size_t x = 0; x < nx; ++x) {
+          d = o[x] ? 0 : std::min(d + 1, far);
+          g[x] = static_cast<D2>(d);
+        }
+        d = far;
+        for (size_t x = nx; x-- > 0;) {
+          d = o[x] ? 0 : std::min(d + 1, far);
+          g[x] = static_cast<D2>(std::min<int>(g[x], d));
+        }
+        for (size_t x = 0; x < nx; ++x) g[x] = static_cast<D2>(g[x] * g[x]);
+      }
+      // 2) along y: gy = min_j j^2 + gx(y + j), into the ring slot of plane z.
+      D2* gy = ring.data() + (z % window) * plane;
+      std::copy(gx.begin(), gx.end(), gy);
+      for (size_t y = 0; y < ny; ++y)
+        for (int j = 1; j <= reach; ++j) {
+          const D2 jj = static_cast<D2>(j * j);
+          if (y + j < ny) relax(gy + y * nx, gx.data() + (y + j) * nx, nx, jj);
+          if (y >= static_cast<size_t>(j)) relax(gy + y * nx, gx.data() + (y - j) * nx, nx, jj);
+        }
+    }
+    if (z < static_cast<size_t>(reach)) continue;
+    // 3) along z for plane zo, whose neighbours zo - reach .. zo + reach are all in the ring.
+    const size_t zo = z - static_cast<size_t>(reach);
+    std::copy_n(ring.data() + (zo % window) * plane, plane, d2.data());
     for (int k = 1; k <= reach; ++k) {
       const D2 kk = static_cast<D2>(k * k);
-      if (z + k < nz) relax(d2.data(), gy.data() + (z + k) * plane, plane, kk);
-      if (z >= static_cast<size_t>(k)) relax(d2.data(), gy.data() + (z - k) * plane, plane, kk);
+      if (zo + k < nz) relax(d2.data(), ring.data() + ((zo + k) % window) * plane, plane, kk);
+      if (zo >= static_cast<size_t>(k))
+        relax(d2.data(), ring.data() + ((zo - k) % window) * plane, plane, kk);
     }
-    uint8_t* out = result.data() + z * plane;
+    uint8_t* out = result.data() + zo * plane;
     for (size_t c = 0; c < plane; ++c) out[c] = d2[c] <= cut ? 1 : 0;
   }
   return result;
@@ -161,15 +167,20 @@ constexpr int kMaxWindowReach = 12;  // keeps 3 (reach + 1)^2 inside uint16_t
 }  // namespace
 
 VoxelMap VoxelMap::inflated(double radius) const {
-  VoxelMap out = *this;
-  if (radius <= 0 || occupancy_.empty()) return out;
+  if (radius <= 0 || occupancy_.empty()) return *this;
   const double r_cells = radius / resolution_;
   const double limit = r_cells * r_cells * (1 + 1e-12);
   const int reach = static_cast<int>(std::floor(std::sqrt(limit)));
   if (reach <= kMaxWindowReach) {
+    VoxelMap out;  // everything but the occupancy, which is computed rather than copied
+    out.origin_ = origin_;
+    out.resolution_ = resolution_;
+    out.dims_ = dims_;
+    out.record = record;
     out.occupancy_ = inflate_small(occupancy_, dims_, reach, limit);
     return out;
   }
+  VoxelMap out = *this;
   const std::vector<double> d2 = squared_distance_transform(occupancy_, dims_);
   for (size_t k = 0; k < d2.size(); ++k)
     if (d2[k] <= limit) out.occupancy_[k] = 1;
