@@ -1,0 +1,257 @@
+// The acceptance run: a real `mpbench serve` on a temp DB, a small experiment end to end, and
+// every read endpoint checked against what the trials say.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "db/temp_dir.hpp"
+#include "mpbench/db/sqlite.hpp"
+#include "server/server_process.hpp"
+
+namespace mpb {
+namespace {
+
+using nlohmann::json;
+using testing_support::ServerProcess;
+using testing_support::TempDir;
+
+// Shared by the tests of this file: one server, one finished experiment (2 maps x 2 problems x
+// 1 front-end x the registered back-ends, at most 2).
+class ApiTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    server_ = new ServerProcess(dir_->file("api.db"));
+    auto c = server_->client();
+    // Whichever back-ends are registered (at most two), so the test follows the engine.
+    const json planners = testing_support::body_json(c.Get("/api/planners"));
+    for (const auto& b : planners["backends"])
+      if (backends_.size() < 2) backends_.push_back(b["name"]);
+    auto r = c.Post("/api/experiments", testing_support::small_spec("api", 2, 2, backends_).dump(),
+                    "application/json");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 202) << r->body;
+    id_ = json::parse(r->body)["id"];
+    experiment_ = testing_support::wait_final(c, id_);
+    trials_ = testing_support::all_trials(c, id_);
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    delete dir_;
+  }
+  static TempDir* dir_;
+  static ServerProcess* server_;
+  static int64_t id_;
+  static json experiment_;
+  static std::vector<json> trials_;
+  static std::vector<std::string> backends_;
+};
+std::vector<std::string> ApiTest::backends_;
+TempDir* ApiTest::dir_ = nullptr;
+ServerProcess* ApiTest::server_ = nullptr;
+int64_t ApiTest::id_ = 0;
+json ApiTest::experiment_;
+std::vector<json> ApiTest::trials_;
+
+TEST_F(ApiTest, ExperimentFinishesWithMapsTimesProblemsTimesPairsTrials) {
+  EXPECT_EQ(experiment_["status"], "done") << experiment_.dump();
+  const size_t expected = 2u * 2u * 1u * backends_.size();  // maps x problems x pairs
+  EXPECT_EQ(experiment_["progress"]["total"], expected);
+  EXPECT_EQ(experiment_["progress"]["done"], expected);
+  EXPECT_EQ(trials_.size(), expected);
+  std::set<std::tuple<std::string, int, std::string, std::string>> identities;
+  for (const auto& t : trials_)
+    identities.insert({t["map_uid"].get<std::string>(), t["problem_index"].get<int>(),
+                       t["frontend"].get<std::string>(), t["backend"].get<std::string>()});
+  EXPECT_EQ(identities.size(), trials_.size());
+  EXPECT_FALSE(experiment_["started"].is_null());
+  EXPECT_FALSE(experiment_["finished"].is_null());
+}
+
+TEST_F(ApiTest, SummaryEqualsNumbersRecomputedFromTrials) {
+  auto c = server_->client();
+  auto s = testing_support::body_json(
+      c.Get(("/api/experiments/" + std::to_string(id_) + "/summary").c_str()));
+  EXPECT_EQ(s["trials"], trials_.size());
+  EXPECT_EQ(s["experiment_id"], id_);
+  // Table I: per (map kind, front-end), the front-end success rate; per back-end, total success.
+  std::map<std::pair<std::string, std::string>, std::pair<int, int>> fe_rate;
+  std::map<std::tuple<std::string, std::string, std::string>, std::pair<int, int>> total_rate;
+  std::map<std::pair<std::string, std::string>, std::vector<double>> total_ms, duration;
+  for (const auto& t : trials_) {
+    auto& f = fe_rate[{t["map_kind"], t["frontend"]}];
+    f.first += t["frontend_success"].get<bool>();
+    f.second += 1;
+    auto& r = total_rate[{t["map_kind"], t["frontend"], t["backend"]}];
+    r.first += t["success"].get<bool>();
+    r.second += 1;
+    if (t["success"].get<bool>()) {
+      auto num = [&](const char* k) { return t[k].is_number() ? t[k].get<double>() : 0.0; };
+      total_ms[{t["frontend"], t["backend"]}].push_back(num("frontend_ms") + num("corridor_ms") +
+                                                        num("backend_ms"));
+      duration[{t["frontend"], t["backend"]}].push_back(t["duration_s"]);
+    }
+  }
+  ASSERT_EQ(s["success"].size(), fe_rate.size());
+  for (const auto& row : s["success"]) {
+    const auto& f = fe_rate.at({row["map_kind"], row["frontend"]});
+    EXPECT_DOUBLE_EQ(row["frontend_success"].get<double>(), double(f.first) / f.second);
+    for (const auto& [be, rate] : row["total_success"].items()) {
+      const auto& r = total_rate.at({row["map_kind"], row["frontend"], be});
+      EXPECT_DOUBLE_EQ(rate.get<double>(), double(r.first) / r.second) << be;
+    }
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double sum = 0;
+    for (double x : v) sum += x;
+    return sum / static_cast<double>(v.size());
+  };
+  for (const auto& row : s["performance"])
+    for (const auto& [be, perf] : row["backends"].items()) {
+      const auto key = std::make_pair(row["frontend"].get<std::string>(), be);
+      EXPECT_EQ(perf["runs"].get<size_t>(), total_ms[key].size()) << be;
+      if (total_ms[key].empty()) {
+        EXPECT_TRUE(perf["total_ms"].is_null());
+      } else {
+        EXPECT_NEAR(perf["total_ms"].get<double>(), mean(total_ms[key]), 1e-9);
+        EXPECT_NEAR(perf["duration_s"].get<double>(), mean(duration[key]), 1e-9);
+      }
+    }
+  // A filtered summary covers only its trials, and a second request is served the same bytes.
+  auto path = "/api/experiments/" + std::to_string(id_) + "/summary?backend=gcopter";
+  auto a = c.Get(path.c_str());
+  auto b = c.Get(path.c_str());
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->body, b->body);
+  EXPECT_EQ(json::parse(a->body)["trials"], trials_.size() / backends_.size());
+}
+
+TEST_F(ApiTest, CsvHasOneRowPerTrial) {
+  auto c = server_->client();
+  auto r = c.Get(("/api/experiments/" + std::to_string(id_) + "/results.csv").c_str());
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type").rfind("text/csv", 0), 0u);
+  size_t lines = 0;
+  for (char ch : r->body) lines += ch == '\n';
+  EXPECT_EQ(lines, trials_.size() + 1);  // header + one row each
+  EXPECT_EQ(r->body.rfind("id,experiment_id,", 0), 0u);
+}
+
+TEST_F(ApiTest, OmplExportOpensWithSqliteAndHasTheSchemaAndRows) {
+  auto c = server_->client();
+  auto r = c.Get(("/api/experiments/" + std::to_string(id_) + "/export/ompl").c_str());
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/x-sqlite3");
+  const std::string file = dir_->file("export.db");
+  std::ofstream(file, std::ios::binary) << r->body;
+  db::Connection x(file);
+  auto count = [&](const char* table) {
+    db::Statement st(x, std::string("SELECT COUNT(*) FROM ") + table);
+    st.step();
+    return st.int64(0);
+  };
+  for (const char* t : {"experiments", "plannerConfigs", "enums", "runs", "progress"}) {
+    db::Statement st(x, "SELECT 1 FROM sqlite_master WHERE type='table' AND name=?");
+    st.bind(1, t);
+    EXPECT_TRUE(st.step()) << t;
+  }
+  EXPECT_EQ(count("runs"), static_cast<int64_t>(trials_.size()));
+  EXPECT_EQ(count("plannerConfigs"), static_cast<int64_t>(backends_.size()));  // jps+<back-end>
+  EXPECT_EQ(count("experiments"), 1);                                          // one map kind
+  db::Statement rc(x, "SELECT runcount FROM experiments");
+  rc.step();
+  EXPECT_EQ(rc.int64(0), static_cast<int64_t>(trials_.size() / backends_.size()));
+  db::Statement solved(x, "SELECT SUM(solved) FROM runs");
+  solved.step();
+  int64_t succeeded = 0;
+  for (const auto& t : trials_) succeeded += t["success"].get<bool>();
+  EXPECT_EQ(solved.int64(0), succeeded);
+}
+
+TEST_F(ApiTest, TrialWithArtifactsAndMapsWithVoxelsAndEcs) {
+  auto c = server_->client();
+  const int64_t trial_id = trials_.front()["id"];
+  auto t = testing_support::body_json(c.Get(("/api/trials/" + std::to_string(trial_id)).c_str()));
+  EXPECT_EQ(t["id"], trial_id);
+  ASSERT_TRUE(t["artifacts"].is_object()) << t.dump().substr(0, 300);
+  EXPECT_TRUE(t["artifacts"].contains("frontend_path"));
+  const int64_t map_id = t["map_id"];
+  auto m = testing_support::body_json(c.Get(("/api/maps/" + std::to_string(map_id)).c_str()));
+  EXPECT_EQ(m["uid"], t["map_uid"]);
+  EXPECT_EQ(m["kind"], "maze");
+  EXPECT_TRUE(m["ecs"].is_object());
+  auto v = testing_support::body_json(
+      c.Get(("/api/maps/" + std::to_string(map_id) + "/voxels").c_str()));
+  const auto dims = v["dims"];
+  EXPECT_EQ(dims, m["dims"]);
+  const int64_t cells = dims[0].get<int64_t>() * dims[1].get<int64_t>() * dims[2].get<int64_t>();
+  ASSERT_FALSE(v["occupied"].empty());
+  EXPECT_LT(v["occupied"].back().get<int64_t>(), cells);
+  auto maps = testing_support::body_json(c.Get("/api/maps"));
+  EXPECT_EQ(maps["total"], 2);  // each generated map stored once
+  auto ecs =
+      testing_support::body_json(c.Get(("/api/ecs?experiment_id=" + std::to_string(id_)).c_str()));
+  ASSERT_EQ(ecs["maps"].size(), 2u);
+  for (const auto& row : ecs["maps"]) {
+    EXPECT_EQ(row["pairs_total"], backends_.size());
+    EXPECT_LE(row["pairs_succeeded"].get<size_t>(), backends_.size());
+  }
+}
+
+TEST_F(ApiTest, PlannersHealthOpenApiAndStaticFiles) {
+  auto c = server_->client();
+  auto p = testing_support::body_json(c.Get("/api/planners"));
+  EXPECT_FALSE(p["frontends"].empty());
+  EXPECT_FALSE(p["backends"].empty());
+  EXPECT_FALSE(p["generators"].empty());
+  auto h = testing_support::body_json(c.Get("/api/health"));
+  EXPECT_EQ(h["status"], "ok");
+  auto o = testing_support::body_json(c.Get("/api/openapi.json"));
+  EXPECT_EQ(o["openapi"], "3.0.3");
+  EXPECT_TRUE(o["paths"].contains("/api/experiments/{id}/summary"));
+  EXPECT_TRUE(o["paths"]["/api/experiments"].contains("post"));
+  // The dashboard: / is index.html; modules are text/javascript.
+  auto index = c.Get("/");
+  ASSERT_TRUE(index);
+  EXPECT_EQ(index->status, 200);
+  EXPECT_EQ(index->get_header_value("Content-Type").rfind("text/html", 0), 0u);
+  auto unknown = c.Get("/api/nothing-here");
+  ASSERT_TRUE(unknown);
+  EXPECT_EQ(unknown->status, 404);
+  EXPECT_EQ(json::parse(unknown->body)["error"]["code"], "not_found");
+}
+
+TEST_F(ApiTest, EventStreamDeliversExperimentEvents) {
+  // Subscribe, then submit: the stream must carry that experiment's events.
+  std::string received;
+  std::atomic<bool> got{false};
+  std::thread reader([&] {
+    auto c = server_->client();
+    c.Get("/api/events", [&](const char* data, size_t n) {
+      received.append(data, n);
+      if (received.find("event: experiment") != std::string::npos) {
+        got = true;
+        return false;  // stop reading
+      }
+      return true;
+    });
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  auto c = server_->client();
+  auto r = c.Post("/api/experiments", testing_support::small_spec("events", 1, 1).dump(),
+                  "application/json");
+  ASSERT_TRUE(r);
+  const int64_t id = json::parse(r->body)["id"];
+  testing_support::wait_final(c, id);
+  reader.join();
+  EXPECT_TRUE(got) << received;
+  EXPECT_NE(received.find("\"id\":" + std::to_string(id)), std::string::npos) << received;
+}
+
+}  // namespace
+}  // namespace mpb

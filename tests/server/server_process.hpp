@@ -1,0 +1,154 @@
+#pragma once
+// Starts the real `mpbench serve` (MPBENCH_BINARY) as a child process on a free port and
+// talks to it over 127.0.0.1, so tests cover the CLI, signals and the on-disk database.
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+// Eigen first: httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen's headers.
+#include <Eigen/Dense>
+// (keep this order)
+#include <httplib.h>
+
+#include <nlohmann/json.hpp>
+
+extern char** environ;
+
+namespace mpb::testing_support {
+
+class ServerProcess {
+ public:
+  // extra: more CLI arguments (e.g. {"--token-file", f}).
+  ServerProcess(const std::string& db, std::vector<std::string> extra = {}, int workers = 2) {
+    std::vector<std::string> args = {MPBENCH_BINARY, "serve", "--db",      db,
+                                     "--port",       "0",     "--workers", std::to_string(workers)};
+    args.insert(args.end(), extra.begin(), extra.end());
+    int out[2];
+    if (pipe(out) != 0) throw std::runtime_error("pipe failed");
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, out[1], 1);
+    posix_spawn_file_actions_addclose(&actions, out[0]);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, MPBENCH_BINARY, &actions, nullptr, argv.data(), environ) != 0)
+      throw std::runtime_error("cannot start " + std::string(MPBENCH_BINARY));
+    posix_spawn_file_actions_destroy(&actions);
+    close(out[1]);
+    out_ = out[0];
+    port_ = read_port();
+  }
+  ~ServerProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (out_ >= 0) close(out_);
+  }
+  ServerProcess(const ServerProcess&) = delete;
+  ServerProcess& operator=(const ServerProcess&) = delete;
+
+  int port() const { return port_; }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(60, 0);
+    c.set_connection_timeout(5, 0);
+    return c;
+  }
+  bool alive() {
+    if (pid_ <= 0) return false;
+    return waitpid(pid_, nullptr, WNOHANG) == 0;
+  }
+  // Sends `sig` and waits; returns the exit status (or 128 + signal).
+  int stop(int sig = SIGTERM) {
+    kill(pid_, sig);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+
+ private:
+  int read_port() {
+    std::string text;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < deadline) {
+      pollfd p{out_, POLLIN, 0};
+      if (poll(&p, 1, 200) > 0) {
+        char buf[256];
+        const ssize_t n = read(out_, buf, sizeof buf);
+        if (n <= 0) break;
+        text.append(buf, static_cast<size_t>(n));
+        const auto at = text.find("http://127.0.0.1:");
+        if (at != std::string::npos) {
+          const auto end = text.find('/', at + 17);
+          if (end != std::string::npos) return std::stoi(text.substr(at + 17, end - at - 17));
+        }
+      }
+    }
+    throw std::runtime_error("the server did not print its URL; output: " + text);
+  }
+  pid_t pid_ = -1;
+  int out_ = -1;
+  int port_ = 0;
+};
+
+inline nlohmann::json body_json(const httplib::Result& r) {
+  if (!r) throw std::runtime_error("no response: " + httplib::to_string(r.error()));
+  return nlohmann::json::parse(r->body);
+}
+
+// Polls GET /api/experiments/{id} until it reaches a final status (or the deadline).
+inline nlohmann::json wait_final(httplib::Client& c, int64_t id, int seconds = 120) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  nlohmann::json e;
+  while (std::chrono::steady_clock::now() < deadline) {
+    e = body_json(c.Get(("/api/experiments/" + std::to_string(id)).c_str()));
+    const std::string s = e["status"];
+    if (s == "done" || s == "failed" || s == "cancelled") return e;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return e;
+}
+
+// Every trial of an experiment, through the paged API.
+inline std::vector<nlohmann::json> all_trials(httplib::Client& c, int64_t id) {
+  std::vector<nlohmann::json> out;
+  int64_t after = 0;
+  for (;;) {
+    auto page = body_json(c.Get(("/api/experiments/" + std::to_string(id) +
+                                 "/trials?limit=1000&after=" + std::to_string(after))
+                                    .c_str()));
+    for (auto& t : page["trials"]) out.push_back(t);
+    if (page["trials"].size() < 1000) break;
+    after = out.back()["id"];
+  }
+  return out;
+}
+
+// A tiny experiment: small mazes, iteration budgets, the registered planners the brief names.
+inline nlohmann::json small_spec(const std::string& name, int maps, int problems,
+                                 std::vector<std::string> backends = {"gcopter"}) {
+  return {{"name", name},
+          {"seed", 7},
+          {"maps",
+           {{{"kind", "maze"},
+             {"count", maps},
+             {"params", {{"size_x", 10}, {"size_y", 6}, {"size_z", 3}}}}}},
+          {"problems_per_map", problems},
+          {"min_problem_distance", 4},
+          {"frontends", {"jps"}},
+          {"backends", backends},
+          {"budget_iters", 5000}};
+}
+
+}  // namespace mpb::testing_support
