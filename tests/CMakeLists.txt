@@ -6,7 +6,7 @@ include(GoogleTest)
 set(MPBENCH_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 
 function(mpbench_test_area area)
-  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "RUNS_CLI" "" "DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cpp)
   if(NOT sources)
     return()
@@ -18,19 +18,21 @@ function(mpbench_test_area area)
     MPBENCH_FIXTURES="${MPBENCH_FIXTURES}" MPBENCH_BINARY="$<TARGET_FILE:mpbench>"
     MPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(mpbench_${area}_tests PRIVATE ${ARG_DEPS} GTest::gtest_main)
-  add_dependencies(mpbench_${area}_tests mpbench)
+  if(ARG_RUNS_CLI)  # these suites run the built executable (MPBENCH_BINARY)
+    add_dependencies(mpbench_${area}_tests mpbench)
+  endif()
   gtest_discover_tests(mpbench_${area}_tests TEST_PREFIX "${area}." DISCOVERY_TIMEOUT 60
                        WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endfunction()
 
 mpbench_test_area(core DEPS mpbench_core)
-mpbench_test_area(map DEPS mpbench_map)
-mpbench_test_area(frontend DEPS mpbench_frontend)
-mpbench_test_area(backend DEPS mpbench_backend mpbench_frontend)
+mpbench_test_area(map RUNS_CLI DEPS mpbench_map)
+mpbench_test_area(frontend RUNS_CLI DEPS mpbench_frontend)
+mpbench_test_area(backend RUNS_CLI DEPS mpbench_backend mpbench_frontend)
 mpbench_test_area(sim DEPS mpbench_sim)
-mpbench_test_area(experiment DEPS mpbench_experiment)
-mpbench_test_area(db DEPS mpbench_db)
-mpbench_test_area(server DEPS mpbench_server)
+mpbench_test_area(experiment RUNS_CLI DEPS mpbench_experiment)
+mpbench_test_area(db RUNS_CLI DEPS mpbench_db)
+mpbench_test_area(server RUNS_CLI DEPS mpbench_server)
 
 # Browser end-to-end tests: real headless Chromium driven by playwright-core against a real
 # `mpbench serve`. They need the npm packages installed by scripts/setup.sh.

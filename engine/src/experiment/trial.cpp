@@ -51,7 +51,7 @@ json line_header(const ExperimentSpec& spec, const MapInstance& map, const TaskK
         "backend_success",     "backend_reason",      "backend_ms",  "backend_iterations",
         "backend_cost",        "backend_violation",   "duration_s",  "jerk_integral",
         "tracking_error_m",    "rpm3_mean",           "max_speed",   "max_thrust",
-        "min_clearance_m"})
+        "min_clearance_m",     "sim_diverged"})
     line[k] = nullptr;
   line["success"] = false;
   line["collision"] = false;
@@ -159,9 +159,12 @@ void evaluate(const ExperimentSpec& spec, const MapInstance& map, const Trajecto
   line["min_clearance_m"] = collision.min_clearance_m;
   line["collision"] = collision.collision;
   if (spec.simulate) {
-    const SimResult sim = simulate(trajectory, QuadrotorParams::from_limits(spec.robot));
+    SimOptions options;
+    options.sample_stride = 10;  // 50 Hz is plenty for the viewer; metrics use every step
+    const SimResult sim = simulate(trajectory, QuadrotorParams::from_limits(spec.robot), options);
     line["tracking_error_m"] = sim.mean_tracking_error_m;
     line["rpm3_mean"] = sim.mean_rotor_speed_cubed;
+    line["sim_diverged"] = sim.diverged;
     artifacts.flown = flown_samples(sim);
   }
   if (collision.collision) {
