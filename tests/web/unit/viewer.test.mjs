@@ -2,7 +2,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { polytopeVertices } from '../../../web/js/viewer/polytope.js';
-import { countBelow, mergeVoxelBoxes, voxelCells } from '../../../web/js/viewer/voxels.js';
+import { mergeVoxelBoxes, voxelCells } from '../../../web/js/viewer/voxels.js';
 
 const box = (lo, hi) => ({
   A: [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]],
@@ -40,26 +40,38 @@ test('voxel linear indices decode to cells', () => {
   assert.deepEqual([...cells], [0, 0, 0, 3, 2, 0, 1, 2, 1]);
 });
 
-test('voxels merge into rectangles per layer that cover each cell once', () => {
+test('voxels merge into boxes that cover each cell exactly once', () => {
   const dims = [5, 4, 3];
   const k = (x, y, z) => x + 5 * (y + 4 * z);
-  // Layer 0: a full 5x2 slab; layer 1: an L shape; layer 2: one cell.
+  // A 5x2 slab in layers 0 and 1 (one box, two high); an L in layer 2 (two boxes).
   const occupied = [];
-  for (let y = 0; y < 2; y++) for (let x = 0; x < 5; x++) occupied.push(k(x, y, 0));
-  occupied.push(k(0, 0, 1), k(1, 0, 1), k(0, 1, 1), k(4, 3, 2));
+  for (let z = 0; z < 2; z++) for (let y = 0; y < 2; y++) for (let x = 0; x < 5; x++) occupied.push(k(x, y, z));
+  occupied.push(k(0, 3, 2), k(1, 3, 2), k(0, 2, 2));
   const boxes = [...mergeVoxelBoxes({ dims, occupied })];
-  assert.deepEqual(boxes, [0, 0, 0, 5, 2, /* */ 0, 0, 1, 2, 1, 0, 1, 1, 1, 1, /* */ 4, 3, 2, 1, 1]);
+  assert.deepEqual(boxes, [0, 0, 0, 5, 2, 2, /* */ 0, 2, 2, 1, 2, 1, /* */ 1, 3, 2, 1, 1, 1]);
   const covered = new Set();
-  for (let i = 0; i < boxes.length; i += 5) {
-    const [x, y, z, w, h] = boxes.slice(i, i + 5);
-    for (let j = y; j < y + h; j++) for (let q = x; q < x + w; q++) {
-      assert.ok(!covered.has(k(q, j, z)), 'covered twice');
-      covered.add(k(q, j, z));
+  for (let i = 0; i < boxes.length; i += 6) {
+    const [x, y, z, w, h, d] = boxes.slice(i, i + 6);
+    for (let c = z; c < z + d; c++) for (let j = y; j < y + h; j++) for (let q = x; q < x + w; q++) {
+      assert.ok(!covered.has(k(q, j, c)), 'covered twice');
+      covered.add(k(q, j, c));
     }
   }
   assert.deepEqual([...covered].sort((a, b) => a - b), [...occupied].sort((a, b) => a - b));
-  assert.equal(countBelow(boxes, 0), 0);
-  assert.equal(countBelow(boxes, 1), 1);
-  assert.equal(countBelow(boxes, 2), 3);
-  assert.equal(countBelow(boxes, 3), 4);
+});
+
+test('random occupancy: boxes cover exactly the occupied cells', () => {
+  const dims = [17, 11, 7];
+  let seed = 7;
+  const rand = () => ((seed = (seed * 16807) % 2147483647) / 2147483647);
+  const occupied = [];
+  for (let i = 0; i < 17 * 11 * 7; i++) if (rand() < 0.4) occupied.push(i);
+  const boxes = mergeVoxelBoxes({ dims, occupied });
+  const count = new Uint8Array(17 * 11 * 7);
+  for (let i = 0; i < boxes.length; i += 6) {
+    const [x, y, z, w, h, d] = boxes.slice(i, i + 6);
+    for (let c = z; c < z + d; c++) for (let j = y; j < y + h; j++) for (let q = x; q < x + w; q++) count[q + 17 * (j + 11 * c)]++;
+  }
+  const set = new Set(occupied);
+  for (let i = 0; i < count.length; i++) assert.equal(count[i], set.has(i) ? 1 : 0);
 });

@@ -57,7 +57,7 @@ export function mount(root, initialView) {
       h('p', { class: 'meta', 'data-testid': 'ecs-values' },
         `density ${formatFixed(e.density, 4)} · clutter ${formatFixed(e.clutter, 4)} · structure ${formatFixed(e.structure, 4)}`),
       h('p', { class: 'meta', 'data-testid': 'voxel-count' }, voxelMesh
-        ? `${voxelMesh.userData.voxels} occupied voxels in ${voxelMesh.userData.total} boxes`
+        ? `${voxelMesh.userData.voxels} occupied voxels in ${voxelMesh.userData.boxes} boxes`
         : `no voxels: ${voxelNote}`));
   }
 

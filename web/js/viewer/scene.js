@@ -9,6 +9,7 @@ export function createViewer(container) {
   const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
   renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
   renderer.setClearColor(0x20242a);
+  renderer.localClippingEnabled = true; // the voxels' height cut-away
   container.append(renderer.domElement);
 
   const scene = new THREE.Scene();
