@@ -1,6 +1,7 @@
 // Dispersion planner: primitives, the greedy lattice, its disk cache and the online search.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -126,11 +127,17 @@ TEST(Lattice, EdgesJoinVerticesToTiledVerticesCheapestFirst) {
       EXPECT_LE((m.position(m.duration) - (to.p + period * e.tile.cast<double>())).norm(), 1e-9);
       EXPECT_LE((m.velocity(m.duration) - to.v).norm(), 1e-9);
       EXPECT_LE(m.cost, params.edge_factor * lattice.dispersion);
+      EXPECT_LE(m.duration, params.limits.max_duration);
       EXPECT_GE(m.cost, previous);
       previous = m.cost;
     }
   }
   EXPECT_FALSE(lattice.edges[0].empty());  // a plan can leave the state at rest
+  // The start's own list holds every capped edge of the state at rest, and more.
+  EXPECT_GE(lattice.start_edges.size(), lattice.edges[0].size());
+  for (const LatticeEdge& e : lattice.edges[0])
+    EXPECT_NE(std::find(lattice.start_edges.begin(), lattice.start_edges.end(), e),
+              lattice.start_edges.end());
   EXPECT_GT(total, lattice.vertices.size());
 }
 

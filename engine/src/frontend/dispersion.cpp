@@ -16,8 +16,9 @@ struct Node {
   int vertex;
   Eigen::Vector3i tile;
   double g;
-  int parent;  // node index, -1 for the start
-  int edge;    // index into the parent vertex's edges
+  int parent;       // node index, -1 for the start
+  int edge;         // index into the parent vertex's edges (or the start list, see below)
+  bool start_list;  // `edge` indexes lattice.start_edges
   bool closed;
 };
 
@@ -152,7 +153,7 @@ FrontEndResult DispersionFrontEnd::plan(const FrontEndRequest& request) {
     return rho * std::max(0.0, (goal - p).norm() - request.goal_threshold) / request.limits.v_max;
   };
 
-  std::vector<Node> nodes{{0, Eigen::Vector3i::Zero(), 0.0, -1, -1, false}};
+  std::vector<Node> nodes{{0, Eigen::Vector3i::Zero(), 0.0, -1, -1, false, false}};
   std::unordered_map<uint64_t, int> index{{node_key(0, Eigen::Vector3i::Zero()), 0}};
   std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<>> open;
   uint64_t order = 0;
@@ -183,31 +184,42 @@ FrontEndResult DispersionFrontEnd::plan(const FrontEndRequest& request) {
       break;
     }
     ++result.expansions;
-    const auto& edges = lattice->edges[current.vertex];
-    for (size_t e = 0; e < edges.size(); ++e) {
-      const LatticeEdge& edge = edges[e];
-      const Eigen::Vector3i tile = current.tile + edge.tile;
-      const double g = current.g + edge.primitive.cost;
-      const uint64_t key = node_key(edge.target, tile);
-      auto it = index.find(key);
-      if (it != index.end() && (nodes[it->second].closed || nodes[it->second].g <= g)) continue;
-      const Eigen::Vector3d there =
-          offset(current.tile) + edge.primitive.position(edge.primitive.duration);
-      if (map.blocked(there) || !primitive_free(map, edge.primitive, offset(current.tile), step))
-        continue;
-      int id;
-      if (it == index.end()) {
-        id = static_cast<int>(nodes.size());
-        nodes.push_back({edge.target, tile, g, top.node, static_cast<int>(e), false});
-        index.emplace(key, id);
-      } else {
-        id = it->second;
-        nodes[id].g = g;
-        nodes[id].parent = top.node;
-        nodes[id].edge = static_cast<int>(e);
+    // Successors along one edge list; returns how many were pushed.
+    auto expand = [&](const std::vector<LatticeEdge>& edges, bool start_list) {
+      int pushed = 0;
+      for (size_t e = 0; e < edges.size(); ++e) {
+        const LatticeEdge& edge = edges[e];
+        const Eigen::Vector3i tile = current.tile + edge.tile;
+        const double g = current.g + edge.primitive.cost;
+        const uint64_t key = node_key(edge.target, tile);
+        auto it = index.find(key);
+        if (it != index.end() && (nodes[it->second].closed || nodes[it->second].g <= g)) continue;
+        const Eigen::Vector3d there =
+            offset(current.tile) + edge.primitive.position(edge.primitive.duration);
+        if (map.blocked(there) || !primitive_free(map, edge.primitive, offset(current.tile), step))
+          continue;
+        int id;
+        if (it == index.end()) {
+          id = static_cast<int>(nodes.size());
+          nodes.push_back({edge.target, tile, g, top.node, static_cast<int>(e), false, start_list});
+          index.emplace(key, id);
+        } else {
+          id = it->second;
+          nodes[id].g = g;
+          nodes[id].parent = top.node;
+          nodes[id].edge = static_cast<int>(e);
+          nodes[id].start_list = start_list;
+        }
+        open.push({g + heuristic_weight_ * heuristic(there), order++, g, id});
+        ++pushed;
       }
-      open.push({g + heuristic_weight_ * heuristic(there), order++, g, id});
-    }
+      return pushed;
+    };
+    // A start next to an obstacle or the ceiling may find most of the capped edges of the
+    // state at rest blocked; then it falls back on every feasible edge out of rest.
+    constexpr int kFewStartEdges = 8;
+    if (expand(lattice->edges[current.vertex], false) < kFewStartEdges && top.node == 0)
+      expand(lattice->start_edges, true);
   }
   if (found < 0 && open.empty() && result.status == FrontEndStatus::crash) {
     result.status = FrontEndStatus::no_path;
@@ -221,7 +233,9 @@ FrontEndResult DispersionFrontEnd::plan(const FrontEndRequest& request) {
     double t0 = 0;
     for (size_t c = 1; c < chain.size(); ++c) {
       const Node& from = nodes[chain[c - 1]];
-      const LatticePrimitive& m = lattice->edges[from.vertex][nodes[chain[c]].edge].primitive;
+      const Node& to = nodes[chain[c]];
+      const auto& edges = to.start_list ? lattice->start_edges : lattice->edges[from.vertex];
+      const LatticePrimitive& m = edges[to.edge].primitive;
       const Eigen::Vector3d o = offset(from.tile);
       const int n = pieces(m, step);
       for (int k = 0; k < n; ++k) {
@@ -233,7 +247,9 @@ FrontEndResult DispersionFrontEnd::plan(const FrontEndRequest& request) {
         result.states.push_back(
             {t0, o + m.position(m.duration), m.velocity(m.duration), m.acceleration(m.duration)});
     }
-    if (result.states.empty()) result.states.push_back({0, start, {}, {}});  // start in goal
+    if (result.states.empty())
+      result.states.push_back(
+          {0, start, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});  // start in goal
     result.states.front().p = start;  // exact, not start + 0 * ...
     for (const TimedState& s : result.states) result.path.push_back(s.p);
     result.duration_s = t0;

@@ -44,7 +44,7 @@ std::string LatticeParams::key() const {
   char buf[512];
   std::snprintf(
       buf, sizeof buf,
-      "lattice/v1 v_max=%.17g a_max=%.17g rho=%.17g max_duration=%.17g L=%.17g "
+      "lattice/v2 v_max=%.17g a_max=%.17g rho=%.17g max_duration=%.17g L=%.17g "
       "vertices=%d samples=%d speed_fraction=%.17g edge_factor=%.17g max_degree=%d seed=%llu",
       limits.v_max, limits.a_max, limits.rho, limits.max_duration, half_extent, vertices, samples,
       speed_fraction, edge_factor, max_degree, static_cast<unsigned long long>(seed));
@@ -108,6 +108,7 @@ Lattice build_lattice(const LatticeParams& params) {
   lattice.edges.resize(lattice.vertices.size());
   for (size_t i = 0; i < lattice.vertices.size(); ++i) {
     std::vector<LatticeEdge>& out = lattice.edges[i];
+
     for (size_t j = 0; j < lattice.vertices.size(); ++j)
       for (const Eigen::Vector3i& tile : neighbour_tiles()) {
         if (j == i && tile.isZero()) continue;
@@ -121,6 +122,20 @@ Lattice build_lattice(const LatticeParams& params) {
     });
     if (static_cast<int>(out.size()) > params.max_degree) out.resize(params.max_degree);
   }
+  // The start of a plan (the state at rest) may use every feasible edge: a start next to an
+  // obstacle or the map's ceiling often finds all of the cheapest ones blocked. Only the start
+  // uses them; the tiled rest states met later keep the capped list, so search stays fast.
+  for (size_t j = 0; j < lattice.vertices.size(); ++j)
+    for (const Eigen::Vector3i& tile : neighbour_tiles()) {
+      if (j == 0 && tile.isZero()) continue;
+      const LatticeState to = shifted(lattice.vertices[j], tile, period);
+      if (auto m = solve_primitive(lattice.vertices[0], to, params.limits))
+        lattice.start_edges.push_back({static_cast<int>(j), tile, *m});
+    }
+  std::stable_sort(lattice.start_edges.begin(), lattice.start_edges.end(),
+                   [](const LatticeEdge& a, const LatticeEdge& b) {
+                     return a.primitive.cost < b.primitive.cost;
+                   });
   return lattice;
 }
 

@@ -15,7 +15,7 @@
 namespace mpb {
 namespace {
 
-constexpr char kMagic[8] = {'M', 'P', 'B', 'L', 'A', 'T', '0', '1'};
+constexpr char kMagic[8] = {'M', 'P', 'B', 'L', 'A', 'T', '0', '2'};
 
 uint64_t fnv1a(const std::string& s) {
   uint64_t h = 0xcbf29ce484222325ull;
@@ -111,7 +111,11 @@ bool save_lattice(const Lattice& lattice, const std::filesystem::path& file) {
       w.put(v.p);
       w.put(v.v);
     }
-    for (const auto& edges : lattice.edges) {
+    std::vector<const std::vector<LatticeEdge>*> lists;
+    for (const auto& edges : lattice.edges) lists.push_back(&edges);
+    lists.push_back(&lattice.start_edges);
+    for (const auto* list : lists) {
+      const auto& edges = *list;
       w.put(static_cast<uint32_t>(edges.size()));
       for (const LatticeEdge& e : edges) {
         w.put(static_cast<int32_t>(e.target));
@@ -161,7 +165,11 @@ std::optional<Lattice> load_lattice(const std::filesystem::path& file,
     v.v = r.vec();
   }
   lattice.edges.resize(n);
-  for (auto& edges : lattice.edges) {
+  std::vector<std::vector<LatticeEdge>*> lists;
+  for (auto& edges : lattice.edges) lists.push_back(&edges);
+  lists.push_back(&lattice.start_edges);
+  for (auto* list : lists) {
+    auto& edges = *list;
     const auto m = r.get<uint32_t>();
     if (!r.ok() || m > n * 27u) return std::nullopt;
     edges.resize(m);

@@ -11,7 +11,8 @@
 // cost(vertex i at tile k -> x); the dispersion is the largest such distance over the sample
 // set. Greedy farthest-point selection (k-centre) starts at the state at rest and repeatedly adds
 // the sample farthest from the current set. Edges join each vertex to every tiled vertex within
-// `edge_factor` times the dispersion, cheapest first, at most `max_degree` of them.
+// `edge_factor` times the dispersion, cheapest first, at most `max_degree` of them. The start of
+// a plan (vertex 0 at tile 0) has its own list: every feasible edge out of the state at rest.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -50,10 +51,11 @@ struct Lattice {
   LatticeParams params;
   std::vector<LatticeState> vertices;           // vertices[0] is the state at rest
   std::vector<std::vector<LatticeEdge>> edges;  // edges[i]: out of vertex i, by cost
+  std::vector<LatticeEdge> start_edges;         // out of the plan's start, by cost, uncapped
   double dispersion = 0;                        // over the sample set, in cost units
   bool operator==(const Lattice& o) const {
     return params.key() == o.params.key() && vertices == o.vertices && edges == o.edges &&
-           dispersion == o.dispersion;
+           start_edges == o.start_edges && dispersion == o.dispersion;
   }
 };
 
