@@ -4,6 +4,7 @@
 #include "mpbench/frontend/astar.hpp"
 #include "mpbench/frontend/dispersion.hpp"
 #include "mpbench/frontend/jps.hpp"
+#include "mpbench/frontend/mpl.hpp"
 #include "mpbench/frontend/rrtstar.hpp"
 #include "mpbench/frontend/sst.hpp"
 
@@ -16,6 +17,7 @@ const Registry<FrontEnd>& registry() {
       "front-end", {
                        registry_entry<FrontEnd, JpsFrontEnd>("jps"),
                        registry_entry<FrontEnd, RrtStarFrontEnd>("rrtstar"),
+                       registry_entry<FrontEnd, MplFrontEnd>("mpl"),
                        registry_entry<FrontEnd, SstFrontEnd>("sst"),
                        registry_entry<FrontEnd, DispersionFrontEnd>("dispersion"),
                        registry_entry<FrontEnd, AstarFrontEnd>("astar"),

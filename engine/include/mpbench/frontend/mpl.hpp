@@ -1,0 +1,38 @@
+#pragma once
+// Search-based planning over motion primitives (Liu, Atanasov, Mohta and Kumar, "Search-based
+// motion planning for quadrotors using linear quadratic minimum time control", IROS 2017), the
+// paper's input-space search front-end (section IV-B).
+//
+// State (p, v) of a double integrator; inputs are the constant accelerations on a uniform grid
+// of `accel_levels` values per axis in [-a_max, a_max]^3, each held for `dt`. Edge cost is the
+// LQMT cost (|u|^2 + rho) dt. A* with the admissible heuristic rho * T_min, where T_min is the
+// largest over the axes of the minimum time to come within the goal threshold along that axis
+// under |v_i| <= v_max and |a_i| <= a_max. v_max holds per axis at every instant (velocity is
+// linear in time, so checking the primitive's end suffices). Primitives are checked densely:
+// every chord between samples spaced at most one map cell apart must pass segment_free. From a
+// start at rest the reachable states lie on a lattice (positions in steps of a_step dt^2 / 2,
+// velocities in steps of a_step dt), so duplicates are pruned exactly by their lattice key.
+// Failure modes: `expansion_limit` after `max_expansions` (the lattice of a blocked goal is too
+// large to exhaust), `timeout` on the request's budget, `no_path` when the open list empties.
+#include <cstdint>
+
+#include "mpbench/core/params.hpp"
+#include "mpbench/frontend/frontend.hpp"
+
+namespace mpb {
+
+class MplFrontEnd : public FrontEnd {
+ public:
+  static ParamSpecs param_specs();
+  explicit MplFrontEnd(const ParamValues& params);
+  FrontEndResult plan(const FrontEndRequest& request) override;
+
+ private:
+  double dt_;                // s; duration of every primitive
+  int accel_levels_;         // acceleration values per axis, spread uniformly over [-a_max, a_max]
+  double rho_;               // weight of time against control effort in the LQMT cost
+  double heuristic_weight_;  // > 1 trades optimality for speed (weighted A*)
+  int64_t max_expansions_;
+};
+
+}  // namespace mpb

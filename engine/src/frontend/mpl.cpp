@@ -1,0 +1,239 @@
+#include "mpbench/frontend/mpl.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "mpbench/core/stopwatch.hpp"
+#include "mpbench/frontend/motion_primitive.hpp"
+
+namespace mpb {
+namespace {
+
+struct Node {
+  Eigen::Vector3d p, v;
+  double g;
+  int32_t parent;
+  int32_t input;  // index into the input set of the primitive that reached this node
+  bool closed;
+};
+
+struct Open {
+  double f, g;
+  int32_t node;
+};
+
+bool after(const Open& a, const Open& b) {
+  if (a.f != b.f) return a.f > b.f;
+  if (a.g != b.g) return a.g < b.g;
+  return a.node > b.node;
+}
+
+// Lattice coordinates of a state, relative to the start.
+struct Key {
+  std::array<int32_t, 6> k;
+  bool operator==(const Key& o) const { return k == o.k; }
+};
+struct KeyHash {
+  size_t operator()(const Key& key) const {
+    uint64_t h = 1469598103934665603ull;
+    for (int32_t x : key.k) h = (h ^ static_cast<uint32_t>(x)) * 1099511628211ull;
+    return static_cast<size_t>(h ^ (h >> 29));
+  }
+};
+
+// Minimum time to cover `dist` >= 0 along one axis from speed `w` towards it, accelerating at
+// most `a` up to at most `vmax` (bang then cruise; the end speed is free).
+double axis_min_time(double dist, double w, double a, double vmax) {
+  if (dist <= 0) return 0;
+  w = std::min(w, vmax);
+  const double t1 = (vmax - w) / a;
+  const double x1 = w * t1 + 0.5 * a * t1 * t1;
+  if (x1 >= dist) return (-w + std::sqrt(w * w + 2 * a * dist)) / a;
+  return t1 + (dist - x1) / vmax;
+}
+
+}  // namespace
+
+ParamSpecs MplFrontEnd::param_specs() {
+  return {
+      {"dt", 0.5, 0.05, 2.0, "s; duration of every primitive", false, {}},
+      {"accel_levels", 3, 2, 9, "acceleration values per axis over [-a_max, a_max]", true, {}},
+      {"rho", 100.0, 0.0, 1e4, "weight of time against control effort (LQMT cost)", false, {}},
+      {"heuristic_weight",
+       1.0,
+       1.0,
+       10.0,
+       "A* heuristic factor; 1 keeps the plan optimal",
+       false,
+       {}},
+      {"max_expansions",
+       100000,
+       10,
+       1e8,
+       "expansion cap; reaching it is 'expansion_limit'",
+       true,
+       {}},
+  };
+}
+
+MplFrontEnd::MplFrontEnd(const ParamValues& params)
+    : dt_(params.get("dt")),
+      accel_levels_(params.get_int("accel_levels")),
+      rho_(params.get("rho")),
+      heuristic_weight_(params.get("heuristic_weight")),
+      max_expansions_(static_cast<int64_t>(params.get("max_expansions"))) {}
+
+FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
+  const Stopwatch clock;
+  if (auto failed = check_request(request)) return *failed;
+  const VoxelMap& map = *request.map;
+  const Eigen::Vector3d start = request.problem.start, goal = request.problem.goal;
+  const double a_max = request.limits.a_max, v_max = request.limits.v_max;
+  const double radius = request.goal_threshold;
+  const double spacing = map.resolution();
+
+  // The input set: every combination of the per-axis levels.
+  const double a_step = 2 * a_max / (accel_levels_ - 1);
+  std::vector<Eigen::Vector3d> inputs;
+  for (int i = 0; i < accel_levels_; ++i)
+    for (int j = 0; j < accel_levels_; ++j)
+      for (int k = 0; k < accel_levels_; ++k)
+        inputs.emplace_back(-a_max + i * a_step, -a_max + j * a_step, -a_max + k * a_step);
+
+  const double qp = a_step * dt_ * dt_ / 2, qv = a_step * dt_;
+  auto key_of = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+    Key key;
+    for (int i = 0; i < 3; ++i) {
+      key.k[i] = static_cast<int32_t>(std::lround((p[i] - start[i]) / qp));
+      key.k[3 + i] = static_cast<int32_t>(std::lround(v[i] / qv));
+    }
+    return key;
+  };
+  auto heuristic = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+    double t = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double d = goal[i] - p[i];
+      const double toward = d >= 0 ? v[i] : -v[i];
+      t = std::max(t, axis_min_time(std::abs(d) - radius, toward, a_max, v_max));
+    }
+    return heuristic_weight_ * rho_ * t;
+  };
+
+  std::vector<Node> nodes;
+  std::unordered_map<Key, int32_t, KeyHash> index;
+  std::vector<Open> open;
+  nodes.reserve(1 << 16);
+  index.reserve(1 << 16);
+  auto push = [&](int32_t n) {
+    open.push_back({nodes[n].g + heuristic(nodes[n].p, nodes[n].v), nodes[n].g, n});
+    std::push_heap(open.begin(), open.end(), after);
+  };
+  nodes.push_back({start, Eigen::Vector3d::Zero(), 0.0, -1, -1, false});
+  index.emplace(key_of(start, Eigen::Vector3d::Zero()), 0);
+  push(0);
+
+  FrontEndResult result;
+  result.status = FrontEndStatus::no_path;
+  const int64_t budget = request.budget.iterations ? *request.budget.iterations : -1;
+  int32_t reached = -1;
+  while (!open.empty()) {
+    std::pop_heap(open.begin(), open.end(), after);
+    const Open top = open.back();
+    open.pop_back();
+    Node& node = nodes[top.node];
+    if (node.closed || top.g > node.g) continue;  // stale entry
+    if ((node.p - goal).norm() <= radius) {
+      reached = top.node;
+      break;
+    }
+    if (budget >= 0
+            ? result.expansions >= budget
+            : ((result.expansions & 63) == 0 && clock.elapsed_ms() > request.budget.time_ms)) {
+      result.status = FrontEndStatus::timeout;
+      break;
+    }
+    if (result.expansions >= max_expansions_) {
+      result.status = FrontEndStatus::expansion_limit;
+      break;
+    }
+    node.closed = true;
+    ++result.expansions;
+    const Eigen::Vector3d p = node.p, v = node.v;
+    const double g = node.g;
+    for (size_t u = 0; u < inputs.size(); ++u) {
+      const MotionPrimitive prim{p, v, inputs[u], dt_};
+      const Eigen::Vector3d v1 = prim.velocity(dt_);
+      if ((v1.array().abs() > v_max + 1e-9).any()) continue;
+      const Eigen::Vector3d p1 = prim.position(dt_);
+      if (!map.contains(p1)) continue;
+      const double g1 = g + prim.cost(rho_);
+      const Key key = key_of(p1, v1);
+      auto it = index.find(key);
+      if (it != index.end() && g1 >= nodes[it->second].g) continue;  // no better: skip the check
+      if (!prim.collision_free(map, spacing)) continue;
+      int32_t n;
+      if (it == index.end()) {
+        n = static_cast<int32_t>(nodes.size());
+        nodes.push_back({p1, v1, g1, top.node, static_cast<int32_t>(u), false});
+        index.emplace(key, n);
+      } else {
+        n = it->second;
+        nodes[n] = {p1, v1, g1, top.node, static_cast<int32_t>(u), false};  // reopened
+      }
+      push(n);
+    }
+  }
+
+  if (reached < 0) {
+    switch (result.status) {
+      case FrontEndStatus::timeout:
+        result.reason = budget >= 0 ? "expansion budget of " + std::to_string(budget) + " exhausted"
+                                    : "time budget exhausted";
+        break;
+      case FrontEndStatus::expansion_limit:
+        result.reason = "max_expansions (" + std::to_string(max_expansions_) + ") reached";
+        break;
+      default:
+        result.reason = "every primitive sequence from the start is blocked";
+    }
+    result.time_ms = clock.elapsed_ms();
+    return result;
+  }
+
+  // Unwind the primitives, then lay out states at their boundaries and waypoints at the samples
+  // the collision check used.
+  std::vector<int32_t> chain;
+  for (int32_t n = reached; n >= 0; n = nodes[n].parent) chain.push_back(n);
+  std::reverse(chain.begin(), chain.end());
+  result.status = FrontEndStatus::solved;
+  result.path.push_back(start);
+  double t = 0;
+  for (size_t k = 0; k < chain.size(); ++k) {
+    const Node& n = nodes[chain[k]];
+    TimedState s;
+    s.t = t;
+    s.p = n.p;
+    s.v = n.v;
+    if (k + 1 < chain.size())
+      s.a = inputs[static_cast<size_t>(nodes[chain[k + 1]].input)];
+    else if (n.input >= 0)
+      s.a = inputs[static_cast<size_t>(n.input)];  // the acceleration held until the end
+    result.states.push_back(s);
+    if (k + 1 < chain.size()) {
+      const MotionPrimitive prim{n.p, n.v, s.a, dt_};
+      const auto samples = prim.samples(spacing);
+      result.path.insert(result.path.end(), samples.begin() + 1, samples.end());
+      t += dt_;
+    }
+  }
+  result.duration_s = t;
+  result.length_m = path_length(result.path);
+  result.time_ms = clock.elapsed_ms();
+  return result;
+}
+
+}  // namespace mpb

@@ -1,0 +1,100 @@
+// MPL: plans follow the double-integrator dynamics exactly, respect the limits, and fail with
+// the documented statuses.
+#include <gtest/gtest.h>
+
+#include "frontend/test_maps.hpp"
+#include "mpbench/frontend/motion_primitive.hpp"
+#include "mpbench/frontend/mpl.hpp"
+#include "mpbench/frontend/registry.hpp"
+
+namespace mpb {
+namespace {
+
+std::unique_ptr<FrontEnd> mpl(const nlohmann::json& params = nlohmann::json::object()) {
+  auto made = make_frontend("mpl", params);
+  EXPECT_TRUE(made.ok());
+  return std::move(*made);
+}
+
+TEST(MotionPrimitive, SamplesFollowTheClosedFormAndEndExactly) {
+  const MotionPrimitive m{{1, 2, 3}, {1, 0, -1}, {2, -2, 0}, 0.5};
+  const auto s = m.samples(0.1);
+  ASSERT_GE(s.size(), 3u);
+  EXPECT_EQ(s.front(), m.p0);
+  EXPECT_EQ(s.back(), m.position(0.5));
+  EXPECT_TRUE(m.position(0.5).isApprox(Eigen::Vector3d(1.75, 1.75, 2.5)));
+  for (size_t k = 1; k < s.size(); ++k) EXPECT_LE((s[k] - s[k - 1]).norm(), 0.1 + 1e-12);
+  EXPECT_NEAR(m.cost(10.0), (8.0 + 10.0) * 0.5, 1e-12);
+}
+
+TEST(MotionPrimitive, CollisionCheckSeesAThinWallCrossedBetweenEnds) {
+  VoxelMap map(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(40, 10, 10));
+  test::fill_box(map, {20, 0, 0}, {20, 9, 9});
+  const MotionPrimitive m{{0.5, 0.5, 0.5}, {3, 0, 0}, {0, 0, 0}, 1.0};
+  EXPECT_FALSE(m.collision_free(map, 0.1));
+  const MotionPrimitive short_one{{0.5, 0.5, 0.5}, {1, 0, 0}, {0, 0, 0}, 1.0};
+  EXPECT_TRUE(short_one.collision_free(map, 0.1));
+}
+
+TEST(Mpl, FreeSpacePlanFollowsDynamicsAndLimits) {
+  VoxelMap map(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(100, 40, 30));
+  FrontEndRequest req;
+  req.map = &map;
+  req.problem = {{0.5, 2.0, 1.5}, {9.0, 2.5, 1.5}};
+  req.budget.iterations = 100000;
+  const FrontEndResult r = mpl()->plan(req);
+  ASSERT_TRUE(r.success()) << r.reason;
+  const double dt = 0.5;
+  ASSERT_GE(r.states.size(), 2u);
+  EXPECT_NEAR(r.duration_s, dt * (r.states.size() - 1), 1e-12);
+  for (size_t k = 0; k + 1 < r.states.size(); ++k) {
+    const TimedState &s = r.states[k], &n = r.states[k + 1];
+    EXPECT_LE((n.p - (s.p + s.v * dt + 0.5 * s.a * dt * dt)).norm(), 1e-9) << k;
+    EXPECT_LE((n.v - (s.v + s.a * dt)).norm(), 1e-9) << k;
+    EXPECT_LE(s.a.cwiseAbs().maxCoeff(), req.limits.a_max + 1e-12);
+    EXPECT_LE(n.v.cwiseAbs().maxCoeff(), req.limits.v_max + 1e-9);
+  }
+  EXPECT_TRUE(r.states.front().v.isZero());
+  EXPECT_LE((r.states.back().p - req.problem.goal).norm(), req.goal_threshold);
+  // 7.5 m with v_max 3 and a_max 2 per axis: at least 7.5 / 3 + 3 / 2 / 2... a lower bound of
+  // 2.5 s cruise; the time-optimal lattice plan needs a few primitives more, never fewer.
+  EXPECT_GE(r.duration_s, 2.5);
+  EXPECT_LE(r.duration_s, 6.0);
+}
+
+TEST(Mpl, HigherRhoNeverGivesALongerPlan) {
+  VoxelMap map(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(80, 40, 20));
+  test::fill_box(map, {40, 0, 0}, {42, 30, 19});
+  FrontEndRequest req;
+  req.map = &map;
+  req.problem = {{0.5, 0.5, 1.0}, {7.5, 0.5, 1.0}};
+  req.budget.iterations = 200000;
+  const FrontEndResult slow = mpl({{"rho", 1.0}})->plan(req);
+  const FrontEndResult fast = mpl({{"rho", 1000.0}})->plan(req);
+  ASSERT_TRUE(slow.success() && fast.success());
+  // Optimal under each cost: weighting time more cannot make the optimal plan take longer.
+  EXPECT_LE(fast.duration_s, slow.duration_s + 1e-9);
+}
+
+TEST(Mpl, ExpansionCapIsTheDocumentedFailure) {
+  VoxelMap map(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(60, 40, 20));
+  test::fill_box(map, {40, 20, 5}, {48, 28, 13});
+  test::fill_box(map, {42, 22, 7}, {46, 26, 11}, false);
+  FrontEndRequest req;
+  req.map = &map;
+  req.problem = {{0.5, 0.5, 0.5}, map.to_center({44, 24, 9})};
+  req.goal_threshold = 0.1;
+  const FrontEndResult r = mpl({{"max_expansions", 500}})->plan(req);
+  EXPECT_EQ(r.status, FrontEndStatus::expansion_limit);
+  EXPECT_EQ(r.expansions, 500);
+  req.budget.iterations = 200;
+  EXPECT_EQ(mpl()->plan(req).status, FrontEndStatus::timeout);
+}
+
+TEST(Mpl, RejectsBadParameters) {
+  EXPECT_FALSE(make_frontend("mpl", {{"dt", 5.0}}).ok());
+  EXPECT_FALSE(make_frontend("mpl", {{"levels", 3}}).ok());
+}
+
+}  // namespace
+}  // namespace mpb
