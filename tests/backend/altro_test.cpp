@@ -9,6 +9,7 @@
 #include "backend/backend_fixtures.hpp"
 #include "mpbench/backend/altro.hpp"
 #include "mpbench/backend/altro_dynamics.hpp"
+#include "mpbench/backend/altro_reference.hpp"
 #include "mpbench/corridor/corridor.hpp"
 
 namespace mpb {
@@ -62,6 +63,14 @@ TEST(AltroDynamics, ErrorStateRoundTrips) {
   EXPECT_LT((state_error(state_retract(x, dx), x) - dx).norm(), 1e-12);
 }
 
+TimedState timed(double t, const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+  TimedState s;
+  s.t = t;
+  s.p = p;
+  s.v = v;
+  return s;
+}
+
 // Axis-aligned box as a polytope: six faces.
 Polytope box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   Polytope P;
@@ -106,6 +115,45 @@ Problem1 bend_problem() {
   p.corridor.polytopes = {box({0.4, 0.4, 0.9}, {9.6, 1.6, 2.1}),
                           box({8.4, 0.4, 0.9}, {9.6, 7.6, 2.1})};
   return p;
+}
+
+TEST(AltroReference, GeometricPathGetsTrapezoidTimingAndItsPolytopes) {
+  const Problem1 p = bend_problem();  // 14 m: T = 14 / 1.8 + 0.9 = 8.68 s -> 87 intervals
+  const auto ref = build_altro_reference(p.frontend, p.corridor, RobotLimits{}, {});
+  ASSERT_TRUE(ref.ok()) << ref.error().message;
+  EXPECT_EQ(ref->knots(), 88);
+  EXPECT_FALSE(ref->has_velocity);
+  EXPECT_LT((ref->p.front() - p.frontend.path.front()).norm(), 1e-12);
+  EXPECT_LT((ref->p.back() - p.frontend.path.back()).norm(), 1e-12);
+  for (int k = 0; k < ref->knots(); ++k) {
+    const int j = ref->polytope[k];
+    EXPECT_TRUE(p.corridor.polytopes[j].contains(ref->p[k], 1e-9)) << k;
+    if (k > 0) {
+      EXPECT_GE(j, ref->polytope[k - 1]);
+      EXPECT_LE((ref->p[k] - ref->p[k - 1]).norm(), 1.8 * 0.1 + 1e-9) << k;
+    }
+  }
+  EXPECT_EQ(ref->polytope.front(), 0);
+  EXPECT_EQ(ref->polytope.back(), 1);
+}
+
+TEST(AltroReference, SparseKinodynamicStatesAreInterpolatedExactlyForConstantAcceleration) {
+  Problem1 p = straight_problem();
+  const double a = 1.5;  // x = 1 + a t^2 / 2, sampled only once a second
+  for (int i = 0; i <= 2; ++i) {
+    const double t = i;
+    p.frontend.states.push_back(timed(t, {1 + 0.5 * a * t * t, 1, 1.5}, {a * t, 0, 0}));
+  }
+  p.frontend.duration_s = 2.0;
+  const auto ref = build_altro_reference(p.frontend, p.corridor, RobotLimits{}, {});
+  ASSERT_TRUE(ref.ok()) << ref.error().message;
+  ASSERT_EQ(ref->knots(), 21);
+  EXPECT_TRUE(ref->has_velocity);
+  for (int k = 0; k < ref->knots(); ++k) {
+    const double t = 0.1 * k;
+    EXPECT_NEAR(ref->p[k].x(), 1 + 0.5 * a * t * t, 1e-12) << k;
+    EXPECT_NEAR(ref->v[k].x(), a * t, 1e-12) << k;
+  }
 }
 
 // Every knot inside its corridor (some polytope), below v_max, thrusts within the rotor bounds,
@@ -193,7 +241,7 @@ TEST(Altro, KinodynamicReferenceUsesItsDurationAndSpeedBoundHolds) {
     const double r = t / T;
     const double sx = L * (10 * std::pow(r, 3) - 15 * std::pow(r, 4) + 6 * std::pow(r, 5));
     const double vx = L / T * (30 * r * r - 60 * r * r * r + 30 * std::pow(r, 4));
-    p.frontend.states.push_back({t, {1 + sx, 1, 1.5}, {vx, 0, 0}, {0, 0, 0}});
+    p.frontend.states.push_back(timed(t, {1 + sx, 1, 1.5}, {vx, 0, 0}));
   }
   p.frontend.duration_s = T;
   p.frontend.path = {{1, 1, 1.5}, {1 + L, 1, 1.5}};
@@ -215,7 +263,7 @@ TEST(Altro, ThrustBoundsHoldWhenTheReferenceAsksForMore) {
   for (int i = 0; i <= 30; ++i) {
     const double t = 0.1 * i;
     const double z = std::min(1.0 + 3.0 * t, 6.0);
-    p.frontend.states.push_back({t, {1, 1, z}, {0, 0, i > 0 && z < 6.0 ? 3.0 : 0.0}, {0, 0, 0}});
+    p.frontend.states.push_back(timed(t, {1, 1, z}, {0, 0, i > 0 && z < 6.0 ? 3.0 : 0.0}));
   }
   p.frontend.duration_s = 3.0;
   p.frontend.path = {{1, 1, 1}, {1, 1, 6}};
@@ -263,8 +311,7 @@ TEST(Altro, InfeasibleInputsAreClearFailures) {
   expect_invalid(p, "empty path");
 
   p = straight_problem();
-  p.frontend.states = {{0, {1, 1, 1.5}, {0, 0, 0}, {0, 0, 0}},
-                       {1, {2, 1, 1.5}, {0, 0, 0}, {0, 0, 0}}};
+  p.frontend.states = {timed(0, {1, 1, 1.5}, {0, 0, 0}), timed(1, {2, 1, 1.5}, {0, 0, 0})};
   p.frontend.duration_s = 0;
   expect_invalid(p, "zero kinodynamic duration");
   p.frontend.duration_s = std::numeric_limits<double>::quiet_NaN();

@@ -116,9 +116,18 @@ Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
         ref.p.push_back(S[i].p);
         ref.v.push_back(S[i].v);
       } else {
-        const double f = std::clamp((t - S[i].t) / (S[i + 1].t - S[i].t), 0.0, 1.0);
-        ref.p.push_back(S[i].p + f * (S[i + 1].p - S[i].p));
-        ref.v.push_back(S[i].v + f * (S[i + 1].v - S[i].v));
+        // Cubic Hermite through both states' p and v: exact for double-integrator primitives
+        // with piecewise-linear velocity, and sparse states (one per primitive) stay smooth.
+        const double h = S[i + 1].t - S[i].t;
+        const double f = std::clamp((t - S[i].t) / h, 0.0, 1.0);
+        const double f2 = f * f, f3 = f2 * f;
+        const Eigen::Vector3d &p0 = S[i].p, &p1 = S[i + 1].p;
+        const Eigen::Vector3d m0 = h * S[i].v, m1 = h * S[i + 1].v;
+        ref.p.push_back((2 * f3 - 3 * f2 + 1) * p0 + (f3 - 2 * f2 + f) * m0 +
+                        (-2 * f3 + 3 * f2) * p1 + (f3 - f2) * m1);
+        ref.v.push_back(((6 * f2 - 6 * f) * p0 + (3 * f2 - 4 * f + 1) * m0 +
+                         (-6 * f2 + 6 * f) * p1 + (3 * f2 - 2 * f) * m1) /
+                        h);
       }
     }
     ref.has_velocity = true;

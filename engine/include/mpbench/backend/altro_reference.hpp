@@ -35,7 +35,8 @@ struct AltroReference {
 // Geometric rule: cruise speed v_c = cruise_fraction * v_max reached and left at a_max, so
 // T = L / v_c + v_c / a_max (or 2 sqrt(L / a_max) when the path is too short to reach v_c); the
 // path is resampled along that trapezoidal arc-length profile, stretched to a whole number of
-// knots. Kinodynamic rule: T = duration_s, the states interpolated at the knots.
+// knots. Kinodynamic rule: T = duration_s, the states interpolated at the knots (cubic Hermite
+// in p and v).
 // Errors (invalid_argument) name the bad input: empty corridor, NaN, zero duration, ...
 Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
                                              const Corridor& corridor, const RobotLimits& limits,
