@@ -1,0 +1,157 @@
+// `mpbench frontend`: run one front-end planner on a stored map (docs/frontends.md). Bad input
+// exits non-zero with a message on stderr; a planning failure is a result, printed with exit 0.
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <limits>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/command.hpp"
+#include "mpbench/frontend/registry.hpp"
+#include "mpbench/map/mpmap_io.hpp"
+
+namespace mpb::cli {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: mpbench frontend --map FILE.mpmap --planner NAME --start x,y,z --goal x,y,z\n"
+    "         [--seed S] [--budget-ms B] [--budget-iters N] [--inflate R (default 0.3)]\n"
+    "         [--goal-threshold M (default 1)] [--param key=value ...] [--json]\n"
+    "       mpbench frontend --params NAME   (the planner's parameters as JSON)";
+
+nlohmann::json parse_params(Args& args) {
+  nlohmann::json params = nlohmann::json::object();
+  for (const std::string& kv : args.options("param")) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--param takes key=value, got '" + kv + "'");
+    const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+    char* end = nullptr;
+    const double number = std::strtod(value.c_str(), &end);
+    // A number, or the name of a choice for string parameters.
+    if (!value.empty() && *end == '\0')
+      params[key] = number;
+    else
+      params[key] = value;
+  }
+  return params;
+}
+
+uint64_t parse_seed(const std::optional<std::string>& text) {
+  if (!text) return 1;
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(text->c_str(), &end, 10);
+  if (text->empty() || (*text)[0] == '-' || *end != '\0' || errno != 0)
+    throw UsageError("--seed must be a non-negative integer, got '" + *text + "'");
+  return v;
+}
+
+Eigen::Vector3d point(Args& args, const std::string& name) {
+  auto v = args.vec3(name);
+  if (!v) throw UsageError("--" + name + " x,y,z is required\n" + kUsage);
+  return *v;
+}
+
+nlohmann::json to_json(const std::string& planner, const FrontEndResult& r) {
+  nlohmann::json path = nlohmann::json::array();
+  for (const auto& p : r.path) path.push_back({p.x(), p.y(), p.z()});
+  nlohmann::json j = {{"success", r.success()},
+                      {"planner", planner},
+                      {"status", std::string(to_string(r.status))},
+                      {"failure_reason", r.success() ? "" : std::string(to_string(r.status))},
+                      {"reason", r.reason},
+                      {"time_ms", r.time_ms},
+                      {"path", path},
+                      {"length_m", r.length_m},
+                      {"expansions", r.expansions},
+                      {"duration_s", r.duration_s}};
+  if (!r.states.empty()) {
+    nlohmann::json states = nlohmann::json::array();
+    for (const auto& s : r.states)
+      states.push_back({{"t", s.t},
+                        {"p", {s.p.x(), s.p.y(), s.p.z()}},
+                        {"v", {s.v.x(), s.v.y(), s.v.z()}},
+                        {"a", {s.a.x(), s.a.y(), s.a.z()}}});
+    j["states"] = states;
+  }
+  return j;
+}
+
+void print_text(const std::string& planner, const FrontEndResult& r) {
+  std::printf("%s: %s in %.2f ms, %lld expansions\n", planner.c_str(),
+              std::string(to_string(r.status)).c_str(), r.time_ms,
+              static_cast<long long>(r.expansions));
+  if (!r.success()) {
+    std::printf("  reason: %s\n", r.reason.c_str());
+    return;
+  }
+  std::printf("  length %.3f m, %zu waypoints", r.length_m, r.path.size());
+  if (r.duration_s > 0) std::printf(", duration %.2f s, %zu states", r.duration_s, r.states.size());
+  std::printf("\n");
+  for (const auto& p : r.path) std::printf("  %.3f %.3f %.3f\n", p.x(), p.y(), p.z());
+}
+
+}  // namespace
+
+MPB_COMMAND(frontend, "plan a path with one front-end on a stored map") {
+  if (auto name = args.option("params")) {
+    args.finish();
+    auto specs = frontend_params(*name);
+    if (!specs) {
+      std::cerr << "mpbench frontend: error: " << specs.error().message << "\n";
+      return 1;
+    }
+    std::cout << describe_params(*specs).dump(2) << "\n";
+    return 0;
+  }
+  const std::string map_path = args.required("map");
+  const std::string planner = args.required("planner");
+  FrontEndRequest req;
+  req.problem.start = point(args, "start");
+  req.problem.goal = point(args, "goal");
+  req.seed = parse_seed(args.option("seed"));
+  req.budget.time_ms = args.number("budget-ms", req.budget.time_ms);
+  if (!(req.budget.time_ms > 0)) throw UsageError("--budget-ms must be positive");
+  constexpr long long kAbsent = std::numeric_limits<long long>::min();
+  if (const long long n = args.integer("budget-iters", kAbsent); n != kAbsent) {
+    if (n <= 0) throw UsageError("--budget-iters must be a positive integer");
+    req.budget.iterations = n;
+  }
+  const double inflate = args.number("inflate", 0.3);
+  if (!(inflate >= 0)) throw UsageError("--inflate must be non-negative");
+  req.goal_threshold = args.number("goal-threshold", req.goal_threshold);
+  if (!(req.goal_threshold >= 0)) throw UsageError("--goal-threshold must be non-negative");
+  const nlohmann::json params = parse_params(args);
+  const bool json = args.flag("json");
+  args.finish();
+
+  auto made = make_frontend(planner, params);
+  if (!made) {
+    std::cerr << "mpbench frontend: error: " << made.error().message << "\n";
+    return 2;
+  }
+  auto map = load_mpmap(map_path);
+  if (!map) {
+    std::cerr << "mpbench frontend: error: " << map.error().message << "\n";
+    return 1;
+  }
+  const VoxelMap inflated = map->inflated(inflate);
+  req.map = &inflated;
+  const FrontEndResult result = (*made)->plan(req);
+  if (json)
+    std::cout << to_json(planner, result).dump() << "\n";
+  else
+    print_text(planner, result);
+  // Start or goal out of the map or in an obstacle is bad input, not a planning outcome.
+  const bool bad_input = result.status == FrontEndStatus::start_in_collision ||
+                         result.status == FrontEndStatus::goal_in_collision ||
+                         result.status == FrontEndStatus::invalid_input;
+  if (bad_input) std::cerr << "mpbench frontend: error: " << result.reason << "\n";
+  return bad_input ? 1 : 0;
+}
+
+}  // namespace mpb::cli
