@@ -35,6 +35,14 @@ BENCHMARK_CAPTURE(BM_Rasterize, obstacle, "obstacle")
     ->Arg(10)
     ->Unit(benchmark::kMillisecond);
 
+// What the experiment runner does per map: generate, then grid at the planning resolution.
+void BM_GenerateAndRasterize(benchmark::State& state, const char* kind) {
+  uint64_t seed = 1;
+  for (auto _ : state) benchmark::DoNotOptimize(make(kind, seed++ % 16 + 1).rasterize(0.1));
+}
+BENCHMARK_CAPTURE(BM_GenerateAndRasterize, maze, "maze")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GenerateAndRasterize, obstacle, "obstacle")->Unit(benchmark::kMillisecond);
+
 // Inflation by 0.3 m of the 0.1 m planning map (1,000,000 cells).
 void BM_Inflate(benchmark::State& state, const char* kind) {
   const VoxelMap map = make(kind, 7).rasterize(0.1);

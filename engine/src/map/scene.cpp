@@ -60,14 +60,17 @@ Eigen::AlignedBox3d Ellipsoid::bounds() const {
 }
 
 bool ConvexPolytope::contains(const Eigen::Vector3d& p) const {
-  for (Eigen::Index k = 0; k < A.rows(); ++k)
-    if (A.row(k).dot(p) > b[k]) return false;
+  // Column-major A: row k is (A[k], A[k + n], A[k + 2n]); plain loads beat row expressions here.
+  const Eigen::Index n = A.rows();
+  const double* a = A.data();
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (a[k] * p.x() + a[k + n] * p.y() + a[k + 2 * n] * p.z() > b[k]) return false;
   return true;
 }
 
 bool Ring::contains(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d u = rotation.transpose() * (p - center);
-  const double rho = std::hypot(u.x(), u.y()) - major_radius;
+  const double rho = std::sqrt(u.x() * u.x() + u.y() * u.y()) - major_radius;
   return rho * rho + u.z() * u.z() <= minor_radius * minor_radius;
 }
 Eigen::AlignedBox3d Ring::bounds() const {
