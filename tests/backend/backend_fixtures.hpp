@@ -22,11 +22,24 @@ struct PlanningMap {
   VoxelMap inflated;  // 0.3 m, as the paper
 };
 
+// Calls f(cell index) for every cell whose centre is in [lo, hi] (clipped to the map).
+template <typename F>
+void for_cells_in_box(const VoxelMap& map, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                      F&& f) {
+  const Eigen::Vector3i top = map.dims() - Eigen::Vector3i::Ones();
+  const Eigen::Vector3i i0 = map.to_index(lo).cwiseMax(0).cwiseMin(top);
+  const Eigen::Vector3i i1 = map.to_index(hi).cwiseMax(0).cwiseMin(top);
+  for (int z = i0.z(); z <= i1.z(); ++z)
+    for (int y = i0.y(); y <= i1.y(); ++y)
+      for (int x = i0.x(); x <= i1.x(); ++x) {
+        const Eigen::Vector3i i(x, y, z);
+        const Eigen::Vector3d c = map.to_center(i);
+        if ((c.array() >= lo.array()).all() && (c.array() <= hi.array()).all()) f(i);
+      }
+}
+
 inline void fill_box(VoxelMap& map, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  for (size_t k = 0; k < map.cell_count(); ++k) {
-    const Eigen::Vector3d c = map.to_center(map.unlinear(k));
-    if ((c.array() >= lo.array()).all() && (c.array() <= hi.array()).all()) map.set_occupied(k);
-  }
+  for_cells_in_box(map, lo, hi, [&](const Eigen::Vector3i& i) { map.set_occupied(i); });
 }
 
 // Random boxes and vertical cylinders ("obstacle-like").
@@ -42,10 +55,10 @@ inline PlanningMap obstacle_map(uint64_t seed, const Eigen::Vector3d& size, int 
       fill_box(m.raw, c - half, c + half);
     } else {
       const double r = rng.uniform(0.2, 0.5);
-      for (size_t i = 0; i < m.raw.cell_count(); ++i) {
-        const Eigen::Vector3d p = m.raw.to_center(m.raw.unlinear(i));
-        if ((p.head<2>() - c.head<2>()).norm() <= r) m.raw.set_occupied(i);
-      }
+      const Eigen::Vector3d lo(c.x() - r, c.y() - r, 0), hi(c.x() + r, c.y() + r, size.z());
+      for_cells_in_box(m.raw, lo, hi, [&](const Eigen::Vector3i& i) {
+        if ((m.raw.to_center(i).head<2>() - c.head<2>()).norm() <= r) m.raw.set_occupied(i);
+      });
     }
   }
   m.inflated = m.raw.inflated(0.3);
@@ -61,11 +74,8 @@ inline PlanningMap maze_map(uint64_t seed, const Eigen::Vector3d& size, int wall
     const double x = size.x() * w / (walls + 1);
     fill_box(m.raw, {x - 0.1, 0, 0}, {x + 0.1, size.y(), size.z()});
     const double y = rng.uniform(1.0, size.y() - 1.0), z = rng.uniform(1.0, size.z() - 1.0);
-    for (size_t i = 0; i < m.raw.cell_count(); ++i) {
-      const Eigen::Vector3d p = m.raw.to_center(m.raw.unlinear(i));
-      if (std::abs(p.x() - x) < 0.2 && std::abs(p.y() - y) < 0.6 && std::abs(p.z() - z) < 0.6)
-        m.raw.set_occupied(i, false);
-    }
+    for_cells_in_box(m.raw, {x - 0.19, y - 0.59, z - 0.59}, {x + 0.19, y + 0.59, z + 0.59},
+                     [&](const Eigen::Vector3i& i) { m.raw.set_occupied(i, false); });
   }
   m.inflated = m.raw.inflated(0.3);
   return m;

@@ -1,5 +1,6 @@
 #include "mpbench/backend/registry.hpp"
 
+#include "mpbench/backend/gcopter.hpp"
 #include "mpbench/core/registry.hpp"
 
 namespace mpb {
@@ -7,14 +8,19 @@ namespace {
 
 const Registry<BackEnd>& registry() {
   static const Registry<BackEnd> kBackEnds("back-end", {
+      registry_entry<BackEnd, GcopterBackEnd>("gcopter"),
   });
   return kBackEnds;
 }
 
 }  // namespace
 
-std::vector<std::string> backend_names() { return registry().names(); }
-Result<ParamSpecs> backend_params(const std::string& name) { return registry().params(name); }
+std::vector<std::string> backend_names() {
+  return registry().names();
+}
+Result<ParamSpecs> backend_params(const std::string& name) {
+  return registry().params(name);
+}
 Result<std::unique_ptr<BackEnd>> make_backend(const std::string& name,
                                               const nlohmann::json& params) {
   return registry().make(name, params);

@@ -10,6 +10,8 @@
 namespace mpb {
 namespace {
 
+constexpr size_t kLookahead = 64;  // path points tried per kept point
+
 double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                            const Eigen::Vector3d& b) {
   const Eigen::Vector3d d = b - a;
@@ -53,15 +55,17 @@ std::vector<Eigen::Vector3d> simplify_path(const VoxelMap& map,
     if (unique.empty() || (p - unique.back()).norm() > 1e-9) unique.push_back(p);
   if (unique.size() < 2) return unique;
 
-  // Greedy: from each kept point, reach the farthest point whose skipped points all lie within
-  // merge_tolerance of the chord, provided the chord itself is collision-free.
+  // Greedy: from each kept point, reach the farthest point whose chord is collision-free and,
+  // without shortcutting, whose skipped points all lie within merge_tolerance of the chord.
   std::vector<Eigen::Vector3d> merged{unique.front()};
   size_t anchor = 0;
   while (anchor + 1 < unique.size()) {
     size_t best = anchor + 1;
-    for (size_t j = anchor + 2; j < unique.size(); ++j) {
+    // Lookahead is capped so the cost stays linear in the path length.
+    const size_t last = std::min(unique.size() - 1, anchor + kLookahead);
+    for (size_t j = anchor + 2; j <= last; ++j) {
       bool close = true;
-      for (size_t k = anchor + 1; k < j && close; ++k)
+      for (size_t k = anchor + 1; k < j && close && !options.shortcut; ++k)
         close =
             distance_to_segment(unique[k], unique[anchor], unique[j]) <= options.merge_tolerance;
       if (!close) break;

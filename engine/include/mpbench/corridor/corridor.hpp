@@ -30,6 +30,10 @@ struct CorridorOptions {
   // m; a path point closer than this to the straight line joining its kept neighbours is
   // dropped when that line is collision-free: JPS emits long runs of collinear cells.
   double merge_tolerance = 0.05;
+  // Also drop points that are not collinear whenever the chord that skips them is collision-free
+  // (line-of-sight shortcutting): grid paths zig-zag, and every extra polytope is an extra
+  // back-end piece. The chord is checked cell by cell on the inflated map.
+  bool shortcut = true;
 };
 
 // `map` is the inflated planning map; its occupied cell centres are the obstacle points.
