@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <queue>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -133,7 +135,19 @@ LatticeParams DispersionFrontEnd::lattice_params(const RobotLimits& limits) cons
 
 FrontEndResult DispersionFrontEnd::plan(const FrontEndRequest& request) {
   if (auto failed = check_request(request)) return *failed;
-  const auto lattice = cached_lattice(lattice_params(request.limits));  // offline stage
+  try {
+    return search(request, *cached_lattice(lattice_params(request.limits)));  // offline stage
+  } catch (const std::exception& e) {  // out of memory, or a failed lattice build
+    FrontEndResult result;
+    result.status = FrontEndStatus::crash;
+    result.reason = std::string("dispersion: ") + e.what();
+    return result;
+  }
+}
+
+FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
+                                          const Lattice& lattice_ref) const {
+  const Lattice* lattice = &lattice_ref;
   const Stopwatch clock;
   const VoxelMap& map = *request.map;
   const Eigen::Vector3d start = request.problem.start, goal = request.problem.goal;

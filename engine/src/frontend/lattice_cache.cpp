@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <future>
 #include <map>
@@ -211,17 +212,25 @@ std::shared_ptr<const Lattice> cached_lattice(const LatticeParams& params,
   }
   // Others wait (outside the lock) for the first caller to load or build.
   if (!builder) return future.get();
-  const auto file = lattice_cache_file(dir, params);
-  std::shared_ptr<const Lattice> lattice;
-  if (auto loaded = load_lattice(file, params)) {
-    lattice = std::make_shared<const Lattice>(std::move(*loaded));
-  } else {
-    auto built = std::make_shared<const Lattice>(build_lattice(params));
-    save_lattice(*built, file);
-    lattice = built;
+  try {
+    const auto file = lattice_cache_file(dir, params);
+    std::shared_ptr<const Lattice> lattice;
+    if (auto loaded = load_lattice(file, params)) {
+      lattice = std::make_shared<const Lattice>(std::move(*loaded));
+    } else {
+      auto built = std::make_shared<const Lattice>(build_lattice(params));
+      save_lattice(*built, file);
+      lattice = built;
+    }
+    promise.set_value(lattice);
+    return lattice;
+  } catch (...) {
+    // Waiting threads see the same exception; a later call tries again.
+    promise.set_exception(std::current_exception());
+    std::lock_guard lock(mutex);
+    memory.erase(key);
+    throw;
   }
-  promise.set_value(lattice);
-  return lattice;
 }
 
 }  // namespace mpb

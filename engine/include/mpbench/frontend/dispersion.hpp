@@ -22,6 +22,8 @@ class DispersionFrontEnd : public FrontEnd {
   LatticeParams lattice_params(const RobotLimits& limits) const;
 
  private:
+  FrontEndResult search(const FrontEndRequest& request, const Lattice& lattice) const;
+
   LatticeParams lattice_;  // v_max and a_max are filled in from each request
   double heuristic_weight_;
   int64_t max_expansions_;
