@@ -325,6 +325,20 @@ TEST(Altro, InfeasibleInputsAreClearFailures) {
   EXPECT_EQ(altro.optimize(none).status, BackEndStatus::invalid_input);
 }
 
+// A corridor that stops 5 m short of the goal: no feasible trajectory reaches it, so the result
+// must not be `solved`, and the solve ends by its caps.
+TEST(Altro, CorridorThatMissesTheGoalIsNotSolved) {
+  Problem1 p = straight_problem();
+  p.corridor.polytopes = {box({0.5, 0.5, 1.0}, {6.0, 1.5, 2.0})};
+  p.corridor.path = {};
+  AltroBackEnd altro{AltroOptions{}};
+  const BackEndResult r = altro.optimize(p.request());
+  EXPECT_NE(r.status, BackEndStatus::solved);
+  EXPECT_FALSE(r.reason.empty());
+  EXPECT_LE(r.iterations, AltroOptions{}.max_iterations);
+  EXPECT_FALSE(r.trajectory.empty());  // the best attempt is still returned for viewing
+}
+
 TEST(Altro, ParamsResolveToTheDefaults) {
   const auto values = resolve_params(AltroBackEnd::param_specs(), nullptr, "altro");
   ASSERT_TRUE(values.ok()) << values.error().message;
