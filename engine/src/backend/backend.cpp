@@ -4,12 +4,18 @@ namespace mpb {
 
 std::string_view to_string(BackEndStatus status) {
   switch (status) {
-    case BackEndStatus::solved: return "solved";
-    case BackEndStatus::infeasible: return "infeasible";
-    case BackEndStatus::max_iterations: return "max_iterations";
-    case BackEndStatus::constraint_violation: return "constraint_violation";
-    case BackEndStatus::invalid_input: return "invalid_input";
-    case BackEndStatus::crash: return "crash";
+    case BackEndStatus::solved:
+      return "solved";
+    case BackEndStatus::infeasible:
+      return "infeasible";
+    case BackEndStatus::max_iterations:
+      return "max_iterations";
+    case BackEndStatus::constraint_violation:
+      return "constraint_violation";
+    case BackEndStatus::invalid_input:
+      return "invalid_input";
+    case BackEndStatus::crash:
+      return "crash";
   }
   return "crash";
 }

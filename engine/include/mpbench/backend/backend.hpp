@@ -23,7 +23,7 @@ enum class BackEndStatus {
 std::string_view to_string(BackEndStatus status);
 
 struct BackEndRequest {
-  const VoxelMap* map = nullptr;      // the inflated planning map
+  const VoxelMap* map = nullptr;  // the inflated planning map
   const Corridor* corridor = nullptr;
   const FrontEndResult* frontend = nullptr;  // path, and states for kinodynamic front-ends
   Problem problem;
