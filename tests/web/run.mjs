@@ -4,7 +4,8 @@
 // Chromium (playwright-core + /usr/bin/chromium + SwiftShader WebGL), no mocks.
 //
 //   MPBENCH_BINARY=build/mpbench MPBENCH_ARTIFACTS=/tmp/shots node tests/web/run.mjs
-//   MPBENCH_E2E_SKIP_PERF=1 ...   skips the 2,000-map / 20,000-trial timing part
+//   MPBENCH_E2E_SKIP_PERF=1 ...         skips the 2,000-map / 20,000-trial timing part
+//   MPBENCH_E2E_SKIP_FUNCTIONAL=1 ...   runs only that part
 //
 // Prints "N passed, M failed" last and exits non-zero on any failure.
 import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
@@ -36,9 +37,11 @@ watchdog.unref();
 try {
   browser = await launchBrowser();
   const ctx = { suite, browser, artifacts, work, binary, api, startServer, servers };
-  const server = await startServer({ binary, db: join(work, 'e2e.db'), log: join(artifacts, 'e2e-server.log') });
-  servers.push(server);
-  await functionalChecks({ ...ctx, base: server.url });
+  if (process.env.MPBENCH_E2E_SKIP_FUNCTIONAL !== '1') {
+    const server = await startServer({ binary, db: join(work, 'e2e.db'), log: join(artifacts, 'e2e-server.log') });
+    servers.push(server);
+    await functionalChecks({ ...ctx, base: server.url });
+  }
   if (process.env.MPBENCH_E2E_SKIP_PERF !== '1') await performanceChecks(ctx);
 } catch (err) {
   await suite.check('e2e setup', () => { throw err; });

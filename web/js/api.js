@@ -45,7 +45,40 @@ function url(path, query) {
   return `${base}${path}${qs ? '?' + qs : ''}`;
 }
 
-async function request(method, path, { query, body, signal } = {}) {
+// Early requests: while a page's modules are still loading, the router starts the requests
+// that page will make first (prefetch below); the page's identical GET then takes the
+// in-flight promise instead of asking again. Entries expire, so nothing stale is ever served.
+const early = new Map(); // url -> {promise, at}
+const earlyTtlMs = 5000;
+let prefetching = false;
+
+export function prefetch(calls) {
+  prefetching = true;
+  try {
+    calls();
+  } finally {
+    prefetching = false;
+  }
+}
+
+function request(method, path, options = {}) {
+  if (method !== 'GET') return send(method, path, options);
+  const key = url(path, options.query);
+  if (prefetching) {
+    const promise = send(method, path, options);
+    promise.catch(() => {}); // the page sees the error when it takes the promise
+    early.set(key, { promise, at: Date.now() });
+    return promise;
+  }
+  const hit = early.get(key);
+  if (hit) {
+    early.delete(key);
+    if (Date.now() - hit.at < earlyTtlMs) return hit.promise;
+  }
+  return send(method, path, options);
+}
+
+async function send(method, path, { query, body, signal } = {}) {
   const init = { method, signal, headers: {} };
   if (body !== undefined) {
     init.headers['content-type'] = 'application/json';

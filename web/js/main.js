@@ -2,7 +2,9 @@
 // changes of the same page to its update() so plots and the 3-D scene are updated in place
 // rather than rebuilt.
 import { parseHash } from './state.js';
-import { getHealth } from './api.js';
+import {
+  getEcs, getExperiment, getHealth, getMap, getPlanners, getSummary, getVoxels, listExperiments, prefetch,
+} from './api.js';
 import { loadPlotly } from './plotly.js';
 
 // Pages load on demand: the ECS page never downloads three.js, the experiments list never
@@ -15,6 +17,14 @@ const pages = {
 };
 // Pages whose first paint is a plot start Plotly before their own module arrives.
 const plotFirst = new Set(['ecs']);
+// The first requests of each page, started before its module graph has loaded (must match what
+// the page asks for; api.js hands the in-flight responses over).
+const firstRequests = {
+  experiments: () => { listExperiments(); getPlanners(); },
+  experiment: (v) => { getExperiment(v.id); getSummary(v.id, v.params); },
+  ecs: (v) => { getEcs({ experimentId: v.params.experiment ?? undefined }); },
+  map: (v) => { getMap(v.id); getVoxels(v.id); },
+};
 const root = document.getElementById('app');
 let current = null; // {page, id, instance}
 let routing = 0; // guards against a slow page module finishing after a newer route
@@ -29,6 +39,7 @@ async function route() {
     return;
   }
   const token = ++routing;
+  prefetch(() => firstRequests[view.page](view));
   if (plotFirst.has(view.page)) loadPlotly().catch(() => {});
   const module = await pages[view.page]();
   if (token !== routing) return;
