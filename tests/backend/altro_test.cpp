@@ -10,6 +10,7 @@
 #include "mpbench/backend/altro.hpp"
 #include "mpbench/backend/altro_dynamics.hpp"
 #include "mpbench/backend/altro_reference.hpp"
+#include "mpbench/backend/registry.hpp"
 #include "mpbench/corridor/corridor.hpp"
 
 namespace mpb {
@@ -337,6 +338,18 @@ TEST(Altro, CorridorThatMissesTheGoalIsNotSolved) {
   EXPECT_FALSE(r.reason.empty());
   EXPECT_LE(r.iterations, AltroOptions{}.max_iterations);
   EXPECT_FALSE(r.trajectory.empty());  // the best attempt is still returned for viewing
+}
+
+TEST(Altro, RegisteredByName) {
+  auto made = make_backend("altro", {{"dt", 0.05}});
+  ASSERT_TRUE(made.ok()) << made.error().message;
+  const Problem1 p = straight_problem();
+  const BackEndResult r = (*made)->optimize(p.request());
+  EXPECT_EQ(r.status, BackEndStatus::solved) << r.reason;
+  // dt = 0.05 doubles the knots of the default spacing: 6.46 s -> 130 intervals.
+  EXPECT_NEAR(r.trajectory.duration(), 6.5, 1e-9);
+  EXPECT_EQ(r.trajectory.pieces(), 130);
+  EXPECT_FALSE(make_backend("altro", {{"no_such_knob", 1}}).ok());
 }
 
 TEST(Altro, ParamsResolveToTheDefaults) {

@@ -1,5 +1,6 @@
 #include "mpbench/backend/registry.hpp"
 
+#include "mpbench/backend/altro.hpp"
 #include "mpbench/backend/gcopter.hpp"
 #include "mpbench/core/registry.hpp"
 
@@ -9,6 +10,7 @@ namespace {
 const Registry<BackEnd>& registry() {
   static const Registry<BackEnd> kBackEnds("back-end", {
       registry_entry<BackEnd, GcopterBackEnd>("gcopter"),
+      registry_entry<BackEnd, AltroBackEnd>("altro"),
   });
   return kBackEnds;
 }
