@@ -101,7 +101,7 @@ Result<Environment> environment_for_map(const VoxelMap& map) {
   if (!env) return env.error();
   // The regenerated box must hold the stored grid (the grid may round the size up).
   const double tol = map.resolution() + 1e-9;
-  if (!env->origin.isApprox(map.origin(), 1e-9) && (env->origin - map.origin()).norm() > 1e-9)
+  if ((env->origin - map.origin()).norm() > 1e-9)
     return Error{"invalid_argument", "map record does not match the map: origin differs"};
   if (((env->size - map.size()).array().abs() > tol).any())
     return Error{"invalid_argument", "map record does not match the map: size differs"};

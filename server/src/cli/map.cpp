@@ -118,7 +118,11 @@ int run_ecs(Args& args) {
   if (!env) return fail(env.error());
   const Ecs ecs = compute_ecs(env->rasterize(radius));
   if (json) {
-    std::cout << to_json(ecs).dump() << "\n";
+    // In the documented key order (nlohmann::json would sort them).
+    const nlohmann::ordered_json j{{"density", ecs.density},     {"clutter", ecs.clutter},
+                                   {"structure", ecs.structure}, {"radius", ecs.radius},
+                                   {"cells", ecs.cells},         {"occupied", ecs.occupied}};
+    std::cout << j.dump() << "\n";
   } else {
     std::cout << "density   " << ecs.density << "\nclutter   " << ecs.clutter << "\nstructure "
               << ecs.structure << "\nradius    " << ecs.radius << " m\ncells     " << ecs.cells
@@ -168,9 +172,13 @@ int run_problems(Args& args) {
   const VoxelMap inflated = map->inflated(inflation);
   const auto problems =
       sample_problems(inflated, map->record, static_cast<int>(count), seed, min_distance);
-  nlohmann::json out = nlohmann::json::array();
-  for (const auto& p : problems)
-    out.push_back({{"start", vec_json(p.start)}, {"goal", vec_json(p.goal)}});
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const auto& p : problems) {
+    nlohmann::ordered_json item;  // start before goal, as documented
+    item["start"] = {p.start.x(), p.start.y(), p.start.z()};
+    item["goal"] = {p.goal.x(), p.goal.y(), p.goal.z()};
+    out.push_back(item);
+  }
   std::cout << out.dump() << "\n";
   if (static_cast<long long>(problems.size()) < count)
     std::cerr << "mpbench map problems: found " << problems.size() << " of " << count
