@@ -21,7 +21,8 @@ constexpr double kTie = 1e-9;               // cells; equal-cost arrivals within
 struct DirTables {
   std::array<Eigen::Vector3i, kDirs> d;
   std::array<double, kDirs> cost;
-  std::array<uint32_t, kDirs> subs;  // natural successors, excluding the direction itself
+  std::array<uint32_t, kDirs> subs;   // natural successors, excluding the direction itself
+  std::array<uint32_t, kDirs> ahead;  // directions with no component against this one
   std::array<std::vector<Eigen::Vector3i>, kDirs> box;   // cells a move sweeps, target included
   std::array<std::vector<Eigen::Vector3i>, kDirs> perp;  // offsets w with w_i = 0 where d_i != 0
 
@@ -51,6 +52,9 @@ struct DirTables {
       cost[k] = std::sqrt(static_cast<double>(d[k].cwiseAbs().sum()));
       box[k] = contained(d[k]);
       subs[k] = 0;
+      ahead[k] = 0;
+      for (int m = 0; m < kDirs; ++m)
+        if ((d[m].array() * d[k].array() >= 0).all()) ahead[k] |= 1u << m;
       for (const auto& s : box[k])
         if (s != d[k]) subs[k] |= 1u << index(s);
       for (int m = 0; m < kDirs; ++m) {
@@ -149,8 +153,9 @@ bool GridSearch::has_forced(int32_t n, int dir) const {
 }
 
 // Natural successors are the arrival direction and the directions it contains. A jump point with
-// a forced neighbour takes every direction: several forced offsets can combine into a diagonal
-// that no single offset's rule names, and jump points are few, so completeness wins here.
+// a forced neighbour also takes every direction that does not turn back against the arrival:
+// several forced offsets can combine into a diagonal that no single offset's rule names, so the
+// forced set is taken whole rather than per offset.
 uint32_t GridSearch::jps_successors(int32_t n, uint32_t arrival_mask) const {
   constexpr uint32_t kAll = (1u << kDirs) - 1;
   if (arrival_mask & kRootBit) return kAll;
@@ -158,8 +163,8 @@ uint32_t GridSearch::jps_successors(int32_t n, uint32_t arrival_mask) const {
   uint32_t succ = 0;
   for (int dir = 0; dir < kDirs; ++dir) {
     if (!(arrival_mask & (1u << dir))) continue;
-    if (has_forced(n, dir)) return kAll;
     succ |= (1u << dir) | t.subs[dir];
+    if (has_forced(n, dir)) succ |= t.ahead[dir];
   }
   return succ;
 }
