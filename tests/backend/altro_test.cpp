@@ -425,6 +425,14 @@ TEST(AltroBenchmark, DISABLED_DefaultMaps) {
         runs.push_back(sol.result.time_ms);
       }
       std::sort(runs.begin(), runs.end());
+      // Between the knots: the Trajectory's distance outside the corridor (union of polytopes).
+      double between = 0;
+      for (const auto& smp : sol.result.trajectory.sample(0.01)) {
+        double best = INFINITY;
+        for (const Polytope& poly : corridor->polytopes)
+          best = std::min(best, poly.violation(smp.p));
+        between = std::max(between, best);
+      }
       BackEndResult& r = sol.result;
       r.time_ms = runs[2];
       ++problems;
@@ -433,10 +441,11 @@ TEST(AltroBenchmark, DISABLED_DefaultMaps) {
       ms.push_back(r.time_ms);
       std::printf(
           "%s seed %2d: %-14s %6.2f ms %3d it (%2d bw %2d fw %d AL) viol %.1e goal %.3f m  "
-          "T %4.1f s  %zu polytopes\n",
+          "T %4.1f s  %zu polytopes  between knots %.3f m\n",
           kind, static_cast<int>(seed), std::string(to_string(r.status)).c_str(), r.time_ms,
           r.iterations, sol.work.backward_passes, sol.work.rollouts, sol.outer_iterations,
-          r.max_violation, sol.goal_error, r.trajectory.duration(), corridor->polytopes.size());
+          r.max_violation, sol.goal_error, r.trajectory.duration(), corridor->polytopes.size(),
+          between);
     }
     std::sort(ms.begin(), ms.end());
     std::printf("%s: %d/%d solved, median %.2f ms, max %.2f ms, mean iterations %.1f\n", kind,
