@@ -22,8 +22,7 @@ Eigen::Vector4d rotor_thrusts(const QuadrotorParams& params, const Eigen::Vector
   const double T = u[0], tx = u[1], ty = u[2], tz = u[3];
   const double even = 0.5 * (T - tz / c);  // f0 + f2
   const double odd = 0.5 * (T + tz / c);   // f1 + f3
-  return {0.5 * (even - ty / l), 0.5 * (odd + tx / l), 0.5 * (even + ty / l),
-          0.5 * (odd - tx / l)};
+  return {0.5 * (even - ty / l), 0.5 * (odd + tx / l), 0.5 * (even + ty / l), 0.5 * (odd - tx / l)};
 }
 
 QuadrotorStateDot quadrotor_dynamics(const QuadrotorParams& params, const QuadrotorState& x,
@@ -32,8 +31,7 @@ QuadrotorStateDot quadrotor_dynamics(const QuadrotorParams& params, const Quadro
   const Eigen::Vector3d J = params.inertia;
   QuadrotorStateDot d;
   d.p_dot = x.v;
-  d.v_dot = x.q * Eigen::Vector3d(0, 0, u[0] / params.mass) -
-            Eigen::Vector3d(0, 0, params.gravity);
+  d.v_dot = x.q * Eigen::Vector3d(0, 0, u[0] / params.mass) - Eigen::Vector3d(0, 0, params.gravity);
   const Eigen::Vector3d Jw = J.cwiseProduct(x.w);
   d.w_dot = (u.tail<3>() - x.w.cross(Jw)).cwiseQuotient(J);
   const Eigen::Quaterniond qw = x.q * Eigen::Quaterniond(0, x.w.x(), x.w.y(), x.w.z());

@@ -16,14 +16,15 @@
 namespace mpb {
 
 struct QuadrotorParams {
-  double mass = 1.5;                              // kg (paper)
-  double gravity = 9.81;                          // m/s^2
-  Eigen::Vector3d inertia{0.0213, 0.0213, 0.0382};  // kg m^2, principal moments of a 250-class frame
-  double arm_length = 0.17;                       // m, rotor centre to body centre
-  double torque_coefficient = 0.016;              // m, yaw torque per newton of rotor thrust
-  double max_thrust = 31.0;                       // N in total: 7.75 N per rotor (paper)
-  double min_rotor_speed = 0.0;                   // rad/s
-  double max_rotor_speed = 2500.0;                // rad/s at which a rotor gives max_thrust / 4
+  double mass = 1.5;      // kg (paper)
+  double gravity = 9.81;  // m/s^2
+  Eigen::Vector3d inertia{0.0213, 0.0213,
+                          0.0382};    // kg m^2, principal moments of a 250-class frame
+  double arm_length = 0.17;           // m, rotor centre to body centre
+  double torque_coefficient = 0.016;  // m, yaw torque per newton of rotor thrust
+  double max_thrust = 31.0;           // N in total: 7.75 N per rotor (paper)
+  double min_rotor_speed = 0.0;       // rad/s
+  double max_rotor_speed = 2500.0;    // rad/s at which a rotor gives max_thrust / 4
   double k_thrust() const { return max_thrust / 4.0 / (max_rotor_speed * max_rotor_speed); }
   double rotor_max_thrust() const { return max_thrust / 4.0; }
   double hover_thrust() const { return mass * gravity / 4.0; }  // per rotor
