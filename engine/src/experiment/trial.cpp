@@ -169,11 +169,11 @@ void evaluate(const ExperimentSpec& spec, const MapInstance& map, const Trajecto
   }
   if (collision.collision) {
     char where[64];
-    std::snprintf(where, sizeof where, "collision at t = %.2f s", collision.t_first);
+    std::snprintf(where, sizeof where, "collision: first contact at t = %.2f s", collision.t_first);
     fail(line, "collision", where);
   } else if (!limits.within(spec.robot)) {
     char what[128];
-    std::snprintf(what, sizeof what, "limits exceeded: max speed %.2f m/s, thrust [%.1f, %.1f] N",
+    std::snprintf(what, sizeof what, "limits: max speed %.2f m/s, thrust [%.1f, %.1f] N",
                   limits.max_speed, limits.min_thrust, limits.max_thrust);
     fail(line, "limits", what);
   } else {
