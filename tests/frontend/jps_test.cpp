@@ -8,6 +8,8 @@
 #include "mpbench/frontend/astar.hpp"
 #include "mpbench/frontend/grid_search.hpp"
 #include "mpbench/frontend/jps.hpp"
+#include "mpbench/map/environment.hpp"
+#include "mpbench/map/problems.hpp"
 
 namespace mpb {
 namespace {
@@ -95,6 +97,30 @@ TEST(Jps, CostEqualsAstarOnRandomMaps) {
   EXPECT_EQ(compared, 120);
   EXPECT_GE(solved, 100);
   EXPECT_LT(jps_expansions, astar_expansions);
+}
+
+// The same on generated maps (6 mazes, 6 obstacle fields of 8 x 5 x 3 m, inflated by 0.3 m),
+// two problems each.
+TEST(Jps, CostEqualsAstarOnGeneratedMaps) {
+  GridSearch jps, astar;
+  int solved = 0;
+  const nlohmann::json size = {{"size_x", 8.0}, {"size_y", 5.0}, {"size_z", 3.0}};
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    auto env = generate_environment(seed % 2 ? "maze" : "obstacle", size, seed);
+    ASSERT_TRUE(env.ok()) << env.error().message;
+    const VoxelMap map = env->rasterize(0.1).inflated(0.3);
+    for (const Problem& p : sample_problems(map, env->record, 2, seed, 4.0)) {
+      const auto sc = map.to_index(p.start), gc = map.to_index(p.goal);
+      auto a = astar.search(map, sc, gc, GridExpansion::astar, 1e9, -1);
+      auto j = jps.search(map, sc, gc, GridExpansion::jps, 1e9, -1);
+      ASSERT_EQ(a.status, FrontEndStatus::solved) << "seed " << seed;  // problems are connected
+      ASSERT_EQ(j.status, FrontEndStatus::solved) << "seed " << seed;
+      EXPECT_NEAR(j.cost, a.cost, 1e-9) << "seed " << seed;
+      EXPECT_LT(j.expansions, a.expansions) << "seed " << seed;
+      ++solved;
+    }
+  }
+  EXPECT_GE(solved, 20);
 }
 
 TEST(Jps, WaypointSegmentsAreCollisionFreeAndCostMatchesLength) {
