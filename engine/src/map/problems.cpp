@@ -51,22 +51,57 @@ bool connected(const VoxelMap& inflated, const Eigen::Vector3d& a, const Eigen::
 }
 
 std::vector<int32_t> free_components(const VoxelMap& inflated) {
-  std::vector<int32_t> label(inflated.cell_count(), -2);  // -2: free, not yet labelled
-  for (size_t k = 0; k < label.size(); ++k)
-    if (inflated.occupied(k)) label[k] = -1;
+  // Two-pass labelling with union-find (one pass over the grid, no queue): each free cell is
+  // joined to its 13 already-visited 26-neighbours; the smaller index becomes the root, so a
+  // component's root is its lowest linear index. parent < 0 marks an occupied cell.
+  const Eigen::Vector3i& d = inflated.dims();
+  const size_t nx = static_cast<size_t>(d.x()), ny = static_cast<size_t>(d.y());
+  const size_t n = inflated.cell_count();
+  std::vector<int32_t> parent(n);
+  auto find = [&](int32_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  auto unite = [&](int32_t a, int32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a < b)
+      parent[b] = a;
+    else if (b < a)
+      parent[a] = b;
+  };
+  size_t k = 0;
+  for (int z = 0; z < d.z(); ++z)
+    for (int y = 0; y < d.y(); ++y)
+      for (int x = 0; x < d.x(); ++x, ++k) {
+        if (inflated.occupied(k)) {
+          parent[k] = -1;
+          continue;
+        }
+        parent[k] = static_cast<int32_t>(k);
+        // The neighbours that come earlier in linear order: the 9 of the plane below, the 3 of
+        // the row behind, and the one to the left.
+        for (int dz = -1; dz <= 0; ++dz) {
+          if (z + dz < 0) continue;
+          for (int dy = -1; dy <= (dz < 0 ? 1 : 0); ++dy) {
+            if (y + dy < 0 || y + dy >= d.y()) continue;
+            for (int dx = -1; dx <= ((dz < 0 || dy < 0) ? 1 : -1); ++dx) {
+              if (x + dx < 0 || x + dx >= d.x()) continue;
+              const size_t m =
+                  static_cast<size_t>(x + dx) +
+                  nx * (static_cast<size_t>(y + dy) + ny * static_cast<size_t>(z + dz));
+              if (parent[m] >= 0) unite(static_cast<int32_t>(k), static_cast<int32_t>(m));
+            }
+          }
+        }
+      }
+  // Second pass: roots get labels 0, 1, ... in order of first appearance (= lowest index).
+  std::vector<int32_t> label(n, -1);
   int32_t next = 0;
-  std::vector<size_t> queue;
-  for (size_t s = 0; s < label.size(); ++s) {
-    if (label[s] != -2) continue;
-    queue.assign(1, s);
-    label[s] = next;
-    for (size_t head = 0; head < queue.size(); ++head)
-      for_each_neighbour(inflated.dims(), inflated.unlinear(queue[head]), [&](size_t n) {
-        if (label[n] != -2) return;
-        label[n] = next;
-        queue.push_back(n);
-      });
-    ++next;
+  for (size_t c = 0; c < n; ++c) {
+    if (parent[c] < 0) continue;
+    const int32_t root = find(static_cast<int32_t>(c));
+    label[c] = root == static_cast<int32_t>(c) ? next++ : label[root];
   }
   return label;
 }
