@@ -56,6 +56,12 @@ std::optional<ExperimentRow> get_experiment(Connection& c, int64_t id) {
   return read_row(st);
 }
 
+bool experiment_exists(Connection& c, int64_t id) {
+  Statement st(c, "SELECT 1 FROM experiments WHERE id = ?");
+  st.bind(1, id);
+  return st.step();
+}
+
 std::vector<ExperimentRow> list_experiments(Connection& c) {
   Statement st(c, std::string(kSelect) + "ORDER BY e.id DESC");
   std::vector<ExperimentRow> out;

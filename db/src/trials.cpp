@@ -185,17 +185,14 @@ int64_t count_trials_matching(Connection& c, int64_t experiment_id, const TrialF
   return st.int64(0);
 }
 
-std::pair<int64_t, int64_t> trials_version(Connection& c, int64_t experiment_id) {
-  // Two statements rather than "?1 = 0 OR ...", which would defeat the index.
-  if (experiment_id == 0) {
-    Statement st(c, "SELECT COUNT(*), COALESCE(MAX(id), 0) FROM trials");
-    st.step();
-    return {st.int64(0), st.int64(1)};
-  }
-  Statement st(c, "SELECT COUNT(*), COALESCE(MAX(id), 0) FROM trials WHERE experiment_id = ?");
-  st.bind(1, experiment_id);
+std::string results_version(Connection& c) {
+  Statement st(c,
+               "SELECT (SELECT COALESCE(MAX(seq), 0) FROM sqlite_sequence WHERE name = 'trials'), "
+               "(SELECT COALESCE(MAX(seq), 0) FROM sqlite_sequence WHERE name = 'experiments'), "
+               "(SELECT COUNT(*) FROM experiments)");
   st.step();
-  return {st.int64(0), st.int64(1)};
+  return std::to_string(st.int64(0)) + ":" + std::to_string(st.int64(1)) + ":" +
+         std::to_string(st.int64(2));
 }
 
 void put_trajectory(Connection& c, int64_t trial_id, const nlohmann::json& artifacts) {

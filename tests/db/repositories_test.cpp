@@ -33,7 +33,7 @@ MapRow sample_map(const std::string& uid) {
 
 json sample_line(const std::string& map_uid, int problem, const std::string& fe,
                  const std::string& be, bool success) {
-  return {{"map_id", map_uid},
+  return {{"map_uid", map_uid},
           {"map_index", 0},
           {"map_kind", "maze"},
           {"map_seed", 42},
@@ -249,13 +249,12 @@ TEST(TrialRepository, FiltersPagesAndVersions) {
     TrialFilter after;
     after.after = one[0]["id"].get<int64_t>();
     EXPECT_EQ(list_trials(c, e.id, after).size(), 2u);
-    EXPECT_EQ(trials_version(c, e.id).first, 4);
   });
-  auto before = db.read([&](Connection& c) { return trials_version(c, 0); });
+  auto before = db.read([&](Connection& c) { return results_version(c); });
   db.write([&](Connection& c) {
     insert_trial(c, e.id, std::nullopt, std::nullopt, sample_line("m", 9, "jps", "altro", false));
   });
-  EXPECT_NE(db.read([&](Connection& c) { return trials_version(c, 0); }), before);
+  EXPECT_NE(db.read([&](Connection& c) { return results_version(c); }), before);
 }
 
 TEST(TrajectoryRepository, CompressedRoundTrip) {

@@ -44,10 +44,6 @@ db::TrialFilter filter_of(const httplib::Request& req) {
   return f;
 }
 
-std::string version_text(std::pair<int64_t, int64_t> v) {
-  return std::to_string(v.first) + ":" + std::to_string(v.second);
-}
-
 }  // namespace
 
 void list_trials(App& app, const httplib::Request& req, httplib::Response& res) {
@@ -70,8 +66,8 @@ void get_summary(App& app, const httplib::Request& req, httplib::Response& res) 
   f.after = 0;
   const std::string key =
       "summary:" + std::to_string(id) + ":" + f.map_kind + ":" + f.frontend + ":" + f.backend;
-  const auto version = app.db.read([&](db::Connection& c) { return db::trials_version(c, id); });
-  const std::string body = app.cache.get(key, version_text(version), [&] {
+  const auto version = app.db.read([&](db::Connection& c) { return db::results_version(c); });
+  const std::string body = app.cache.get(key, version, [&] {
     const auto lines = app.db.read([&](db::Connection& c) { return db::trial_lines(c, id, f); });
     auto summary = summarize_lines(lines);
     summary["experiment_id"] = id;
@@ -141,9 +137,8 @@ void get_ecs(App& app, const httplib::Request& req, httplib::Response& res) {
   const int64_t id = query_int(req, "experiment_id", 0, 0, INT64_MAX);
   if (id != 0) require_experiment(app, id);
   std::string version;
-  app.db.read([&](db::Connection& c) {
-    version = version_text(db::trials_version(c, id)) + "/" + db::maps_version(c);
-  });
+  app.db.read(
+      [&](db::Connection& c) { version = db::results_version(c) + "/" + db::maps_version(c); });
   const std::string body = app.cache.get("ecs:" + std::to_string(id), version, [&] {
     return app.db.read([&](db::Connection& c) { return db::ecs_scatter(c, id); }).dump();
   });

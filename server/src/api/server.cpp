@@ -27,6 +27,9 @@ Server::Server(ServerConfig config) : impl_(std::make_unique<Impl>(std::move(con
   http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   http.set_payload_max_length(impl_->app.config.max_body_bytes);
   http.set_keep_alive_max_count(1000);
+  // httplib writes headers and body separately; with Nagle's algorithm a small response then
+  // waits for the client's delayed ACK (~40 ms). Latency matters more than packet count here.
+  http.set_tcp_nodelay(true);
   register_routes(http, impl_->app);
 }
 

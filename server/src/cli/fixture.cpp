@@ -58,6 +58,8 @@ MPB_COMMAND(fixture,
 
   mpb::db::Database db(db_path);
   db.write([&](mpb::db::Connection& c) {
+    // One big transaction: a larger page cache keeps SQLite from spilling it to the WAL early.
+    c.exec("PRAGMA cache_size=-131072");
     mpb::db::ExperimentRow e;
     e.name = name;
     e.spec = {{"name", name},

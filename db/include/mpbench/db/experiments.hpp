@@ -28,6 +28,7 @@ struct ExperimentRow {
 int64_t insert_experiment(Connection& c, ExperimentRow& e);
 std::optional<ExperimentRow> get_experiment(Connection& c, int64_t id);
 std::vector<ExperimentRow> list_experiments(Connection& c);  // newest first
+bool experiment_exists(Connection& c, int64_t id);           // without counting its trials
 // The most recent experiment of that name (imports attach to it).
 std::optional<int64_t> find_experiment_id(Connection& c, const std::string& name);
 // Sets the status and the matching timestamp (started for running, finished for a final one).

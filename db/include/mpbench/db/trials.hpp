@@ -47,9 +47,10 @@ std::vector<nlohmann::json> list_trials(Connection& c, int64_t experiment_id, co
 // The stored result lines, in id order, for summaries (filters as list_trials, no paging).
 std::vector<nlohmann::json> trial_lines(Connection& c, int64_t experiment_id, const TrialFilter& f);
 int64_t count_trials_matching(Connection& c, int64_t experiment_id, const TrialFilter& f);
-// Cheap fingerprint that changes whenever the experiment's trials change (count, max id; ids
-// are never reused thanks to AUTOINCREMENT). experiment_id 0: all trials.
-std::pair<int64_t, int64_t> trials_version(Connection& c, int64_t experiment_id);
+// A fingerprint that changes whenever any trial is added or any experiment is added or deleted
+// (the only ways a trial set changes), read in O(1) from sqlite_sequence: trial ids are
+// AUTOINCREMENT and never reused. Response caches key on it.
+std::string results_version(Connection& c);
 
 // artifacts_to_json of a trial, stored zlib-compressed.
 void put_trajectory(Connection& c, int64_t trial_id, const nlohmann::json& artifacts);
