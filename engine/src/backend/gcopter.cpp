@@ -56,6 +56,8 @@ Eigen::VectorXd initial_durations(const std::vector<Eigen::Vector3d>& path, cons
   return T;
 }
 
+constexpr int kSolverAttempts = 4;  // one solve plus up to three restarts
+
 // LBFGSpp calls f(x, grad); this remembers the best point seen, because its line searches
 // throw on failure after moving x.
 struct Objective {
@@ -351,13 +353,24 @@ BackEndResult GcopterBackEnd::optimize(const BackEndRequest& request) {
   double fx = 0;
   std::string solver_note;
   bool capped = false;
-  try {
-    result.iterations = solver.minimize(objective, x, fx);
-    capped = result.iterations >= options_.max_iterations;
-  } catch (const std::exception& e) {
-    // A failed line search near a kink of the penalties: the best point so far stands, and the
-    // feasibility check below decides.
-    solver_note = std::string(" (line search stopped early: ") + e.what() + ")";
+  // LBFGSpp's line searches throw when the quasi-Newton direction stops being a descent
+  // direction, which happens near the kinks of the smoothed penalties. Restart from the best
+  // point with a fresh history (a steepest-descent step), a few times, within the same cap.
+  for (int attempt = 0; attempt < kSolverAttempts; ++attempt) {
+    const int evaluations_before = objective.evaluations;
+    param.max_iterations = options_.max_iterations - result.iterations;
+    try {
+      result.iterations += solver.minimize(objective, x, fx);
+      capped = result.iterations >= options_.max_iterations;
+      solver_note.clear();
+      break;
+    } catch (const std::exception& e) {
+      // Iterations of an interrupted run are unknown; its evaluations bound them from above.
+      result.iterations += std::max(1, objective.evaluations - evaluations_before);
+      solver_note = std::string(" (line search stopped early: ") + e.what() + ")";
+      if (result.iterations >= options_.max_iterations || !std::isfinite(objective.best_f)) break;
+      x = objective.best_x;
+    }
   }
   if (!std::isfinite(objective.best_f))
     return finish(BackEndStatus::crash, "the objective was never finite" + solver_note);

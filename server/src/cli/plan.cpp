@@ -115,6 +115,7 @@ Outcome run_plan(const VoxelMap& inflated, FrontEnd& frontend, BackEnd& backend,
   const BackEndResult back = backend.optimize(breq);
   out.j["backend_ms"] = back.time_ms;
   out.j["backend_status"] = std::string(to_string(back.status));
+  out.j["backend_reason"] = back.reason;
   out.j["iterations"] = back.iterations;
   out.j["cost"] = back.cost;
   out.j["max_violation"] = back.max_violation;

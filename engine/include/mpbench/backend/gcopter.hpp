@@ -29,7 +29,7 @@ struct GcopterOptions {
   int samples_per_piece = 16;     // trapezoid intervals per piece
   int max_iterations = 1000;      // L-BFGS iteration cap (the only limit: deterministic)
   int memory = 8;                 // L-BFGS history
-  double relative_cost_tolerance = 1e-5;  // stop when |f_{k-3} - f_k| <= this * max(1, |f|)
+  double relative_cost_tolerance = 1e-4;  // stop when |f_{k-3} - f_k| <= this * max(1, |f|)
   bool optimize_time = true;              // false: durations stay at the initial allocation
   // Feasibility after the solve, checked on `check_samples_per_piece` samples per piece:
   double corridor_tolerance = 0.01;  // m outside the piece's polytope

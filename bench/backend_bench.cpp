@@ -1,0 +1,166 @@
+// Corridor and back-end benchmarks on default 20 x 10 x 5 m maze and obstacle maps at 0.1 m,
+// inflated by 0.3 m, with JPS paths (issue 4 targets on the 2-core machine: corridor <= 10 ms
+// median, gcopter <= 80 ms median, altro <= 60 ms median). MPB_BENCH_MAPS maps per kind
+// (default 5) with MPB_BENCH_PROBLEMS problems each (default 4); every problem is solved once
+// and the median and 90th percentile of wall-clock and thread CPU time are reported as
+// counters (CPU time is the honest number on a shared, loaded machine), with success rates.
+// MPB_BENCH_PARAMS_<BACKEND> holds JSON parameters for one back-end.
+//   ./build/bench/mpbench_backend_bench --benchmark_filter='Corridor|gcopter'
+#include <time.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "mpbench/backend/registry.hpp"
+#include "mpbench/core/stopwatch.hpp"
+#include "mpbench/corridor/corridor.hpp"
+#include "mpbench/frontend/registry.hpp"
+#include "mpbench/map/environment.hpp"
+#include "mpbench/map/problems.hpp"
+
+namespace mpb {
+namespace {
+
+int env_int(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  return v ? std::max(1, std::atoi(v)) : fallback;
+}
+
+double cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Case {
+  std::shared_ptr<VoxelMap> map;  // inflated planning map, shared by its problems
+  Problem problem;
+  FrontEndResult front;
+  Corridor corridor;
+};
+
+// Maps, JPS paths and corridors of one kind, built once on first use. JPS gets a generous
+// budget: a front-end timeout on the loaded machine is not the back-end's business.
+const std::vector<Case>& cases(const std::string& kind) {
+  static std::map<std::string, std::vector<Case>> cache;
+  auto it = cache.find(kind);
+  if (it != cache.end()) return it->second;
+  std::vector<Case> out;
+  const int maps = env_int("MPB_BENCH_MAPS", 5), problems = env_int("MPB_BENCH_PROBLEMS", 4);
+  auto jps = make_frontend("jps");
+  for (int m = 0; jps && m < maps; ++m) {
+    const uint64_t seed = 2000 + static_cast<uint64_t>(m);
+    auto env = generate_environment(kind, nlohmann::json::object(), seed);
+    if (!env) continue;
+    auto map = std::make_shared<VoxelMap>(env->rasterize(0.1).inflated(0.3));
+    for (const Problem& p : sample_problems(*map, env->record, problems, seed)) {
+      FrontEndRequest req;
+      req.map = map.get();
+      req.problem = p;
+      req.budget.time_ms = 1e4;
+      Case c{map, p, (*jps)->plan(req), {}};
+      if (!c.front.success()) continue;
+      auto corridor = build_corridor(*map, c.front.path);
+      if (!corridor) continue;
+      c.corridor = std::move(*corridor);
+      out.push_back(std::move(c));
+    }
+  }
+  return cache.emplace(kind, std::move(out)).first->second;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+void report(benchmark::State& state, const std::vector<double>& wall,
+            const std::vector<double>& cpu) {
+  state.counters["median_ms"] = percentile(wall, 0.5);
+  state.counters["p90_ms"] = percentile(wall, 0.9);
+  state.counters["median_cpu_ms"] = percentile(cpu, 0.5);
+  state.counters["p90_cpu_ms"] = percentile(cpu, 0.9);
+  state.counters["problems"] = static_cast<double>(wall.size());
+}
+
+void BM_Corridor(benchmark::State& state, std::string kind) {
+  const auto& all = cases(kind);
+  std::vector<double> wall, cpu, polytopes;
+  for (auto _ : state) {
+    for (const Case& c : all) {
+      const double c0 = cpu_ms();
+      Stopwatch clock;
+      auto corridor = build_corridor(*c.map, c.front.path);
+      wall.push_back(clock.elapsed_ms());
+      cpu.push_back(cpu_ms() - c0);
+      polytopes.push_back(corridor ? static_cast<double>(corridor->polytopes.size()) : 0);
+    }
+    state.SetIterationTime(percentile(wall, 0.5) / 1000.0);
+  }
+  report(state, wall, cpu);
+  state.counters["polytopes"] = percentile(polytopes, 0.5);
+}
+
+void BM_Backend(benchmark::State& state, std::string name, std::string kind) {
+  const auto& all = cases(kind);
+  // MPB_BENCH_PARAMS_<NAME> (e.g. MPB_BENCH_PARAMS_GCOPTER='{"rho":32}') overrides defaults.
+  std::string var = "MPB_BENCH_PARAMS_";
+  for (char ch : name) var += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  const char* given = std::getenv(var.c_str());
+  auto made = make_backend(name, given ? nlohmann::json::parse(given) : nlohmann::json());
+  if (!made) {
+    state.SkipWithError(made.error().message.c_str());
+    return;
+  }
+  std::vector<double> wall, cpu;
+  int solved = 0;
+  double iterations = 0;
+  for (auto _ : state) {
+    for (const Case& c : all) {
+      BackEndRequest req;
+      req.map = c.map.get();
+      req.corridor = &c.corridor;
+      req.frontend = &c.front;
+      req.problem = c.problem;
+      const double c0 = cpu_ms();
+      const BackEndResult r = (*made)->optimize(req);
+      cpu.push_back(cpu_ms() - c0);
+      wall.push_back(r.time_ms);
+      solved += r.success() ? 1 : 0;
+      iterations += r.iterations;
+    }
+    state.SetIterationTime(percentile(wall, 0.5) / 1000.0);
+  }
+  report(state, wall, cpu);
+  state.counters["success"] = wall.empty() ? 0 : solved / static_cast<double>(wall.size());
+  state.counters["iterations"] = wall.empty() ? 0 : iterations / static_cast<double>(wall.size());
+}
+
+const bool kRegistered = [] {
+  for (const char* kind : {"maze", "obstacle"}) {
+    benchmark::RegisterBenchmark((std::string("BM_Corridor/") + kind).c_str(), BM_Corridor,
+                                 std::string(kind))
+        ->Iterations(1)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond);
+    for (const std::string& name : backend_names())
+      benchmark::RegisterBenchmark(("BM_Backend/" + name + "/" + kind).c_str(), BM_Backend, name,
+                                   std::string(kind))
+          ->Iterations(1)
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond);
+  }
+  return true;
+}();
+
+}  // namespace
+}  // namespace mpb
+
+BENCHMARK_MAIN();
