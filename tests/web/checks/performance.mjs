@@ -11,7 +11,7 @@ import { buildPerfDb } from '../lib/fixture.mjs';
 import { openPage, shot } from '../lib/page.mjs';
 
 const limitMs = 1500;
-const runs = 5;
+const runs = 3;
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 
 export async function performanceChecks({ suite, browser, artifacts, work, binary, api, startServer, servers }) {

@@ -5,8 +5,14 @@ import { join } from 'node:path';
 // (web/js/perf.js). Going through about:blank makes even a hash-only change a fresh load.
 export async function openPage(page, base, hash, drawn, { timeout = 60_000 } = {}) {
   await page.goto('about:blank');
-  await page.goto(`${base}/${hash}`);
-  await page.waitForFunction((n) => document.body?.dataset.drawn === n, drawn, { timeout });
+  // 'commit': the page's own drawn mark is what counts, not the load event (which also waits
+  // for scripts the page adds later, such as Plotly on pages that draw tables first).
+  await page.goto(`${base}/${hash}`, { waitUntil: 'commit', timeout });
+  try {
+    await page.waitForFunction((n) => document.body?.dataset.drawn === n, drawn, { timeout });
+  } catch {
+    throw new Error(`${hash}: the ${drawn} page was not drawn within ${timeout / 1000} s`);
+  }
   return page.evaluate((n) => performance.getEntriesByName(`mpbench:drawn:${n}`)[0]?.startTime ?? null, drawn);
 }
 
