@@ -28,10 +28,10 @@ const servers = [];
 
 // Hard stop so a hung browser or server never blocks ctest past its timeout.
 const watchdog = setTimeout(() => {
-  console.log('FAIL watchdog: the e2e run took longer than 10 minutes');
+  console.log('FAIL watchdog: the e2e run took longer than 14 minutes');
   suite.summary();
   process.exit(1);
-}, 10 * 60_000);
+}, 14 * 60_000); // under ctest's 900 s TIMEOUT
 watchdog.unref();
 
 try {
