@@ -1,0 +1,151 @@
+// `mpbench import` is idempotent; maps are generated and uploaded through the API; static
+// paths and MIME types.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "db/temp_dir.hpp"
+#include "mpbench/db/database.hpp"
+#include "mpbench/db/experiments.hpp"
+#include "mpbench/db/maps.hpp"
+#include "mpbench/server/static_files.hpp"
+#include "server/server_process.hpp"
+
+namespace mpb {
+namespace {
+
+using nlohmann::json;
+using testing_support::ServerProcess;
+using testing_support::TempDir;
+
+json line(int problem, const std::string& backend) {
+  return {{"experiment", "imported"},
+          {"map_uid", "maze-00ff"},
+          {"map_kind", "maze"},
+          {"map_params", {{"p", 0.3}}},
+          {"map_seed", 3},
+          {"map_index", 0},
+          {"ecs", {{"density", 0.1}, {"clutter", 0.2}, {"structure", 0.3}}},
+          {"problem_index", problem},
+          {"frontend", "jps"},
+          {"backend", backend},
+          {"seed", 11 + problem},
+          {"frontend_success", true},
+          {"success", backend == "gcopter"},
+          {"frontend_ms", 2.0}};
+}
+
+int64_t count(const std::string& db, const char* table) {
+  db::Database d(db);
+  return d.read([&](db::Connection& c) {
+    db::Statement st(c, std::string("SELECT COUNT(*) FROM ") + table);
+    st.step();
+    return st.int64(0);
+  });
+}
+
+TEST(Import, TwiceAddsNothingAndCreatesADoneExperiment) {
+  TempDir dir;
+  const std::string jsonl = dir.file("results.jsonl"), db = dir.file("lab.db");
+  {
+    std::ofstream out(jsonl);
+    for (int p = 0; p < 3; ++p)
+      for (const char* be : {"gcopter", "altro"}) out << line(p, be).dump() << "\n";
+  }
+  const std::string cmd = std::string(MPBENCH_BINARY) + " import " + jsonl + " --db " + db + " > " +
+                          dir.file("log") + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(count(db, "trials"), 6);
+  EXPECT_EQ(count(db, "maps"), 1);
+  EXPECT_EQ(count(db, "experiments"), 1);
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(count(db, "trials"), 6);
+  EXPECT_EQ(count(db, "maps"), 1);
+  EXPECT_EQ(count(db, "experiments"), 1);
+  db::Database d(db);
+  auto e = d.read([](db::Connection& c) { return db::get_experiment(c, 1); });
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->name, "imported");
+  EXPECT_EQ(e->status, "done");
+  EXPECT_EQ(e->done_trials, 6);
+  auto m = d.read([](db::Connection& c) { return db::get_map(c, 1); });
+  ASSERT_TRUE(m && m->ecs);
+  EXPECT_DOUBLE_EQ(m->ecs->clutter, 0.2);
+  // A malformed file is refused whole.
+  std::ofstream(dir.file("bad.jsonl")) << line(9, "gcopter").dump() << "\n{not json\n";
+  const std::string bad = std::string(MPBENCH_BINARY) + " import " + dir.file("bad.jsonl") +
+                          " --db " + db + " > " + dir.file("log2") + " 2>&1";
+  EXPECT_NE(std::system(bad.c_str()), 0);
+  EXPECT_EQ(count(db, "trials"), 6);
+}
+
+TEST(Maps, GenerateAndUploadThroughTheApi) {
+  TempDir dir;
+  ServerProcess server(dir.file("maps.db"));
+  auto c = server.client();
+  auto r = c.Post(
+      "/api/maps",
+      R"({"kind":"maze","seed":4,"params":{"size_x":8,"size_y":6,"size_z":2},"resolution":0.2})",
+      "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  auto m = json::parse(r->body);
+  EXPECT_EQ(m["kind"], "maze");
+  EXPECT_TRUE(m["ecs"].is_object());
+  EXPECT_EQ(m["dims"], json({40, 30, 10}));
+  // Same request, same map: stored once.
+  auto again = c.Post(
+      "/api/maps",
+      R"({"kind":"maze","seed":4,"params":{"size_x":8,"size_y":6,"size_z":2},"resolution":0.2})",
+      "application/json");
+  ASSERT_TRUE(again);
+  EXPECT_EQ(json::parse(again->body)["id"], m["id"]);
+
+  std::string cloud;
+  for (int i = 0; i < 50; ++i)
+    cloud += std::to_string(i * 0.1) + " " + std::to_string(1.0) + " " + std::to_string(0.5) + "\n";
+  auto up = c.Post("/api/maps/upload?format=xyz&resolution=0.1&name=wall&crop=0,0,0,5,2,1", cloud,
+                   "text/plain");
+  ASSERT_TRUE(up);
+  ASSERT_EQ(up->status, 201) << up->body;
+  auto u = json::parse(up->body);
+  EXPECT_EQ(u["kind"], "real");
+  EXPECT_EQ(u["name"], "wall");
+  auto voxels = testing_support::body_json(
+      c.Get(("/api/maps/" + std::to_string(u["id"].get<int64_t>()) + "/voxels").c_str()));
+  EXPECT_FALSE(voxels["occupied"].empty());
+  auto list = testing_support::body_json(c.Get("/api/maps?kind=real"));
+  EXPECT_EQ(list["total"], 1);
+}
+
+TEST(StaticFiles, MimeTypesAndTraversal) {
+  using server::mime_type;
+  EXPECT_EQ(mime_type("a/app.js").rfind("text/javascript", 0), 0u);
+  EXPECT_EQ(mime_type("three.module.mjs").rfind("text/javascript", 0), 0u);
+  EXPECT_EQ(mime_type("x.CSS").rfind("text/css", 0), 0u);
+  EXPECT_EQ(mime_type("x.wasm"), "application/wasm");
+  EXPECT_EQ(mime_type("x.svg"), "image/svg+xml");
+  EXPECT_EQ(mime_type("x.png"), "image/png");
+  EXPECT_EQ(mime_type("x.json"), "application/json");
+  EXPECT_EQ(mime_type("x.bin"), "application/octet-stream");
+
+  TempDir dir;
+  std::filesystem::create_directories(dir.path() / "web" / "node_modules" / "three");
+  std::ofstream(dir.file("web/index.html")) << "<html></html>";
+  std::ofstream(dir.file("web/node_modules/three/three.module.js")) << "export {}";
+  std::ofstream(dir.file("secret.txt")) << "no";
+  const auto root = dir.path() / "web";
+  using server::resolve_static_path;
+  EXPECT_EQ(resolve_static_path(root, "/"), root / "index.html");
+  EXPECT_EQ(resolve_static_path(root, "/node_modules/three/three.module.js"),
+            root / "node_modules" / "three" / "three.module.js");
+  EXPECT_FALSE(resolve_static_path(root, "/../secret.txt"));
+  EXPECT_FALSE(resolve_static_path(root, "/node_modules/../../secret.txt"));
+  EXPECT_FALSE(resolve_static_path(root, "/..\\secret.txt"));
+  EXPECT_FALSE(resolve_static_path(root, "/missing.js"));
+  EXPECT_FALSE(resolve_static_path(root, "relative"));
+}
+
+}  // namespace
+}  // namespace mpb
