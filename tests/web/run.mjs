@@ -29,6 +29,7 @@ const servers = [];
 // Hard stop so a hung browser or server never blocks ctest past its timeout.
 const watchdog = setTimeout(() => {
   console.log('FAIL watchdog: the e2e run took longer than 14 minutes');
+  for (const s of servers) s.kill();
   suite.summary();
   process.exit(1);
 }, 14 * 60_000); // under ctest's 900 s TIMEOUT

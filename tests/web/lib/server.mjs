@@ -45,6 +45,7 @@ export async function startServer({ binary, db, web = 'web', log, extraArgs = []
   return {
     url,
     port,
+    kill() { if (!exited) child.kill('SIGKILL'); }, // for the watchdog: no waiting
     async stop() {
       if (exited) return;
       const done = new Promise((r) => child.once('exit', r));
