@@ -78,25 +78,31 @@ bool decompose_segment(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
   out.order.resize(n);
   for (size_t i = 0; i < n; ++i) out.distance[i] = e.distance(points[i]);
   std::iota(out.order.begin(), out.order.end(), 0);
-  std::sort(out.order.begin(), out.order.end(), [&](int i, int j) {
-    return out.distance[i] < out.distance[j] || (out.distance[i] == out.distance[j] && i < j);
-  });
 
-  // Nearest point first: it gets the tangent plane of the ellipsoid inflated to reach it;
-  // every point already beyond an earlier plane is skipped (Liu et al., Alg. 3).
+  // Nearest remaining point first: it gets the tangent plane of the ellipsoid inflated to reach
+  // it, and every point beyond that plane is dropped (Liu et al., Alg. 3). Planes cut away most
+  // points at once, so this is a few linear passes rather than a sort.
   std::vector<Eigen::Vector3d> normals;
   std::vector<double> offsets;
   const Eigen::Matrix3d metric =
       e.R * e.axes.cwiseInverse().cwiseAbs2().asDiagonal() * e.R.transpose();
-  for (int i : out.order) {
-    const Eigen::Vector3d& p = points[i];
-    bool cut = false;
-    for (size_t k = 0; k < normals.size() && !cut; ++k)
-      cut = normals[k].dot(p) >= offsets[k] - 1e-12;
-    if (cut) continue;
-    const Eigen::Vector3d n = (metric * (p - e.center)).normalized();
-    normals.push_back(n);
-    offsets.push_back(n.dot(p));
+  size_t active = n;
+  while (active > 0) {
+    size_t best = 0;
+    for (size_t k = 1; k < active; ++k) {
+      const int i = out.order[k], b = out.order[best];
+      if (out.distance[i] < out.distance[b] || (out.distance[i] == out.distance[b] && i < b))
+        best = k;
+    }
+    const Eigen::Vector3d& p = points[out.order[best]];
+    const Eigen::Vector3d normal = (metric * (p - e.center)).normalized();
+    const double offset = normal.dot(p);
+    normals.push_back(normal);
+    offsets.push_back(offset);
+    size_t kept = 0;
+    for (size_t k = 0; k < active; ++k)
+      if (normal.dot(points[out.order[k]]) < offset - 1e-12) out.order[kept++] = out.order[k];
+    active = kept;
   }
 
   const int m = static_cast<int>(normals.size());
