@@ -1,5 +1,7 @@
 #include "mpbench/map/mpmap_io.hpp"
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -11,9 +13,20 @@
 namespace mpb {
 namespace {
 
+std::filesystem::path temp_dir() {
+  return std::filesystem::temp_directory_path() /
+         ("mpbench_map_test_" + std::to_string(::getpid()));
+}
+
+// Removes this process's temporary files after the last test.
+class TempDirCleanup : public testing::Environment {
+ public:
+  void TearDown() override { std::filesystem::remove_all(temp_dir()); }
+};
+const auto* const kCleanup = testing::AddGlobalTestEnvironment(new TempDirCleanup);
+
 std::string temp_path(const std::string& name) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("mpbench_map_test_" + std::to_string(::getpid()));
+  const auto dir = temp_dir();
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }

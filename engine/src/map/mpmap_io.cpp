@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdio>
@@ -212,8 +213,11 @@ Result<std::string> read_file_bytes(const std::string& path) {
 }
 
 Status write_file_atomic(const std::string& path, std::string_view bytes) {
-  // The temporary name is unique per process, so concurrent writers never share one.
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  // The temporary name is unique per process and call, so concurrent writers (threads of one
+  // server, or several processes) never share one.
+  static std::atomic<uint64_t> counter{0};
+  const std::string tmp =
+      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
   {
     std::ofstream file(tmp, std::ios::binary | std::ios::trunc);
     if (!file) return Error{"io", "cannot create '" + tmp + "': " + std::strerror(errno)};
