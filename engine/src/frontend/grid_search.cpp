@@ -14,6 +14,11 @@ namespace {
 constexpr int kDirs = 26;
 constexpr uint32_t kRootBit = 1u << kDirs;  // the start cell: every direction is a successor
 constexpr double kTie = 1e-9;               // cells; equal-cost arrivals within this are ties
+// A jump longer than this stops at an ordinary cell, which then becomes a jump point. Extra jump
+// points never lose a path (the cell continues with its natural successors), and the bound lets
+// the heuristic cut off scans away from the goal: an unbounded 3-D diagonal jump scans a whole
+// octant of sub-runs before the open list has any say. 6 was best of 3, 6, 16, 40 on default maps.
+constexpr int kMaxJump = 6;
 
 // Direction tables that do not depend on the map: the 26 moves, their costs in cells, the
 // sub-directions (each non-zero component kept or dropped) that JPS follows naturally, and the
@@ -169,8 +174,9 @@ uint32_t GridSearch::jps_successors(int32_t n, uint32_t arrival_mask) const {
   return succ;
 }
 
-// Steps from n along `dir` until a jump point: the goal, a cell with a forced neighbour, or (for
-// diagonals) a cell from which a contained direction reaches one. -1 when the run is blocked.
+// Steps from n along `dir` until a jump point: the goal, a cell with a forced neighbour, the
+// kMaxJump-th cell, or (for diagonals) a cell from which a contained direction reaches one. -1
+// when the run is blocked.
 int32_t GridSearch::jump(int32_t n, int dir, int32_t goal, int& steps) const {
   const auto& t = tables();
   const int32_t off = off_[dir];
@@ -180,7 +186,7 @@ int32_t GridSearch::jump(int32_t n, int dir, int32_t goal, int& steps) const {
     if (!legal(n, dir)) return -1;
     n += off;
     ++steps;
-    if (n == goal || has_forced(n, dir)) return n;
+    if (n == goal || has_forced(n, dir) || steps >= kMaxJump) return n;
     for (uint32_t m = subs; m; m &= m - 1) {
       int sub_steps = 0;
       if (jump(n, __builtin_ctz(m), goal, sub_steps) >= 0) return n;
