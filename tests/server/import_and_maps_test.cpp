@@ -117,6 +117,8 @@ TEST(Maps, GenerateAndUploadThroughTheApi) {
   EXPECT_FALSE(voxels["occupied"].empty());
   auto list = testing_support::body_json(c.Get("/api/maps?kind=real"));
   EXPECT_EQ(list["total"], 1);
+  // SIGINT (Ctrl-C) shuts down cleanly: exit status 0.
+  EXPECT_EQ(server.stop(SIGINT), 0);
 }
 
 TEST(StaticFiles, MimeTypesAndTraversal) {
@@ -145,6 +147,42 @@ TEST(StaticFiles, MimeTypesAndTraversal) {
   EXPECT_FALSE(resolve_static_path(root, "/..\\secret.txt"));
   EXPECT_FALSE(resolve_static_path(root, "/missing.js"));
   EXPECT_FALSE(resolve_static_path(root, "relative"));
+}
+
+}  // namespace
+}  // namespace mpb
+
+namespace mpb {
+namespace {
+
+TEST(Queue, CancelStopsRemainingTasksAndDeleteRemovesEverything) {
+  TempDir dir;
+  const std::string db = dir.file("q.db");
+  ServerProcess server(db, {}, 1);
+  auto c = server.client();
+  auto r = c.Post("/api/experiments", testing_support::small_spec("cancel", 6, 3).dump(),
+                  "application/json");
+  ASSERT_TRUE(r);
+  const int64_t id = json::parse(r->body)["id"];
+  const std::string path = "/api/experiments/" + std::to_string(id);
+  auto cancelled = c.Post((path + "/cancel").c_str(), "", "application/json");
+  ASSERT_TRUE(cancelled);
+  ASSERT_EQ(cancelled->status, 200) << cancelled->body;
+  EXPECT_EQ(json::parse(cancelled->body)["status"], "cancelled");
+  // Whatever was in flight is dropped; nothing new starts.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  auto e = testing_support::body_json(c.Get(path.c_str()));
+  EXPECT_EQ(e["status"], "cancelled");
+  EXPECT_LT(e["progress"]["done"].get<int>(), e["progress"]["total"].get<int>());
+  auto again = c.Post((path + "/cancel").c_str(), "", "application/json");
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->status, 409);
+  auto del = c.Delete(path.c_str());
+  ASSERT_TRUE(del);
+  EXPECT_EQ(del->status, 204);
+  EXPECT_EQ(c.Get(path.c_str())->status, 404);
+  EXPECT_EQ(count(db, "trial_tasks"), 0);
+  EXPECT_EQ(count(db, "trials"), 0);
 }
 
 }  // namespace
