@@ -3,7 +3,8 @@
 // median on obstacle maps; RRT* and SST use their 0.2 s budget and report success rates).
 // One benchmark per (planner, map kind) plans every problem once: MPB_BENCH_MAPS maps per kind
 // (default 10) with MPB_BENCH_PROBLEMS problems each (default 10), and reports the median and
-// 90th percentile planning time, the success rate and mean expansions as counters.
+// 90th percentile planning time, the success rate and mean expansions as counters. The budget is
+// the paper's 0.2 s unless MPB_BENCH_BUDGET_MS says otherwise (e.g. 5000 for unclipped medians).
 //   ./build/bench/mpbench_frontend_bench --benchmark_filter='jps|astar'
 #include <algorithm>
 #include <cstdlib>
@@ -72,6 +73,7 @@ void BM_Plan(benchmark::State& state, std::string planner, std::string kind) {
         req.map = &c.map;
         req.problem = p;
         req.seed = static_cast<uint64_t>(total) + 1;
+        req.budget.time_ms = env_int("MPB_BENCH_BUDGET_MS", 200);
         const FrontEndResult r = frontend->plan(req);
         times.push_back(r.time_ms);
         solved += r.success() ? 1 : 0;
