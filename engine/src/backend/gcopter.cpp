@@ -345,8 +345,10 @@ BackEndResult GcopterBackEnd::optimize(const BackEndRequest& request) {
   param.delta = options_.relative_cost_tolerance;
   param.max_iterations = options_.max_iterations;
   param.max_linesearch = 64;
-  param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
-  LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchNocedalWright> solver(param);
+  // Weak Wolfe by backtracking: about 2 evaluations per iteration here, against 3-11 for the
+  // strong-Wolfe zoom (LineSearchNocedalWright), which chases the penalty kinks.
+  param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_WOLFE;
+  LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchBacktracking> solver(param);
 
   Objective objective{&problem, problem.initial_guess(), INFINITY, 0};
   Eigen::VectorXd x = problem.initial_guess();

@@ -5,8 +5,9 @@
 // Durations are T = T(tau), a smooth positive diffeomorphism (their eq. (65)), so the problem is
 // unconstrained; the corridor, the speed bound and the thrust bound (by flatness) enter as
 // smoothed exact penalties integrated by the trapezoid rule over samples of each piece, and the
-// time weight rho trades duration against jerk. Solved with L-BFGS (LBFGSpp, Nocedal-Wright
-// strong-Wolfe line search). Penalties are soft, so the result is always checked afterwards.
+// time weight rho trades duration against jerk. Solved with L-BFGS (LBFGSpp, backtracking line
+// search on the weak Wolfe conditions, like GCOPTER's Lewis-Overton search). Penalties are soft, so
+// the result is always checked afterwards.
 #include <optional>
 #include <string>
 
