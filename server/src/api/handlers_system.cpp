@@ -76,8 +76,11 @@ void get_static(App& app, const httplib::Request& req, httplib::Response& res) {
   if (!in) throw ApiError(ErrorCode::not_found, "no file " + req.path);
   std::ostringstream bytes;
   bytes << in.rdbuf();
-  // Modules change during development; let the browser revalidate instead of guessing.
-  res.set_header("Cache-Control", "no-cache");
+  // The npm packages are fixed by the lockfile, so the browser may keep them (and V8 its
+  // compiled code for Plotly, which halves the ECS page's load); our own modules change during
+  // development, so the browser revalidates those.
+  const bool vendored = req.path.rfind("/node_modules/", 0) == 0;
+  res.set_header("Cache-Control", vendored ? "public, max-age=86400" : "no-cache");
   res.set_content(bytes.str(), mime_type(file->string()).c_str());
 }
 

@@ -115,6 +115,12 @@ void register_routes(httplib::Server& server, App& app) {
   });
 
   server.set_pre_routing_handler([&app](const httplib::Request& req, httplib::Response& res) {
+    // Debian's cpp-httplib is built with brotli, which it applies at quality 11 to every text
+    // and JSON response a browser accepts it for: 30-45 s for Plotly's 4.8 MB bundle, seconds
+    // for a big /api/ecs. Responses go out uncompressed instead (a proxy in front of a shared
+    // server may compress). The request object httplib hands us is its own non-const local, so
+    // dropping the header here is well defined.
+    const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
     return check_access(app, req, res);
   });
   // httplib calls this for every status >= 400, including ours: fill only empty bodies (its own
