@@ -118,14 +118,15 @@ nlohmann::json to_api(Statement& st) {
   return j;
 }
 
-// WHERE clause shared by list and count; parameters ?1..?6.
+// WHERE clause shared by list and count; parameters ?1..?7.
 constexpr const char* kWhere =
     " WHERE experiment_id = ?1 AND (?2 = '' OR map_kind = ?2) AND (?3 = '' OR frontend = ?3) "
-    "AND (?4 = '' OR backend = ?4) AND (?5 IS NULL OR success = ?5) AND id > ?6";
+    "AND (?4 = '' OR backend = ?4) AND (?5 IS NULL OR success = ?5) AND id > ?6 "
+    "AND (?7 IS NULL OR map_id = ?7)";
 
 void bind_filter(Statement& st, int64_t experiment_id, const TrialFilter& f) {
   st.bind(1, experiment_id).bind(2, f.map_kind).bind(3, f.frontend).bind(4, f.backend);
-  st.bind(5, f.success).bind(6, f.after);
+  st.bind(5, f.success).bind(6, f.after).bind(7, f.map_id);
 }
 
 }  // namespace
@@ -170,9 +171,9 @@ std::optional<nlohmann::json> get_trial(Connection& c, int64_t trial_id) {
 std::vector<nlohmann::json> list_trials(Connection& c, int64_t experiment_id,
                                         const TrialFilter& f) {
   Statement st(c, std::string("SELECT id, experiment_id, map_id, map_uid, line FROM trials") +
-                      kWhere + " ORDER BY id LIMIT ?7 OFFSET ?8");
+                      kWhere + " ORDER BY id LIMIT ?8 OFFSET ?9");
   bind_filter(st, experiment_id, f);
-  st.bind(7, f.limit).bind(8, f.offset);
+  st.bind(8, f.limit).bind(9, f.offset);
   std::vector<nlohmann::json> out;
   while (st.step()) out.push_back(to_api(st));
   return out;

@@ -71,6 +71,20 @@ TEST_F(ApiTest, ExperimentFinishesWithMapsTimesProblemsTimesPairsTrials) {
   EXPECT_FALSE(experiment_["finished"].is_null());
 }
 
+TEST_F(ApiTest, TrialsFilterByMapIdReturnsExactlyThatMapsTrials) {
+  auto c = server_->client();
+  std::map<int64_t, size_t> per_map;
+  for (const auto& t : trials_) per_map[t["map_id"].get<int64_t>()]++;
+  ASSERT_EQ(per_map.size(), 2u);
+  for (const auto& [map_id, count] : per_map) {
+    const json page = testing_support::body_json(c.Get(
+        ("/api/experiments/" + std::to_string(id_) + "/trials?map_id=" + std::to_string(map_id))
+            .c_str()));
+    EXPECT_EQ(page["total"], count);
+    for (const auto& t : page["trials"]) EXPECT_EQ(t["map_id"], map_id);
+  }
+}
+
 TEST_F(ApiTest, SummaryEqualsNumbersRecomputedFromTrials) {
   auto c = server_->client();
   auto s = testing_support::body_json(

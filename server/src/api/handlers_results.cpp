@@ -38,6 +38,7 @@ db::TrialFilter filter_of(const httplib::Request& req) {
     else
       throw ApiError(ErrorCode::bad_request, "success must be true or false, got '" + s + "'");
   }
+  if (req.has_param("map_id")) f.map_id = query_int(req, "map_id", 0, 1, INT64_MAX);
   f.after = query_int(req, "after", 0, 0, INT64_MAX);
   f.limit = query_int(req, "limit", 100, 1, 10000);
   f.offset = query_int(req, "offset", 0, 0, INT64_MAX);
@@ -64,8 +65,9 @@ void get_summary(App& app, const httplib::Request& req, httplib::Response& res) 
   require_experiment(app, id);
   auto f = filter_of(req);
   f.after = 0;
-  const std::string key =
-      "summary:" + std::to_string(id) + ":" + f.map_kind + ":" + f.frontend + ":" + f.backend;
+  const std::string key = "summary:" + std::to_string(id) + ":" + f.map_kind + ":" + f.frontend +
+                          ":" + f.backend + ":" +
+                          (f.map_id ? std::to_string(*f.map_id) : std::string());
   const auto version = app.db.read([&](db::Connection& c) { return db::results_version(c); });
   const std::string body = app.cache.get(key, version, [&] {
     const auto lines = app.db.read([&](db::Connection& c) { return db::trial_lines(c, id, f); });

@@ -35,6 +35,7 @@ nlohmann::json query_params(const std::string& method, const std::string& path) 
     out.push_back(q("backend", "string", "only this back-end"));
     if (path == "/api/experiments/{id}/trials") {
       out.push_back(q("success", "boolean", "only (un)successful trials"));
+      out.push_back(q("map_id", "integer", "only trials on this map"));
       out.push_back(q("after", "integer", "only trials with a larger id"));
       out.push_back(q("limit", "integer", "page size, 1-10000 (100)"));
       out.push_back(q("offset", "integer", "rows to skip"));

@@ -26,7 +26,8 @@ const std::vector<TrialColumn>& trial_columns();
 struct TrialFilter {
   std::string map_kind, frontend, backend;  // empty: any
   std::optional<bool> success;
-  int64_t after = 0;  // only trials with id > after
+  std::optional<int64_t> map_id;  // the maps row id (the viewer lists one map's trials)
+  int64_t after = 0;              // only trials with id > after
   int64_t limit = 100;
   int64_t offset = 0;
 };
