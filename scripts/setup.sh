@@ -10,7 +10,7 @@ PACKAGES=(
   libeigen3-dev libompl-dev libpcl-dev liblbfgspp-dev
   libsqlite3-dev sqlite3 nlohmann-json3-dev libcpp-httplib-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  chromium wrk
+  chromium wrk curl
 )
 
 missing=()
