@@ -118,7 +118,7 @@ TEST_F(MapCli, BadInputFailsWithAMessageAndNoOutputFile) {
       {"gen --kind castle --seed 1 --out " + out, "castle"},
       {"gen --kind maze --param pp=0.1 --out " + out, "'pp'"},
       {"gen --kind maze --param size_x=-20 --out " + out, "size_x"},
-      {"gen --kind maze --param p=abc --out " + out, "--param p"},
+      {"gen --kind maze --param p=abc --out " + out, "'p' must be a number"},
       {"gen --kind maze --seed -3 --out " + out, "--seed"},
       {"gen --kind maze --bogus 1 --out " + out, "--bogus"},
       {"import " + path("garbage.pcd") + " --out " + out, "pcd"},

@@ -108,6 +108,40 @@ std::optional<Eigen::Vector3d> Args::vec3(const std::string& name) {
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
+Eigen::Vector3d Args::required_vec3(const std::string& name) {
+  auto v = vec3(name);
+  if (!v) throw UsageError("--" + name + " x,y,z is required");
+  return *v;
+}
+
+uint64_t Args::seed(const std::string& name, uint64_t fallback) {
+  auto text = option(name);
+  if (!text) return fallback;
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(text->c_str(), &end, 10);
+  if (text->empty() || (*text)[0] == '-' || *end != '\0' || errno != 0)
+    throw UsageError("--" + name + " must be a non-negative integer, got '" + *text + "'");
+  return v;
+}
+
+nlohmann::json Args::key_values(const std::string& name) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const std::string& kv : options(name)) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--" + name + " takes key=value, got '" + kv + "'");
+    const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+    char* end = nullptr;
+    const double number = std::strtod(value.c_str(), &end);
+    if (!value.empty() && *end == '\0' && std::isfinite(number))
+      out[key] = number;
+    else
+      out[key] = value;
+  }
+  return out;
+}
+
 std::optional<std::string> Args::positional() {
   for (size_t i = 0; i < tokens_.size(); ++i) {
     if (tokens_[i].rfind("--", 0) == 0) return std::nullopt;  // options come after positionals

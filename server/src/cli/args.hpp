@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 namespace mpb::cli {
 
@@ -33,6 +34,12 @@ class Args {
   // "x,y,z" (or more components, e.g. a crop box "x0,y0,z0,x1,y1,z1").
   std::vector<double> numbers(const std::string& name, size_t count);
   std::optional<Eigen::Vector3d> vec3(const std::string& name);
+  Eigen::Vector3d required_vec3(const std::string& name);
+  // A non-negative integer seed (--seed S).
+  uint64_t seed(const std::string& name, uint64_t fallback);
+  // Every --name key=value as a JSON object: numbers where the value parses as one, strings
+  // otherwise (the names of choice parameters); the receiver validates keys and ranges.
+  nlohmann::json key_values(const std::string& name);
 
   // The next positional argument (not starting with --).
   std::optional<std::string> positional();

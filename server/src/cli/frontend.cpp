@@ -22,40 +22,6 @@ constexpr const char* kUsage =
     "         [--goal-threshold M (default 1)] [--param key=value ...] [--json]\n"
     "       mpbench frontend --params NAME   (the planner's parameters as JSON)";
 
-nlohmann::json parse_params(Args& args) {
-  nlohmann::json params = nlohmann::json::object();
-  for (const std::string& kv : args.options("param")) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw UsageError("--param takes key=value, got '" + kv + "'");
-    const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
-    char* end = nullptr;
-    const double number = std::strtod(value.c_str(), &end);
-    // A number, or the name of a choice for string parameters.
-    if (!value.empty() && *end == '\0')
-      params[key] = number;
-    else
-      params[key] = value;
-  }
-  return params;
-}
-
-uint64_t parse_seed(const std::optional<std::string>& text) {
-  if (!text) return 1;
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long long v = std::strtoull(text->c_str(), &end, 10);
-  if (text->empty() || (*text)[0] == '-' || *end != '\0' || errno != 0)
-    throw UsageError("--seed must be a non-negative integer, got '" + *text + "'");
-  return v;
-}
-
-Eigen::Vector3d point(Args& args, const std::string& name) {
-  auto v = args.vec3(name);
-  if (!v) throw UsageError("--" + name + " x,y,z is required\n" + kUsage);
-  return *v;
-}
-
 nlohmann::json to_json(const std::string& planner, const FrontEndResult& r) {
   nlohmann::json path = nlohmann::json::array();
   for (const auto& p : r.path) path.push_back({p.x(), p.y(), p.z()});
@@ -111,9 +77,9 @@ MPB_COMMAND(frontend, "plan a path with one front-end on a stored map") {
   const std::string map_path = args.required("map");
   const std::string planner = args.required("planner");
   FrontEndRequest req;
-  req.problem.start = point(args, "start");
-  req.problem.goal = point(args, "goal");
-  req.seed = parse_seed(args.option("seed"));
+  req.problem.start = args.required_vec3("start");
+  req.problem.goal = args.required_vec3("goal");
+  req.seed = args.seed("seed", 1);
   req.budget.time_ms = args.number("budget-ms", req.budget.time_ms);
   if (!(req.budget.time_ms > 0)) throw UsageError("--budget-ms must be positive");
   constexpr long long kAbsent = std::numeric_limits<long long>::min();
@@ -125,7 +91,7 @@ MPB_COMMAND(frontend, "plan a path with one front-end on a stored map") {
   if (!(inflate >= 0)) throw UsageError("--inflate must be non-negative");
   req.goal_threshold = args.number("goal-threshold", req.goal_threshold);
   if (!(req.goal_threshold >= 0)) throw UsageError("--goal-threshold must be non-negative");
-  const nlohmann::json params = parse_params(args);
+  const nlohmann::json params = args.key_values("param");
   const bool json = args.flag("json");
   args.finish();
 

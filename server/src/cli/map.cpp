@@ -37,16 +37,6 @@ int fail(const Error& e) {
   return 1;
 }
 
-uint64_t parse_seed(const std::optional<std::string>& text, uint64_t fallback) {
-  if (!text) return fallback;
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long long v = std::strtoull(text->c_str(), &end, 10);
-  if (text->empty() || (*text)[0] == '-' || *end != '\0' || errno != 0)
-    throw UsageError("--seed must be a non-negative integer, got '" + *text + "'");
-  return v;
-}
-
 double positive(Args& args, const std::string& name, double fallback) {
   const double v = args.number(name, fallback);
   if (!(v > 0)) throw UsageError("--" + name + " must be positive");
@@ -64,16 +54,8 @@ Result<VoxelMap> load(Args& args) {
 
 int run_gen(Args& args) {
   const std::string kind = args.required("kind");
-  const uint64_t seed = parse_seed(args.option("seed"), 1);
-  nlohmann::json params = nlohmann::json::object();
-  for (const std::string& kv : args.options("param")) {
-    const size_t eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw UsageError("--param takes key=value, got '" + kv + "'");
-    const auto values = parse_numbers(kv.substr(eq + 1), "--param " + kv.substr(0, eq));
-    if (values.size() != 1) throw UsageError("--param " + kv + ": one number expected");
-    params[kv.substr(0, eq)] = values[0];
-  }
+  const uint64_t seed = args.seed("seed", 1);
+  const nlohmann::json params = args.key_values("param");
   const double resolution = positive(args, "resolution", 0.1);
   const std::string out = args.required("out");
   args.finish();
@@ -160,7 +142,7 @@ int run_export(Args& args) {
 int run_problems(Args& args) {
   const long long count = args.integer("count", -1);
   if (count < 1) throw UsageError("--count N (a positive integer) is required");
-  const uint64_t seed = parse_seed(args.option("seed"), 1);
+  const uint64_t seed = args.seed("seed", 1);
   const double inflation = args.number("inflation", 0.3);
   if (!(inflation >= 0)) throw UsageError("--inflation must be non-negative");
   const double min_distance = args.number("min-distance", 14.0);

@@ -27,39 +27,6 @@ constexpr const char* kUsage =
     "         [--frontend-param key=value ...] [--backend-param key=value ...]\n"
     "         [--sample-dt DT (0.1 s)] [--json]";
 
-nlohmann::json parse_params(Args& args, const std::string& flag) {
-  nlohmann::json params = nlohmann::json::object();
-  for (const std::string& kv : args.options(flag)) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw UsageError("--" + flag + " takes key=value, got '" + kv + "'");
-    const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
-    char* end = nullptr;
-    const double number = std::strtod(value.c_str(), &end);
-    if (!value.empty() && *end == '\0')
-      params[key] = number;
-    else
-      params[key] = value;  // the name of a choice
-  }
-  return params;
-}
-
-uint64_t parse_seed(const std::optional<std::string>& text) {
-  if (!text) return 1;
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long long v = std::strtoull(text->c_str(), &end, 10);
-  if (text->empty() || (*text)[0] == '-' || *end != '\0' || errno != 0)
-    throw UsageError("--seed must be a non-negative integer, got '" + *text + "'");
-  return v;
-}
-
-Eigen::Vector3d point(Args& args, const std::string& name) {
-  auto v = args.vec3(name);
-  if (!v) throw UsageError("--" + name + " x,y,z is required\n" + kUsage);
-  return *v;
-}
-
 nlohmann::json vec(const Eigen::Vector3d& p) {
   return {p.x(), p.y(), p.z()};
 }
@@ -164,9 +131,9 @@ MPB_COMMAND(plan, "run front-end, corridor and back-end on a stored map") {
   const std::string frontend_name = args.required("frontend");
   const std::string backend_name = args.required("backend");
   FrontEndRequest req;
-  req.problem.start = point(args, "start");
-  req.problem.goal = point(args, "goal");
-  req.seed = parse_seed(args.option("seed"));
+  req.problem.start = args.required_vec3("start");
+  req.problem.goal = args.required_vec3("goal");
+  req.seed = args.seed("seed", 1);
   req.budget.time_ms = args.number("budget-ms", req.budget.time_ms);
   if (!(req.budget.time_ms > 0)) throw UsageError("--budget-ms must be positive");
   constexpr long long kAbsent = std::numeric_limits<long long>::min();
@@ -178,8 +145,8 @@ MPB_COMMAND(plan, "run front-end, corridor and back-end on a stored map") {
   if (!(inflate >= 0)) throw UsageError("--inflate must be non-negative");
   const double sample_dt = args.number("sample-dt", 0.1);
   if (!(sample_dt > 0)) throw UsageError("--sample-dt must be positive");
-  const nlohmann::json frontend_params = parse_params(args, "frontend-param");
-  const nlohmann::json backend_params = parse_params(args, "backend-param");
+  const nlohmann::json frontend_params = args.key_values("frontend-param");
+  const nlohmann::json backend_params = args.key_values("backend-param");
   const bool json = args.flag("json");
   args.finish();
 
