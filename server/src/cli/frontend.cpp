@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/planning_args.hpp"
 #include "mpbench/frontend/registry.hpp"
 #include "mpbench/map/mpmap_io.hpp"
 
@@ -76,17 +77,7 @@ MPB_COMMAND(frontend, "plan a path with one front-end on a stored map") {
   }
   const std::string map_path = args.required("map");
   const std::string planner = args.required("planner");
-  FrontEndRequest req;
-  req.problem.start = args.required_vec3("start");
-  req.problem.goal = args.required_vec3("goal");
-  req.seed = args.seed("seed", 1);
-  req.budget.time_ms = args.number("budget-ms", req.budget.time_ms);
-  if (!(req.budget.time_ms > 0)) throw UsageError("--budget-ms must be positive");
-  constexpr long long kAbsent = std::numeric_limits<long long>::min();
-  if (const long long n = args.integer("budget-iters", kAbsent); n != kAbsent) {
-    if (n <= 0) throw UsageError("--budget-iters must be a positive integer");
-    req.budget.iterations = n;
-  }
+  FrontEndRequest req = read_planning_request(args);
   const double inflate = args.number("inflate", 0.3);
   if (!(inflate >= 0)) throw UsageError("--inflate must be non-negative");
   req.goal_threshold = args.number("goal-threshold", req.goal_threshold);
