@@ -5,11 +5,10 @@
 #include <thread>
 #include <utility>
 
+#include "frontend/generated_case.hpp"
 #include "mpbench/core/rng.hpp"
 #include "mpbench/frontend/registry.hpp"
 #include "mpbench/frontend/rrtstar.hpp"
-#include "mpbench/map/environment.hpp"
-#include "mpbench/map/problems.hpp"
 
 namespace mpb {
 namespace {
@@ -41,20 +40,8 @@ VoxelMap random_boxes(uint64_t seed) {
   return map.inflated(0.3);
 }
 
-// A default 20 x 10 x 5 m generated map (0.1 m voxels, 0.3 m inflation) and its first problem.
-struct GeneratedCase {
-  VoxelMap map;
-  Problem problem;
-};
-GeneratedCase generated_case(const std::string& kind, uint64_t seed) {
-  auto env = generate_environment(kind, nullptr, seed);
-  EXPECT_TRUE(env.ok()) << env.error().message;
-  GeneratedCase c{env->rasterize(0.1).inflated(0.3), {}};
-  const auto problems = sample_problems(c.map, env->record, 1, seed);
-  EXPECT_EQ(problems.size(), 1u);
-  if (!problems.empty()) c.problem = problems[0];
-  return c;
-}
+using test::generated_case;
+using test::GeneratedCase;
 
 FrontEndRequest request_on(const VoxelMap& map, Eigen::Vector3d start, Eigen::Vector3d goal,
                            int64_t iterations, uint64_t seed = 7) {

@@ -5,9 +5,8 @@
 #include <thread>
 #include <utility>
 
+#include "frontend/generated_case.hpp"
 #include "mpbench/frontend/sst.hpp"
-#include "mpbench/map/environment.hpp"
-#include "mpbench/map/problems.hpp"
 
 namespace mpb {
 namespace {
@@ -24,20 +23,8 @@ VoxelMap wall_with_window() {
   return map.inflated(0.3);
 }
 
-// A default 20 x 10 x 5 m generated map (0.1 m voxels, 0.3 m inflation) and its first problem.
-struct GeneratedCase {
-  VoxelMap map;
-  Problem problem;
-};
-GeneratedCase generated_case(const std::string& kind, uint64_t seed) {
-  auto env = generate_environment(kind, nullptr, seed);
-  EXPECT_TRUE(env.ok()) << env.error().message;
-  GeneratedCase c{env->rasterize(0.1).inflated(0.3), {}};
-  const auto problems = sample_problems(c.map, env->record, 1, seed);
-  EXPECT_EQ(problems.size(), 1u);
-  if (!problems.empty()) c.problem = problems[0];
-  return c;
-}
+using test::generated_case;
+using test::GeneratedCase;
 
 std::unique_ptr<FrontEnd> make_sst(const nlohmann::json& params = nullptr) {
   auto values = resolve_params(SstFrontEnd::param_specs(), params, "sst");
