@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "mpbench/backend/flatness.hpp"
 #include "mpbench/backend/registry.hpp"
 #include "mpbench/core/rng.hpp"
 #include "mpbench/core/stopwatch.hpp"
@@ -129,8 +130,9 @@ json trajectory_samples(const Trajectory& trajectory, const RobotLimits& robot) 
   json out = json::array();
   if (trajectory.empty()) return out;
   const double dt = std::max(0.05, trajectory.duration() / 400.0);
+  const FlatThrust flat(robot.mass, robot.gravity);
   for (const auto& s : trajectory.sample(dt)) {
-    const double thrust = robot.mass * (s.a + Eigen::Vector3d(0, 0, robot.gravity)).norm();
+    const double thrust = flat.thrust(s.a);
     out.push_back({s.t, s.p.x(), s.p.y(), s.p.z(), s.v.x(), s.v.y(), s.v.z(), thrust});
   }
   return out;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "mpbench/backend/flatness.hpp"
+
 namespace mpb {
 
 double jerk_squared_integral(const Trajectory& t) {
@@ -56,10 +58,10 @@ LimitReport check_limits(const Trajectory& t, const RobotLimits& limits, double 
   LimitReport r;
   if (t.empty() || !(dt > 0)) return r;
   r.min_thrust = std::numeric_limits<double>::infinity();
-  const Eigen::Vector3d g(0, 0, limits.gravity);
+  const FlatThrust flat(limits.mass, limits.gravity);
   auto visit = [&](double time) {
     const Eigen::Vector3d v = t.velocity(time), a = t.acceleration(time);
-    const double thrust = limits.mass * (a + g).norm();
+    const double thrust = flat.thrust(a);
     r.max_speed = std::max(r.max_speed, v.norm());
     r.max_acceleration = std::max(r.max_acceleration, a.norm());
     r.max_thrust = std::max(r.max_thrust, thrust);

@@ -44,8 +44,12 @@ double median(std::vector<double> v) {
 
 MPB_COMMAND(bench,
             "run a benchmark experiment; medians per stage and trials/s (--threads, --json)") {
-  json spec_json = sample_spec();
-  if (auto path = args.positional()) {
+  const auto path = args.positional();
+  const int threads = static_cast<int>(args.integer("threads", 0));
+  const bool as_json = args.flag("json");
+  args.finish();
+  auto spec = mpb::parse_experiment_spec(sample_spec());
+  if (path) {
     std::ifstream in(*path);
     if (!in) {
       std::cerr << "mpbench bench: cannot read '" << *path << "'\n";
@@ -53,16 +57,8 @@ MPB_COMMAND(bench,
     }
     std::stringstream text;
     text << in.rdbuf();
-    spec_json = json::parse(text.str(), nullptr, false);
-    if (spec_json.is_discarded()) {
-      std::cerr << "mpbench bench: " << *path << " is not valid JSON\n";
-      return 1;
-    }
+    spec = mpb::parse_experiment_spec_text(text.str());
   }
-  const int threads = static_cast<int>(args.integer("threads", 0));
-  const bool as_json = args.flag("json");
-  args.finish();
-  auto spec = mpb::parse_experiment_spec(spec_json);
   if (!spec) {
     std::cerr << "mpbench bench: " << spec.error().message << "\n";
     return 1;
