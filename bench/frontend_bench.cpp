@@ -5,6 +5,7 @@
 // (default 10) with MPB_BENCH_PROBLEMS problems each (default 10), and reports the median and
 // 90th percentile planning time, the success rate and mean expansions as counters. The budget is
 // the paper's 0.2 s unless MPB_BENCH_BUDGET_MS says otherwise (e.g. 5000 for unclipped medians).
+// MPB_BENCH_PARAMS is a JSON object of planner parameters, e.g. '{"heuristic":"octile"}'.
 //   ./build/bench/mpbench_frontend_bench --benchmark_filter='jps|astar'
 #include <algorithm>
 #include <cstdlib>
@@ -57,7 +58,8 @@ double percentile(std::vector<double> v, double q) {
 
 void BM_Plan(benchmark::State& state, std::string planner, std::string kind) {
   const auto& all = cases(kind);
-  auto made = make_frontend(planner);
+  const char* params = std::getenv("MPB_BENCH_PARAMS");
+  auto made = make_frontend(planner, params ? nlohmann::json::parse(params) : nlohmann::json());
   if (!made) {
     state.SkipWithError(made.error().message.c_str());
     return;

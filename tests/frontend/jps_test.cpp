@@ -70,33 +70,80 @@ TEST(GridSearch, ExpansionCapStopsWithTimeout) {
   EXPECT_EQ(r.expansions, 10);
 }
 
-// The acceptance property: on 120 seeded maps of three kinds, JPS finds a path exactly when A*
-// does, at the same cost, expanding fewer cells in total.
+// The acceptance property: on 160 seeded maps of four kinds, JPS (with either heuristic) and A*
+// with the column heuristic find a path exactly when plain A* does, at the same cost; JPS expands
+// fewer cells in total. Plain A* with the octile heuristic is the reference.
 TEST(Jps, CostEqualsAstarOnRandomMaps) {
-  GridSearch jps, astar;
+  GridSearch reference, other;
   int solved = 0, compared = 0;
   int64_t jps_expansions = 0, astar_expansions = 0;
-  const MapKind kinds[] = {MapKind::boxes, MapKind::walls, MapKind::noise};
-  for (uint64_t seed = 0; seed < 120; ++seed) {
-    const MapKind kind = kinds[seed % 3];
+  const MapKind kinds[] = {MapKind::boxes, MapKind::walls, MapKind::noise, MapKind::pillars};
+  const struct {
+    GridExpansion mode;
+    GridHeuristic heuristic;
+  } variants[] = {{GridExpansion::jps, GridHeuristic::column},
+                  {GridExpansion::jps, GridHeuristic::octile},
+                  {GridExpansion::astar, GridHeuristic::column}};
+  for (uint64_t seed = 0; seed < 160; ++seed) {
+    const MapKind kind = kinds[seed % 4];
     const VoxelMap map = test::random_map(kind, seed, {36, 28, 12});
     Rng rng(derive_seed(seed, 7));
     auto s = test::random_free_point(map, rng), g = test::random_free_point(map, rng);
     ASSERT_TRUE(s && g);
     const auto sc = map.to_index(*s), gc = map.to_index(*g);
-    auto a = astar.search(map, sc, gc, GridExpansion::astar, 1e9, -1);
-    auto j = jps.search(map, sc, gc, GridExpansion::jps, 1e9, -1);
+    auto a = reference.search(map, sc, gc, GridExpansion::astar, 1e9, -1);
     ++compared;
-    ASSERT_EQ(a.status, j.status) << "seed " << seed;
+    for (const auto& v : variants) {
+      auto j = other.search(map, sc, gc, v.mode, 1e9, -1, v.heuristic);
+      ASSERT_EQ(a.status, j.status) << "seed " << seed;
+      if (a.status != FrontEndStatus::solved) continue;
+      EXPECT_NEAR(j.cost, a.cost, 1e-9) << "seed " << seed << " kind " << static_cast<int>(kind)
+                                        << " heuristic " << static_cast<int>(v.heuristic);
+      if (v.mode == GridExpansion::jps && v.heuristic == GridHeuristic::octile)
+        jps_expansions += j.expansions;
+    }
     if (a.status != FrontEndStatus::solved) continue;
     ++solved;
-    EXPECT_NEAR(j.cost, a.cost, 1e-9) << "seed " << seed << " kind " << static_cast<int>(kind);
-    jps_expansions += j.expansions;
     astar_expansions += a.expansions;
   }
-  EXPECT_EQ(compared, 120);
-  EXPECT_GE(solved, 100);
+  EXPECT_EQ(compared, 160);
+  EXPECT_GE(solved, 130);
   EXPECT_LT(jps_expansions, astar_expansions);
+}
+
+// Where walls span the height, the column heuristic is nearly exact: on the pillar maps it
+// expands far fewer cells than octile (same costs, checked above).
+TEST(Jps, ColumnHeuristicExpandsFewerCellsBetweenFullHeightWalls) {
+  GridSearch search;
+  int64_t column = 0, octile = 0;
+  for (uint64_t seed = 3; seed < 160; seed += 4) {
+    const VoxelMap map = test::random_map(MapKind::pillars, seed, {36, 28, 12});
+    Rng rng(derive_seed(seed, 7));
+    const auto sc = map.to_index(*test::random_free_point(map, rng));
+    const auto gc = map.to_index(*test::random_free_point(map, rng));
+    column +=
+        search.search(map, sc, gc, GridExpansion::jps, 1e9, -1, GridHeuristic::column).expansions;
+    octile +=
+        search.search(map, sc, gc, GridExpansion::jps, 1e9, -1, GridHeuristic::octile).expansions;
+  }
+  EXPECT_LT(static_cast<double>(column), 0.8 * static_cast<double>(octile));
+}
+
+// A goal column walled in over the full height is unreachable in the projection too, so the
+// column heuristic reports no_path before expanding anything; octile has to exhaust the region.
+TEST(Jps, ColumnHeuristicRejectsAnEnclosedColumnWithoutExpanding) {
+  VoxelMap map(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(60, 40, 10));
+  test::fill_box(map, {40, 20, 0}, {44, 24, 9});
+  test::fill_box(map, {41, 21, 0}, {43, 23, 9}, false);  // a hollow full-height tower
+  GridSearch search;
+  auto column = search.search(map, {2, 2, 2}, {42, 22, 5}, GridExpansion::jps, 1e9, -1,
+                              GridHeuristic::column);
+  EXPECT_EQ(column.status, FrontEndStatus::no_path);
+  EXPECT_EQ(column.expansions, 0);
+  auto octile = search.search(map, {2, 2, 2}, {42, 22, 5}, GridExpansion::jps, 1e9, -1,
+                              GridHeuristic::octile);
+  EXPECT_EQ(octile.status, FrontEndStatus::no_path);
+  EXPECT_GT(octile.expansions, 0);
 }
 
 // The same on generated maps (6 mazes, 6 obstacle fields of 8 x 5 x 3 m, inflated by 0.3 m),
@@ -113,7 +160,7 @@ TEST(Jps, CostEqualsAstarOnGeneratedMaps) {
     for (const Problem& p : sample_problems(map, env->record, 2, seed, 4.0)) {
       const auto sc = map.to_index(p.start), gc = map.to_index(p.goal);
       auto a = astar.search(map, sc, gc, GridExpansion::astar, 1e9, -1);
-      auto j = jps.search(map, sc, gc, GridExpansion::jps, 1e9, -1);
+      auto j = jps.search(map, sc, gc, GridExpansion::jps, 1e9, -1, GridHeuristic::column);
       ASSERT_EQ(a.status, FrontEndStatus::solved) << "seed " << seed;  // problems are connected
       ASSERT_EQ(j.status, FrontEndStatus::solved) << "seed " << seed;
       EXPECT_NEAR(j.cost, a.cost, 1e-9) << "seed " << seed;
@@ -128,7 +175,7 @@ TEST(Jps, CostEqualsAstarOnGeneratedMaps) {
 }
 
 TEST(Jps, WaypointSegmentsAreCollisionFreeAndCostMatchesLength) {
-  JpsFrontEnd jps{ParamValues{}};
+  JpsFrontEnd jps{*resolve_params(JpsFrontEnd::param_specs(), nullptr, "jps")};
   for (uint64_t seed = 200; seed < 230; ++seed) {
     const VoxelMap map = test::random_map(MapKind::boxes, seed, {40, 30, 10});
     Rng rng(seed);

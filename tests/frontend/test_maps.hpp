@@ -11,7 +11,7 @@
 
 namespace mpb::test {
 
-enum class MapKind { boxes, walls, noise };
+enum class MapKind { boxes, walls, noise, pillars };
 
 inline void fill_box(VoxelMap& map, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
                      bool value = true) {
@@ -60,6 +60,25 @@ inline VoxelMap random_map(MapKind kind, uint64_t seed, const Eigen::Vector3i& d
         fill_box(map, lo,
                  lo + Eigen::Vector3i(static_cast<int>(rng.uniform_int(2, 8)),
                                       static_cast<int>(rng.uniform_int(2, 8)), 0));
+      }
+      break;
+    }
+    case MapKind::pillars: {
+      // Full-height wall pieces in x-y (what the column heuristic sees) and floating boxes
+      // under and over which the 3-D path may pass (what it does not).
+      const int pieces = static_cast<int>(rng.uniform_int(4, 10));
+      for (int k = 0; k < pieces; ++k) {
+        const Eigen::Vector3i lo(cell(0), cell(1), 0);
+        const bool along_x = rng.bernoulli(0.5);
+        const int length = static_cast<int>(rng.uniform_int(3, 20));
+        fill_box(map, lo,
+                 lo + Eigen::Vector3i(along_x ? length : 1, along_x ? 1 : length, dims.z() - 1));
+      }
+      for (int k = 0; k < 6; ++k) {
+        const Eigen::Vector3i lo(cell(0), cell(1), cell(2));
+        fill_box(map, lo,
+                 lo + Eigen::Vector3i(static_cast<int>(rng.uniform_int(2, 10)),
+                                      static_cast<int>(rng.uniform_int(2, 10)), 1));
       }
       break;
     }

@@ -86,12 +86,15 @@ double octile(int dx, int dy, int dz) {
 
 // Heap order: lowest f first; among equal f the deeper node (larger g), then the lower index, so
 // the order, and with it the path, is the same on every run.
-template <typename Open>
-bool after(const Open& a, const Open& b) {
-  if (a.f != b.f) return a.f > b.f;
-  if (a.g != b.g) return a.g < b.g;
-  return a.cell > b.cell;
-}
+// A function object rather than a function pointer, so the heap operations inline it.
+struct After {
+  template <typename Open>
+  bool operator()(const Open& a, const Open& b) const {
+    if (a.f != b.f) return a.f > b.f;
+    if (a.g != b.g) return a.g < b.g;
+    return a.cell > b.cell;
+  }
+};
 
 Eigen::Vector3i sign(const Eigen::Vector3i& v) {
   return {(v.x() > 0) - (v.x() < 0), (v.y() > 0) - (v.y() < 0), (v.z() > 0) - (v.z() < 0)};
@@ -105,13 +108,18 @@ void GridSearch::prepare(const VoxelMap& map) {
   resolution_ = map.resolution();
   const size_t n = static_cast<size_t>(pdims_.x()) * pdims_.y() * pdims_.z();
   blocked_.assign(n, 1);
+  const size_t columns = static_cast<size_t>(pdims_.x()) * pdims_.y();
+  col_free_.assign(columns, 0);
   const auto& occ = map.occupancy();
   for (int z = 0; z < dims.z(); ++z)
     for (int y = 0; y < dims.y(); ++y) {
       const size_t src = static_cast<size_t>(dims.x()) * (y + static_cast<size_t>(dims.y()) * z);
-      const size_t dst =
-          1 + static_cast<size_t>(pdims_.x()) * (y + 1 + static_cast<size_t>(pdims_.y()) * (z + 1));
-      for (int x = 0; x < dims.x(); ++x) blocked_[dst + x] = occ[src + x] ? 1 : 0;
+      const size_t col = 1 + static_cast<size_t>(pdims_.x()) * (y + 1);
+      const uint8_t* in = occ.data() + src;
+      uint8_t* out = blocked_.data() + col + columns * (z + 1);
+      uint8_t* free_column = col_free_.data() + col;
+      for (int x = 0; x < dims.x(); ++x) out[x] = in[x] != 0;  // plain loops: they vectorise
+      for (int x = 0; x < dims.x(); ++x) free_column[x] |= out[x] ^ 1;
     }
   if (g_.size() != n) {
     g_.assign(n, 0);
@@ -195,14 +203,64 @@ int32_t GridSearch::jump(int32_t n, int dir, int32_t goal, int& steps) const {
 }
 
 double GridSearch::heuristic(int32_t n) const {
-  const int x = n % pdims_.x(), y = (n / pdims_.x()) % pdims_.y(),
-            z = n / (pdims_.x() * pdims_.y());
-  return octile(x - goal_xyz_.x(), y - goal_xyz_.y(), z - goal_xyz_.z());
+  const int column = n % (pdims_.x() * pdims_.y()), z = n / (pdims_.x() * pdims_.y());
+  const int x = column % pdims_.x(), y = column / pdims_.x();
+  const double h = octile(x - goal_xyz_.x(), y - goal_xyz_.y(), z - goal_xyz_.z());
+  if (!use_columns_) return h;
+  const double planar = col_dist_[static_cast<size_t>(column)];
+  const double dz = z - goal_xyz_.z();
+  const double squared = planar * planar + dz * dz;  // infinite when the goal is unreachable
+  return squared > h * h ? std::sqrt(squared) : h;
+}
+
+// Dijkstra on the projected x-y grid from the goal's column, with the 2-D form of the move rule:
+// a diagonal needs its two side columns free, as every 3-D move with that (dx, dy) sweeps them.
+// The queue is a bucket queue of width 1 (Dinitz): no move costs less than 1, so no column in the
+// lowest bucket can improve another one there, and all of them are final in any order. A move
+// costs at most sqrt 2 < 2, so three buckets in a ring suffice.
+void GridSearch::column_distances() {
+  const int px = pdims_.x();
+  const size_t columns = static_cast<size_t>(px) * pdims_.y();
+  col_dist_.assign(columns, std::numeric_limits<double>::infinity());
+  col_done_.assign(columns, 0);
+  for (auto& bucket : col_buckets_) bucket.clear();
+  const int32_t goal_column = goal_xyz_.x() + px * goal_xyz_.y();
+  col_dist_[goal_column] = 0;
+  col_buckets_[0].push_back(goal_column);
+  static const double kS2 = std::sqrt(2.0);
+  const int dxs[8] = {1, -1, 0, 0, 1, 1, -1, -1}, dys[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  size_t pending = 1;
+  for (int64_t k = 0; pending; ++k) {
+    std::vector<int32_t>& bucket = col_buckets_[k % 3];
+    for (size_t i = 0; i < bucket.size(); ++i) {  // only later buckets grow meanwhile
+      const int32_t c = bucket[i];
+      if (col_done_[c]) continue;  // a duplicate entry
+      col_done_[c] = 1;
+      const double d = col_dist_[c];
+      for (int m = 0; m < 8; ++m) {
+        const int32_t next = c + dxs[m] + px * dys[m];
+        if (!col_free_[next] || col_done_[next]) continue;  // padding columns are never free
+        const bool diagonal = m >= 4;  // sweeps both side columns, c + dx and c + px dy
+        if (diagonal && (!col_free_[c + dxs[m]] || !col_free_[c + px * dys[m]])) continue;
+        const double cost = diagonal ? kS2 : 1.0;
+        const double nd = d + cost;
+        if (nd < col_dist_[next]) {
+          col_dist_[next] = nd;
+          col_buckets_[static_cast<size_t>(nd) % 3].push_back(next);
+          ++pending;
+        }
+      }
+    }
+    pending -= bucket.size();
+    bucket.clear();
+  }
 }
 
 void GridSearch::push(int32_t cell, double g) {
-  heap_.push_back({g + heuristic(cell), g, cell});
-  std::push_heap(heap_.begin(), heap_.end(), after<Open>);
+  const double f = g + heuristic(cell);
+  if (f == std::numeric_limits<double>::infinity()) return;  // the goal is unreachable from it
+  heap_.push_back({f, g, cell});
+  std::push_heap(heap_.begin(), heap_.end(), After{});
 }
 
 void GridSearch::relax(int32_t from, int32_t to, double g, uint32_t arrival_bit, bool keep_ties) {
@@ -234,7 +292,7 @@ void GridSearch::relax(int32_t from, int32_t to, double g, uint32_t arrival_bit,
 
 GridSearchResult GridSearch::search(const VoxelMap& map, const Eigen::Vector3i& start,
                                     const Eigen::Vector3i& goal, GridExpansion mode, double time_ms,
-                                    int64_t max_expansions) {
+                                    int64_t max_expansions, GridHeuristic heuristic) {
   GridSearchResult result;
   prepare(map);
   const auto& t = tables();
@@ -246,13 +304,15 @@ GridSearchResult GridSearch::search(const VoxelMap& map, const Eigen::Vector3i& 
   goal_ = pad(goal);
   goal_xyz_ = goal + Eigen::Vector3i::Ones();
   if (blocked_[s] || blocked_[goal_]) return result;  // callers check first; keep the core safe
+  use_columns_ = heuristic == GridHeuristic::column;
+  if (use_columns_) column_distances();
 
   const Stopwatch clock;
   const uint32_t closed = 2 * run_ + 1;
   relax(-1, s, 0.0, kRootBit, false);
   bool found = false;
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), after<Open>);
+    std::pop_heap(heap_.begin(), heap_.end(), After{});
     const Open top = heap_.back();
     heap_.pop_back();
     const int32_t n = top.cell;
@@ -303,7 +363,22 @@ GridSearchResult GridSearch::search(const VoxelMap& map, const Eigen::Vector3i& 
   return result;
 }
 
-FrontEndResult plan_on_grid(GridSearch& search, GridExpansion mode,
+ParamSpec grid_heuristic_param(GridHeuristic default_value) {
+  return {"heuristic",
+          default_value == GridHeuristic::column ? 0.0 : 1.0,
+          0,
+          1,
+          "column: octile bounded below by the z-projected 2-D distance (exact for full-height "
+          "walls); octile: the plain 3-D octile distance",
+          true,
+          {"column", "octile"}};
+}
+
+GridHeuristic grid_heuristic_from(const ParamValues& values) {
+  return values.get_choice("heuristic") == "column" ? GridHeuristic::column : GridHeuristic::octile;
+}
+
+FrontEndResult plan_on_grid(GridSearch& search, GridExpansion mode, GridHeuristic heuristic,
                             const FrontEndRequest& request) {
   const Stopwatch clock;
   if (auto failed = check_request(request)) return *failed;
@@ -312,7 +387,7 @@ FrontEndResult plan_on_grid(GridSearch& search, GridExpansion mode,
   const int64_t cap = request.budget.iterations ? *request.budget.iterations : -1;
   GridSearchResult grid =
       search.search(map, map.to_index(problem.start), map.to_index(problem.goal), mode,
-                    request.budget.time_ms, cap);
+                    request.budget.time_ms, cap, heuristic);
   FrontEndResult result;
   result.status = grid.status;
   result.expansions = grid.expansions;

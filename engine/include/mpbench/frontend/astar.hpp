@@ -9,11 +9,12 @@ namespace mpb {
 
 class AstarFrontEnd : public FrontEnd {
  public:
-  static ParamSpecs param_specs() { return {}; }
-  explicit AstarFrontEnd(const ParamValues&) {}
+  static ParamSpecs param_specs() { return {grid_heuristic_param(GridHeuristic::octile)}; }
+  explicit AstarFrontEnd(const ParamValues& params) : heuristic_(grid_heuristic_from(params)) {}
   FrontEndResult plan(const FrontEndRequest& request) override;
 
  private:
+  GridHeuristic heuristic_;
   GridSearch search_;
 };
 

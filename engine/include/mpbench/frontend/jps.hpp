@@ -11,11 +11,12 @@ namespace mpb {
 
 class JpsFrontEnd : public FrontEnd {
  public:
-  static ParamSpecs param_specs() { return {}; }
-  explicit JpsFrontEnd(const ParamValues&) {}
+  static ParamSpecs param_specs() { return {grid_heuristic_param(GridHeuristic::column)}; }
+  explicit JpsFrontEnd(const ParamValues& params) : heuristic_(grid_heuristic_from(params)) {}
   FrontEndResult plan(const FrontEndRequest& request) override;
 
  private:
+  GridHeuristic heuristic_;
   GridSearch search_;
 };
 
