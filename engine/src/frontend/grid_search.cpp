@@ -378,8 +378,9 @@ GridHeuristic grid_heuristic_from(const ParamValues& values) {
   return values.get_choice("heuristic") == "column" ? GridHeuristic::column : GridHeuristic::octile;
 }
 
-FrontEndResult plan_on_grid(GridSearch& search, GridExpansion mode, GridHeuristic heuristic,
+FrontEndResult plan_on_grid(GridExpansion mode, GridHeuristic heuristic,
                             const FrontEndRequest& request) {
+  thread_local GridSearch search;
   const Stopwatch clock;
   if (auto failed = check_request(request)) return *failed;
   const VoxelMap& map = *request.map;

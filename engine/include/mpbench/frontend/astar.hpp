@@ -15,7 +15,6 @@ class AstarFrontEnd : public FrontEnd {
 
  private:
   GridHeuristic heuristic_;
-  GridSearch search_;
 };
 
 }  // namespace mpb

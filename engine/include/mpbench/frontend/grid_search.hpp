@@ -91,8 +91,11 @@ class GridSearch {
 };
 
 // The shared plan(): checks the request, maps start and goal to cells, searches, and returns the
-// waypoints (start, the centres of the interior turning cells, goal).
-FrontEndResult plan_on_grid(GridSearch& search, GridExpansion mode, GridHeuristic heuristic,
+// waypoints (start, the centres of the interior turning cells, goal). It searches with this
+// thread's GridSearch, so the ~20 bytes per cell of search arrays are allocated once per thread
+// and map size, not once per planner: the runner makes a planner per trial, and first-touching
+// 20 MB cost more than the search itself on a default map.
+FrontEndResult plan_on_grid(GridExpansion mode, GridHeuristic heuristic,
                             const FrontEndRequest& request);
 
 // The `heuristic` parameter both grid planners declare (choices "column", "octile").

@@ -17,7 +17,6 @@ class JpsFrontEnd : public FrontEnd {
 
  private:
   GridHeuristic heuristic_;
-  GridSearch search_;
 };
 
 }  // namespace mpb
