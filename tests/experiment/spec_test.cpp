@@ -5,6 +5,7 @@
 #include "mpbench/backend/registry.hpp"
 #include "mpbench/experiment/map_instance.hpp"
 #include "mpbench/frontend/registry.hpp"
+#include "mpbench/map/environment.hpp"
 
 namespace mpb {
 namespace {
@@ -90,6 +91,53 @@ TEST_F(SpecTest, RangesAreDrawnPerMapDeterministicallyAndInsideTheRange) {
     seen.insert(p);
   }
   EXPECT_EQ(seen.size(), 3u);  // each map draws its own value
+}
+
+// Map sets of kind "db" name map ids; the engine reads them only through the host's loader.
+TEST_F(SpecTest, DbMapSetsTakeIdsAndLoadThroughTheHost) {
+  json j = spec();
+  j["maps"] = json::array({{{"kind", "db"}, {"ids", {4, 2}}}});
+  j["min_problem_distance"] = 3.0;
+  auto r = parse_experiment_spec(j);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->map_count(), 2);
+  EXPECT_EQ(r->maps[0].ids, (std::vector<int64_t>{4, 2}));
+  EXPECT_EQ(parse_experiment_spec(r->to_json())->to_json(), r->to_json());
+
+  for (const json& bad : {json{{"kind", "db"}, {"ids", json::array()}},
+                          json{{"kind", "db"}, {"ids", {0}}}, json{{"kind", "db"}, {"ids", {"a"}}},
+                          json{{"kind", "db"}, {"ids", {1}}, {"params", {{"p", 0.2}}}},
+                          json{{"kind", "db"}, {"ids", {1, 2}}, {"count", 3}},
+                          json{{"kind", "maze"}, {"ids", {1}}}}) {
+    j["maps"] = json::array({bad});
+    EXPECT_NE(error_of(j).find("maps[0]"), std::string::npos) << bad.dump();
+  }
+
+  // Without a loader the map fails with a message that says what to do.
+  auto no_loader = prepare_map(*r, 0);
+  ASSERT_FALSE(no_loader.ok());
+  EXPECT_NE(no_loader.error().message.find("--db"), std::string::npos);
+
+  // With one, the map is the loaded voxels under the uid the host gave.
+  auto env = generate_environment("maze", {{"size_x", 8.0}, {"size_y", 6.0}, {"size_z", 3.0}}, 5);
+  ASSERT_TRUE(env.ok());
+  const VoxelMap stored = env->rasterize(0.1);
+  std::vector<int64_t> asked;
+  const StoredMapLoader loader = [&](int64_t id) -> Result<StoredMap> {
+    asked.push_back(id);
+    if (id != 2) return invalid_argument("no map " + std::to_string(id));
+    return StoredMap{stored, "maze-stored-2"};
+  };
+  auto made = prepare_map(*r, 1, loader);
+  ASSERT_TRUE(made.ok()) << made.error().message;
+  EXPECT_EQ(made->id, "maze-stored-2");
+  EXPECT_EQ(made->record.kind, "maze");
+  EXPECT_EQ(made->planning.dims(), stored.dims());
+  EXPECT_FALSE(made->problems.empty());
+  auto missing = prepare_map(*r, 0, loader);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().message, "no map 4");
+  EXPECT_EQ(asked, (std::vector<int64_t>{2, 4}));
 }
 
 TEST(SpecText, MalformedJsonIsAnErrorNotAnException) {

@@ -3,12 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "db/temp_dir.hpp"
 #include "mpbench/db/database.hpp"
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/maps.hpp"
+#include "mpbench/map/environment.hpp"
+#include "mpbench/map/mpmap_io.hpp"
 #include "mpbench/server/static_files.hpp"
 #include "server/server_process.hpp"
 
@@ -119,6 +123,120 @@ TEST(Maps, GenerateAndUploadThroughTheApi) {
   EXPECT_EQ(list["total"], 1);
   // SIGINT (Ctrl-C) shuts down cleanly: exit status 0.
   EXPECT_EQ(server.stop(SIGINT), 0);
+}
+
+// An uploaded point cloud and a generated map, used by an experiment through {"kind":"db"}: the
+// trials link to those rows (no copies are stored), and an id with no voxels is a 422 that
+// queues nothing.
+TEST(Maps, ExperimentsRunOnMapsStoredInTheDatabase) {
+  TempDir dir;
+  const std::string db = dir.file("stored.db");
+  ServerProcess server(db);
+  auto c = server.client();
+  auto generated = testing_support::body_json(c.Post(
+      "/api/maps",
+      R"({"kind":"maze","seed":9,"params":{"size_x":10,"size_y":6,"size_z":3},"resolution":0.1})",
+      "application/json"));
+  // A real map: a 10 x 6 m floor plan with one wall across it, from a point cloud.
+  std::string cloud;
+  for (int i = 0; i <= 100; ++i)
+    for (int k = 0; k <= 30; ++k) {
+      cloud += std::to_string(0.1 * i) + " 0 " + std::to_string(0.1 * k) + "\n";  // bounding walls
+      cloud += std::to_string(0.1 * i) + " 6 " + std::to_string(0.1 * k) + "\n";
+    }
+  for (int j = 0; j <= 40; ++j)
+    for (int k = 0; k <= 30; ++k)
+      cloud += "5 " + std::to_string(0.1 * j) + " " + std::to_string(0.1 * k) + "\n";
+  auto up = c.Post("/api/maps/upload?format=xyz&resolution=0.1&name=hall", cloud, "text/plain");
+  ASSERT_TRUE(up);
+  ASSERT_EQ(up->status, 201) << up->body;
+  const int64_t real_id = json::parse(up->body)["id"], maze_id = generated["id"];
+  const int64_t maps_before = count(db, "maps");
+
+  json spec = testing_support::small_spec("stored", 1, 2);
+  spec["maps"] = json::array({{{"kind", "db"}, {"ids", {maze_id, real_id}}}});
+  auto r = c.Post("/api/experiments", spec.dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 202) << r->body;
+  const int64_t id = json::parse(r->body)["id"];
+  auto e = testing_support::wait_final(c, id);
+  ASSERT_EQ(e["status"], "done") << e.dump();
+  EXPECT_EQ(e["spec"]["maps"][0]["ids"], json({maze_id, real_id}));
+  const auto trials = testing_support::all_trials(c, id);
+  ASSERT_EQ(trials.size(), 4u);  // 2 maps x 2 problems x jps x gcopter
+  std::set<int64_t> linked;
+  for (const auto& t : trials) {
+    linked.insert(t["map_id"].get<int64_t>());
+    EXPECT_TRUE(t["frontend_success"].get<bool>()) << t.dump();
+  }
+  EXPECT_EQ(linked, (std::set<int64_t>{maze_id, real_id}));
+  EXPECT_EQ(trials.back()["map_kind"], "real");
+  EXPECT_EQ(count(db, "maps"), maps_before);
+
+  spec["maps"][0]["ids"] = {maze_id, 999};
+  auto bad = c.Post("/api/experiments", spec.dump(), "application/json");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 422);
+  EXPECT_NE(bad->body.find("no map 999"), std::string::npos) << bad->body;
+  spec["maps"][0]["ids"] = json::array();
+  bad = c.Post("/api/experiments", spec.dump(), "application/json");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 422);
+  EXPECT_EQ(count(db, "experiments"), 1);
+}
+
+// The CLI runs the same specs against a lab database file: `mpbench run --db`.
+TEST(RunCli, DbMapSetsReadTheDatabaseGivenWithDb) {
+  TempDir dir;
+  const std::string db_file = dir.file("lab.db");
+  int64_t map_id = 0;
+  std::string uid;
+  {
+    db::Database database(db_file);
+    auto env = generate_environment("maze", {{"size_x", 8.0}, {"size_y", 6.0}, {"size_z", 3.0}}, 3);
+    ASSERT_TRUE(env.ok());
+    const VoxelMap map = env->rasterize(0.1);
+    db::MapRow row;
+    row.uid = uid = "maze-cli-test";
+    row.kind = "maze";
+    row.resolution = 0.1;
+    row.encoding = "mpmap";
+    row.data = encode_mpmap(map);
+    map_id = database.write([&](db::Connection& c) { return db::upsert_map(c, row); });
+  }
+  json spec = testing_support::small_spec("cli", 1, 1);
+  spec["maps"] = json::array({{{"kind", "db"}, {"ids", {map_id}}}});
+  std::ofstream(dir.file("spec.json")) << spec.dump();
+  const std::string run = std::string(MPBENCH_BINARY) + " run " + dir.file("spec.json") +
+                          " --quiet --out " + dir.file("out.jsonl");
+  // Without --db: a clear error, nothing written.
+  EXPECT_NE(std::system((run + " 2> " + dir.file("err")).c_str()), 0);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out.jsonl")));
+  std::ifstream err(dir.file("err"));
+  const std::string message((std::istreambuf_iterator<char>(err)), {});
+  EXPECT_NE(message.find("--db"), std::string::npos) << message;
+  // An id the database does not hold: named, non-zero.
+  json missing = spec;
+  missing["maps"][0]["ids"] = {map_id + 5};
+  std::ofstream(dir.file("missing.json")) << missing.dump();
+  EXPECT_NE(
+      std::system((std::string(MPBENCH_BINARY) + " run " + dir.file("missing.json") + " --db " +
+                   db_file + " --out " + dir.file("m.jsonl") + " 2> " + dir.file("err2"))
+                      .c_str()),
+      0);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("m.jsonl")));
+
+  ASSERT_EQ(std::system((run + " --db " + db_file + " 2> " + dir.file("err3")).c_str()), 0);
+  std::ifstream in(dir.file("out.jsonl"));
+  std::string text;
+  int lines = 0;
+  while (std::getline(in, text)) {
+    const json line = json::parse(text);
+    EXPECT_EQ(line["map_uid"], uid);
+    EXPECT_EQ(line["map_kind"], "maze");
+    ++lines;
+  }
+  EXPECT_EQ(lines, 1);
 }
 
 TEST(StaticFiles, MimeTypesAndTraversal) {

@@ -76,7 +76,8 @@ MapInstance unavailable_map(const ExperimentSpec& spec, int map_index, std::stri
   return out;
 }
 
-Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index) {
+Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index,
+                                const StoredMapLoader& load_stored) {
   if (map_index < 0 || map_index >= spec.map_count())
     return invalid_argument("map index " + std::to_string(map_index) + " is out of range");
   const MapSlot slot = map_slot(spec, map_index);
@@ -93,6 +94,16 @@ Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index) {
     if (!loaded) return loaded.error();
     identity = encode_mpmap(*loaded);
     env = environment_for_map(*loaded);
+  } else if (set.kind == "db") {
+    const int64_t id = set.ids.at(slot.member);
+    if (!load_stored)
+      return invalid_argument("map set kind 'db' (map id " + std::to_string(id) +
+                              ") needs a results database: run it on the server, or with "
+                              "`mpbench run --db FILE`");
+    auto stored = load_stored(id);
+    if (!stored) return stored.error();
+    out.id = stored->uid;
+    env = environment_for_map(stored->map);
   } else {
     env = generate_environment(set.kind, draw_map_params(spec, map_index), seed);
   }
@@ -100,7 +111,8 @@ Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index) {
   out.record = env->record;
   if (identity.empty())
     identity = out.record.kind + out.record.params.dump() + std::to_string(seed);
-  out.id = content_id(out.record.kind.empty() ? set.kind : out.record.kind, identity);
+  if (out.id.empty())
+    out.id = content_id(out.record.kind.empty() ? set.kind : out.record.kind, identity);
 
   out.planning = env->rasterize(spec.resolution);
   out.inflated = out.planning.inflated(spec.inflation);

@@ -15,7 +15,9 @@ namespace {
 // need it at the same time, and dropped when the shard's last task on that map has finished.
 class MapCache {
  public:
-  MapCache(const ExperimentSpec& spec, const std::vector<TaskKey>& tasks) : spec_(spec) {
+  MapCache(const ExperimentSpec& spec, const std::vector<TaskKey>& tasks,
+           const StoredMapLoader& load_stored)
+      : spec_(spec), load_stored_(load_stored) {
     for (const auto& t : tasks) entries_[t.map_index].remaining++;
   }
 
@@ -26,7 +28,7 @@ class MapCache {
       entry = &entries_.at(map_index);
     }
     std::call_once(entry->built, [&] {
-      auto made = prepare_map(spec_, map_index);
+      auto made = prepare_map(spec_, map_index, load_stored_);
       auto instance = made ? std::make_shared<const MapInstance>(std::move(*made))
                            : std::make_shared<const MapInstance>(
                                  unavailable_map(spec_, map_index, made.error().message));
@@ -50,6 +52,7 @@ class MapCache {
     size_t remaining = 0;
   };
   const ExperimentSpec& spec_;
+  const StoredMapLoader& load_stored_;
   std::mutex mutex_;
   std::map<int, Entry> entries_;  // std::map: entries never move once made
 };
@@ -71,7 +74,7 @@ size_t run_experiment(const ExperimentSpec& spec, const RunOptions& options,
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::max(1, std::min<int>(threads, static_cast<int>(tasks.size())));
 
-  MapCache maps(spec, tasks);
+  MapCache maps(spec, tasks, options.load_stored);
   std::mutex mutex;    // guards next, finished, delivered and the sink
   size_t next = 0;     // next task to hand out
   size_t flushed = 0;  // tasks [0, flushed) have been delivered

@@ -134,9 +134,25 @@ std::optional<std::string> parse_map_set(const json& j, size_t index, MapSetSpec
   const std::string where = "maps[" + std::to_string(index) + "]: ";
   if (!j.is_object()) return where + "must be an object";
   Reader r(j, where);
-  if (auto e = r.check_keys({"kind", "count", "params", "files"})) return e;
+  if (auto e = r.check_keys({"kind", "count", "params", "files", "ids"})) return e;
   if (!j.contains("kind")) return where + "'kind' is required";
   if (auto e = r.string("kind", out.kind)) return e;
+  if (j.contains("ids") && out.kind != "db") return where + "'ids' only applies to kind 'db'";
+  if (out.kind == "db") {
+    if (!j.contains("ids") || !j["ids"].is_array() || j["ids"].empty())
+      return where + "'ids' must be a non-empty array of map ids";
+    for (const auto& id : j["ids"]) {
+      if (!id.is_number_integer() || id.get<int64_t>() < 1)
+        return where + "'ids' entries must be positive integers, got " + id.dump();
+      out.ids.push_back(id.get<int64_t>());
+    }
+    if (j.contains("params")) return where + "'params' does not apply to stored maps";
+    if (j.contains("files")) return where + "'files' only applies to kind 'file'";
+    out.count = static_cast<int>(out.ids.size());
+    if (j.contains("count") && (!j["count"].is_number_integer() || j["count"] != out.count))
+      return where + "'count' must equal the number of ids";
+    return std::nullopt;
+  }
   if (out.kind == "file") {
     if (!j.contains("files") || !j["files"].is_array() || j["files"].empty())
       return where + "'files' must be a non-empty array of .mpmap paths";
@@ -199,6 +215,8 @@ nlohmann::json ExperimentSpec::to_json() const {
     json e{{"kind", m.kind}, {"count", m.count}};
     if (m.kind == "file")
       e["files"] = m.files;
+    else if (m.kind == "db")
+      e["ids"] = m.ids;
     else
       e["params"] = m.params;
     maps_json.push_back(e);

@@ -7,6 +7,7 @@
 
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/maps.hpp"
+#include "mpbench/db/stored_maps.hpp"
 #include "mpbench/db/tasks.hpp"
 #include "mpbench/db/trials.hpp"
 #include "mpbench/experiment/map_instance.hpp"
@@ -80,6 +81,7 @@ int64_t JobQueue::submit(const nlohmann::json& body, const std::string& owner) {
   if (!parsed) throw ApiError(ErrorCode::unprocessable, parsed.error().message);
   const ExperimentSpec& spec = *parsed;
   if (auto bad = unsafe_file(spec)) throw ApiError(ErrorCode::unprocessable, *bad);
+  if (auto bad = db::check_stored_maps(db_, spec)) throw ApiError(ErrorCode::unprocessable, *bad);
   const long long trials = spec.trial_count();
   if (trials > options_.max_trials)
     throw ApiError(ErrorCode::unprocessable, "the experiment has " + std::to_string(trials) +
@@ -241,7 +243,7 @@ std::shared_ptr<JobQueue::MapSlot> JobQueue::map_for(int64_t experiment_id,
   }
   std::lock_guard<std::mutex> lock(slot->mutex);
   if (!slot->map) {
-    auto made = prepare_map(spec, map_index);
+    auto made = prepare_map(spec, map_index, db::stored_map_loader(db_));
     auto map = made ? std::make_shared<const MapInstance>(std::move(*made))
                     : std::make_shared<const MapInstance>(
                           unavailable_map(spec, map_index, made.error().message));

@@ -55,6 +55,7 @@ int run_to_file(const ExperimentSpec& spec, const RunToFileOptions& options) {
 
   RunOptions run;
   run.threads = options.threads;
+  run.load_stored = options.load_stored;
   run.shard = options.shard;
   run.stop = &g_stop;
   if (tty) run.on_progress = draw_progress;

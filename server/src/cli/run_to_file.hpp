@@ -12,6 +12,7 @@ struct RunToFileOptions {
   int threads = 0;
   Shard shard;
   bool quiet = false;
+  StoredMapLoader load_stored;  // map sets of kind "db" (run --db FILE)
 };
 
 // Returns the exit code: 0 when every trial ran, 130 when stopped by Ctrl-C (finished lines

@@ -1,6 +1,7 @@
 #pragma once
 // A map of an experiment, ready to plan on: generated (or loaded) from the spec and its index
 // alone, so every shard, thread and server worker builds the same map.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,17 @@ MapSlot map_slot(const ExperimentSpec& spec, int map_index);
 nlohmann::json draw_map_params(const ExperimentSpec& spec, int map_index);
 uint64_t map_seed(const ExperimentSpec& spec, int map_index);
 
-Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index);
+// A map of a results database, as the host hands it to the engine: the voxels and the uid the
+// database knows it by (the trials then link to that row instead of adding a copy).
+struct StoredMap {
+  VoxelMap map;
+  std::string uid;
+};
+using StoredMapLoader = std::function<Result<StoredMap>(int64_t id)>;
+
+// `load_stored` is needed only for map sets of kind "db"; without it their maps fail with a
+// message saying so.
+Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index,
+                                const StoredMapLoader& load_stored = nullptr);
 
 }  // namespace mpb

@@ -26,6 +26,7 @@ struct RunOptions {
   Shard shard;
   const std::atomic<bool>* stop = nullptr;              // set to stop after the tasks in flight
   std::function<void(const RunProgress&)> on_progress;  // called from one thread at a time
+  StoredMapLoader load_stored;  // for map sets of kind "db"; called from worker threads
 };
 
 // The tasks of one shard: task i of expand_tasks() belongs to shard (i mod N) + 1.
