@@ -59,17 +59,21 @@ void BM_Ecs(benchmark::State& state, const char* kind) {
 BENCHMARK_CAPTURE(BM_Ecs, maze, "maze")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Ecs, obstacle, "obstacle")->Unit(benchmark::kMillisecond);
 
+// Ten feasibility-filtered problems on the inflated 0.1 m map (components + the maze's fixed
+// problem, which needs one breadth-first search).
+void BM_SampleProblems(benchmark::State& state, const char* kind) {
+  const VoxelMap map = make(kind, 7).rasterize(0.1);
+  const VoxelMap inflated = map.inflated(0.3);
+  for (auto _ : state) benchmark::DoNotOptimize(sample_problems(inflated, map.record, 10, 3, 14.0));
+}
+BENCHMARK_CAPTURE(BM_SampleProblems, maze, "maze")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SampleProblems, obstacle, "obstacle")->Unit(benchmark::kMillisecond);
+
 void BM_EncodeMpmap(benchmark::State& state) {
   const VoxelMap map = make("obstacle", 7).rasterize(0.1);
   for (auto _ : state) benchmark::DoNotOptimize(encode_mpmap(map));
 }
 BENCHMARK(BM_EncodeMpmap)->Unit(benchmark::kMillisecond);
-
-void BM_SampleProblems(benchmark::State& state) {
-  const VoxelMap map = make("obstacle", 7).rasterize(0.1).inflated(0.3);
-  for (auto _ : state) benchmark::DoNotOptimize(sample_problems(map, map.record, 10, 3));
-}
-BENCHMARK(BM_SampleProblems)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace mpb

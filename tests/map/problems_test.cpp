@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "mpbench/core/rng.hpp"
@@ -17,7 +18,7 @@ VoxelMap random_map(uint64_t seed, const Eigen::Vector3i& dims, double fill) {
   return m;
 }
 
-// Reference: repeated relaxation over 26-neighbours until nothing changes.
+// Reference: repeated relaxation over legal 26-neighbour moves until nothing changes.
 std::vector<int> reach_from(const VoxelMap& m, size_t start) {
   std::vector<int> r(m.cell_count(), 0);
   r[start] = 1;
@@ -30,7 +31,14 @@ std::vector<int> reach_from(const VoxelMap& m, size_t start) {
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
-            if (m.in_bounds(n) && !m.occupied(n) && !r[m.linear(n)]) {
+            if (!m.in_bounds(n) || r[m.linear(n)]) continue;
+            // The planners' move rule: every cell of the box spanned by c and n is free.
+            bool box_free = true;
+            for (int bz = std::min(c.z(), n.z()); bz <= std::max(c.z(), n.z()); ++bz)
+              for (int by = std::min(c.y(), n.y()); by <= std::max(c.y(), n.y()); ++by)
+                for (int bx = std::min(c.x(), n.x()); bx <= std::max(c.x(), n.x()); ++bx)
+                  box_free = box_free && !m.occupied(Eigen::Vector3i(bx, by, bz));
+            if (box_free) {
               r[m.linear(n)] = 1;
               changed = true;
             }
@@ -40,35 +48,49 @@ std::vector<int> reach_from(const VoxelMap& m, size_t start) {
   return r;
 }
 
+// From every free cell as the start: connected() and the component labels agree with the
+// reference on every cell.
 TEST(Problems, ConnectedAndComponentsMatchAReference) {
-  for (uint64_t seed = 1; seed <= 8; ++seed) {
-    const VoxelMap m = random_map(seed, Eigen::Vector3i(7, 6, 4), 0.45);
+  for (uint64_t seed = 1; seed <= 24; ++seed) {
+    const VoxelMap m = random_map(seed, Eigen::Vector3i(7, 6, 4), seed % 2 ? 0.45 : 0.3);
     const auto label = free_components(m);
-    size_t start = 0;
-    while (start < m.cell_count() && m.occupied(start)) ++start;
-    ASSERT_LT(start, m.cell_count());
-    const auto ref = reach_from(m, start);
-    const Eigen::Vector3d a = m.to_center(m.unlinear(start));
-    for (size_t k = 0; k < m.cell_count(); ++k) {
-      const Eigen::Vector3d b = m.to_center(m.unlinear(k));
-      EXPECT_EQ(connected(m, a, b), ref[k] == 1) << "seed " << seed << " cell " << k;
-      if (m.occupied(k))
-        EXPECT_EQ(label[k], -1);
-      else
-        EXPECT_EQ(label[k] == label[start], ref[k] == 1);
+    for (size_t start = 0; start < m.cell_count(); ++start) {
+      if (m.occupied(start)) {
+        EXPECT_EQ(label[start], -1);
+        continue;
+      }
+      const auto ref = reach_from(m, start);
+      const Eigen::Vector3d a = m.to_center(m.unlinear(start));
+      for (size_t k = 0; k < m.cell_count(); ++k) {
+        if (m.occupied(k)) continue;
+        ASSERT_EQ(label[k] == label[start], ref[k] == 1)
+            << "seed " << seed << " start " << start << " cell " << k;
+        if (start % 7 == 0) {  // the breadth-first search is slower: a sample of the starts
+          ASSERT_EQ(connected(m, a, m.to_center(m.unlinear(k))), ref[k] == 1)
+              << "seed " << seed << " start " << start << " cell " << k;
+        }
+      }
     }
   }
 }
 
-TEST(Problems, DiagonalStepsConnectButAWallSeparates) {
+// Connections follow the planners' move rule: corner to corner between two blocked cells is not
+// a connection (JPS and segment_free refuse it); with a side cell free it is.
+TEST(Problems, DiagonalStepsConnectOnlyWithoutCuttingCorners) {
   VoxelMap m(Eigen::Vector3d::Zero(), 1.0, Eigen::Vector3i(3, 3, 1));
   // Free cells only at (0,0) and (1,1) and (2,2): joined corner to corner.
   for (size_t k = 0; k < m.cell_count(); ++k) {
     const Eigen::Vector3i i = m.unlinear(k);
     m.set_occupied(k, i.x() != i.y());
   }
+  EXPECT_FALSE(connected(m, {0.5, 0.5, 0.5}, {1.5, 1.5, 0.5}));
+  EXPECT_NE(free_components(m)[0], free_components(m)[m.linear(Eigen::Vector3i(1, 1, 0))]);
+  m.set_occupied(Eigen::Vector3i(1, 0, 0), false);
+  m.set_occupied(Eigen::Vector3i(2, 1, 0), false);
   EXPECT_TRUE(connected(m, {0.5, 0.5, 0.5}, {2.5, 2.5, 0.5}));
-  m.set_occupied(Eigen::Vector3i(1, 1, 0));
+  const auto label = free_components(m);
+  EXPECT_EQ(label[0], label[m.linear(Eigen::Vector3i(2, 2, 0))]);
+  m.set_occupied(Eigen::Vector3i(1, 1, 0));  // the sides alone: (1,0) -> (2,1) cuts (1,1)
   EXPECT_FALSE(connected(m, {0.5, 0.5, 0.5}, {2.5, 2.5, 0.5}));
   EXPECT_FALSE(connected(m, {0.5, 0.5, 0.5}, {9, 9, 9}));  // outside the map
 }

@@ -7,24 +7,19 @@
 namespace mpb {
 namespace {
 
-// Visits the in-bounds 26-neighbours of cell (x, y, z) with linear index k.
+// The grid planners move by d in {-1, 0, 1}^3 only when every cell of the box the move spans is
+// free (no corner cutting: JPS, A* and VoxelMap::segment_free all refuse a diagonal between two
+// blocked cells). Such a box always holds a staircase of face-neighbour steps from one corner to
+// the other, so two cells are joined by legal moves exactly when they are joined by face steps:
+// the components of the planners' graph are the 6-connected components.
 template <typename F>
-void for_each_neighbour(const Eigen::Vector3i& dims, const Eigen::Vector3i& c, F&& f) {
-  for (int dz = -1; dz <= 1; ++dz) {
-    const int z = c.z() + dz;
-    if (z < 0 || z >= dims.z()) continue;
-    for (int dy = -1; dy <= 1; ++dy) {
-      const int y = c.y() + dy;
-      if (y < 0 || y >= dims.y()) continue;
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int x = c.x() + dx;
-        if (x < 0 || x >= dims.x() || (dx == 0 && dy == 0 && dz == 0)) continue;
-        f(static_cast<size_t>(x) +
-          static_cast<size_t>(dims.x()) *
-              (static_cast<size_t>(y) + static_cast<size_t>(dims.y()) * z));
-      }
+void for_each_face_neighbour(const VoxelMap& m, const Eigen::Vector3i& c, F&& f) {
+  for (int axis = 0; axis < 3; ++axis)
+    for (int step : {-1, 1}) {
+      Eigen::Vector3i n = c;
+      n[axis] += step;
+      if (m.in_bounds(n)) f(m.linear(n));
     }
-  }
 }
 
 }  // namespace
@@ -39,7 +34,7 @@ bool connected(const VoxelMap& inflated, const Eigen::Vector3d& a, const Eigen::
   seen[start] = 1;
   for (size_t head = 0; head < queue.size(); ++head) {
     bool found = false;
-    for_each_neighbour(inflated.dims(), inflated.unlinear(queue[head]), [&](size_t n) {
+    for_each_face_neighbour(inflated, inflated.unlinear(queue[head]), [&](size_t n) {
       if (seen[n] || inflated.occupied(n)) return;
       seen[n] = 1;
       if (n == goal) found = true;
@@ -52,7 +47,7 @@ bool connected(const VoxelMap& inflated, const Eigen::Vector3d& a, const Eigen::
 
 std::vector<int32_t> free_components(const VoxelMap& inflated) {
   // Two-pass labelling with union-find (one pass over the grid, no queue): each free cell is
-  // joined to its 13 already-visited 26-neighbours; the smaller index becomes the root, so a
+  // joined to its 3 already-visited face neighbours; the smaller index becomes the root, so a
   // component's root is its lowest linear index. parent < 0 marks an occupied cell.
   const Eigen::Vector3i& d = inflated.dims();
   const size_t nx = static_cast<size_t>(d.x()), ny = static_cast<size_t>(d.y());
@@ -70,6 +65,7 @@ std::vector<int32_t> free_components(const VoxelMap& inflated) {
     else if (b < a)
       parent[a] = b;
   };
+  // Face neighbours that come earlier in linear order: below, behind, to the left.
   size_t k = 0;
   for (int z = 0; z < d.z(); ++z)
     for (int y = 0; y < d.y(); ++y)
@@ -79,21 +75,10 @@ std::vector<int32_t> free_components(const VoxelMap& inflated) {
           continue;
         }
         parent[k] = static_cast<int32_t>(k);
-        // The neighbours that come earlier in linear order: the 9 of the plane below, the 3 of
-        // the row behind, and the one to the left.
-        for (int dz = -1; dz <= 0; ++dz) {
-          if (z + dz < 0) continue;
-          for (int dy = -1; dy <= (dz < 0 ? 1 : 0); ++dy) {
-            if (y + dy < 0 || y + dy >= d.y()) continue;
-            for (int dx = -1; dx <= ((dz < 0 || dy < 0) ? 1 : -1); ++dx) {
-              if (x + dx < 0 || x + dx >= d.x()) continue;
-              const size_t m =
-                  static_cast<size_t>(x + dx) +
-                  nx * (static_cast<size_t>(y + dy) + ny * static_cast<size_t>(z + dz));
-              if (parent[m] >= 0) unite(static_cast<int32_t>(k), static_cast<int32_t>(m));
-            }
-          }
-        }
+        const int32_t self = static_cast<int32_t>(k);
+        if (x > 0 && parent[k - 1] >= 0) unite(self, static_cast<int32_t>(k - 1));
+        if (y > 0 && parent[k - nx] >= 0) unite(self, static_cast<int32_t>(k - nx));
+        if (z > 0 && parent[k - nx * ny] >= 0) unite(self, static_cast<int32_t>(k - nx * ny));
       }
   // Second pass: roots get labels 0, 1, ... in order of first appearance (= lowest index).
   std::vector<int32_t> label(n, -1);
@@ -110,16 +95,17 @@ std::vector<Problem> sample_problems(const VoxelMap& inflated, const MapRecord& 
                                      uint64_t seed, double min_distance) {
   std::vector<Problem> out;
   if (count <= 0 || inflated.cell_count() == 0) return out;
-  if (record.fixed_problem &&
-      connected(inflated, record.fixed_problem->start, record.fixed_problem->goal))
-    out.push_back(*record.fixed_problem);
-  if (static_cast<int>(out.size()) >= count) return out;
-
   const std::vector<int32_t> label = free_components(inflated);
   auto label_at = [&](const Eigen::Vector3d& p) -> int32_t {
     if (inflated.blocked(p)) return -1;
     return label[inflated.linear(inflated.to_index(p))];
   };
+  if (record.fixed_problem) {
+    const int32_t ls = label_at(record.fixed_problem->start);
+    if (ls >= 0 && ls == label_at(record.fixed_problem->goal)) out.push_back(*record.fixed_problem);
+  }
+  if (static_cast<int>(out.size()) >= count) return out;
+
   Rng rng(seed);
   const Eigen::Vector3d lo = inflated.origin(), hi = inflated.max_corner();
   const int64_t attempts = int64_t{count} * kProblemAttemptsPerProblem;

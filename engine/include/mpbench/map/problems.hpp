@@ -1,7 +1,7 @@
 #pragma once
 // Planning problems on a map (paper, section V-A): start/goal pairs in free space, at least a
-// minimum distance apart, kept only when a complete 26-connected grid search joins them on the
-// inflated planning map.
+// minimum distance apart, kept only when the grid planners' moves join them on the inflated
+// planning map (26-connected without corner cutting, which connects exactly what face steps do).
 #include <cstdint>
 #include <vector>
 
@@ -13,12 +13,13 @@
 
 namespace mpb {
 
-// True when a and b lie in free cells of `inflated` joined by a 26-connected path of free cells
-// (breadth-first search from a, stopping at b).
+// True when a and b lie in free cells of `inflated` joined by legal moves of the grid planners:
+// 26-connected, every cell of a move's box free. Equivalently by face steps (breadth-first
+// search from a, stopping at b).
 bool connected(const VoxelMap& inflated, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 
-// Labels of the 26-connected components of the free cells: -1 for occupied cells, otherwise
-// 0, 1, ... in order of each component's lowest linear index.
+// Labels of the components of the free cells under the same moves (= 6-connected components):
+// -1 for occupied cells, otherwise 0, 1, ... in order of each component's lowest linear index.
 std::vector<int32_t> free_components(const VoxelMap& inflated);
 
 // The attempt budget of sample_problems: this many draws per requested problem.
