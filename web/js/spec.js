@@ -16,7 +16,27 @@ export const defaultForm = () => ({
   extra: '', // JSON object merged into the spec: planner params, robot limits, ...
 });
 
-export const defaultMapSet = (kind = 'maze') => ({ kind, count: '1', params: {} });
+// The map-set kind for maps already in the lab database (docs/experiments.md, "Maps from the
+// results database"): no generator, so no count or params, but the ids of the rows to run on.
+export const storedKind = 'db';
+
+export const defaultMapSet = (kind = 'maze', ids = []) => ({ kind, count: '1', params: {}, ids: [...ids] });
+
+// Ids typed by hand ("12, 40-45 7"): commas or spaces between ids, a-b for a range. The longest
+// range is the spec's map limit, so a typo like 1-1000000000 cannot hang the page.
+const maxIds = 100000;
+export function parseIdList(text) {
+  const ids = [];
+  for (const token of trimmed(text).split(/[\s,]+/).filter(Boolean)) {
+    const m = /^(\d+)(?:-(\d+))?$/.exec(token);
+    const lo = Number(m?.[1]);
+    const hi = m?.[2] === undefined ? lo : Number(m[2]);
+    if (!m || lo < 1 || hi < lo) return { ids: [], error: `'${token}' is not a map id or a range a-b of ids` };
+    if (ids.length + hi - lo + 1 > maxIds) return { ids: [], error: `more than ${maxIds} ids` };
+    for (let id = lo; id <= hi; id++) ids.push(id);
+  }
+  return { ids: [...new Set(ids)] };
+}
 
 const trimmed = (s) => String(s ?? '').trim();
 
@@ -60,6 +80,19 @@ function buildParam(spec, entry, field, errors) {
   return lo.value === hi.value ? lo.value : [lo.value, hi.value];
 }
 
+// Whether each id names a map with voxels only the server knows (422 on submit); here: at
+// least one id, and ids that can be ids at all.
+function storedSet(set, i, errors) {
+  const ids = [...new Set(set.ids ?? [])];
+  const field = `maps[${i}].ids`;
+  if (!ids.length) {
+    errors.push({ field, message: `map set ${i + 1}: choose at least one stored map` });
+  }
+  const bad = ids.filter((id) => !Number.isInteger(id) || id < 1);
+  if (bad.length) errors.push({ field, message: `map set ${i + 1}: ${bad.join(', ')} is not a map id` });
+  return { kind: storedKind, ids };
+}
+
 const generatorOf = (planners, kind) => planners?.generators?.find((g) => g.kind === kind);
 const namesOf = (list) => (list ?? []).map((p) => p.name);
 
@@ -81,6 +114,7 @@ export function buildSpec(form, planners) {
   if (!form.mapSets?.length) errors.push({ field: 'maps', message: 'add at least one map set' });
   spec.maps = (form.mapSets ?? []).map((set, i) => {
     const field = `maps[${i}]`;
+    if (set.kind === storedKind) return storedSet(set, i, errors);
     const out = { kind: set.kind };
     const count = parseNumber(set.count, { integer: true, min: 1, max: 100000 });
     if (count.empty || count.error) {
@@ -145,8 +179,10 @@ export function buildSpec(form, planners) {
   return { spec: errors.length ? null : spec, errors };
 }
 
-// Total trial count the spec will run (shown before submitting): maps x problems x pairs.
+// Total trial count the spec will run (shown before submitting): maps x problems x pairs. A
+// stored set runs each of its ids once.
+const mapsIn = (set) => (Array.isArray(set.ids) ? set.ids.length : (set.count ?? 0));
 export function trialCount(spec) {
-  const maps = (spec?.maps ?? []).reduce((n, m) => n + (m.count ?? 0), 0);
+  const maps = (spec?.maps ?? []).reduce((n, m) => n + mapsIn(m), 0);
   return maps * (spec?.problems_per_map ?? 0) * (spec?.frontends?.length ?? 0) * (spec?.backends?.length ?? 0);
 }

@@ -3,6 +3,7 @@
 // trials. Pure: no DOM, testable in Node.
 //
 //   #/experiments
+//   #/experiments?map=7,8            (the submission form opens with these stored maps)
 //   #/experiments/3?kind=maze&frontend=jps&backend=gcopter
 //   #/ecs?experiment=3&colour=pairs&view=3d
 //   #/maps/7?experiment=3&trials=12,15&selected=12&corridors=1&speed=1&flown=1
@@ -12,7 +13,7 @@
 
 // Per page: parameter name -> [type, default]. Types: 'int', 'str', 'bool', 'ints'.
 const pageParams = {
-  experiments: {},
+  experiments: { map: ['ints', []] },
   experiment: { kind: ['str', ''], frontend: ['str', ''], backend: ['str', ''] },
   ecs: { experiment: ['int', null], colour: ['str', 'kind'], view: ['str', '2d'] },
   map: {
@@ -109,6 +110,8 @@ export function withParams(view, changes) {
 }
 
 // Link helpers so pages never assemble hashes by hand.
+export const experimentsLink = (params = {}) =>
+  formatHash(withDefaults({ page: 'experiments', id: null, params }));
 export const experimentLink = (id, params = {}) =>
   formatHash(withDefaults({ page: 'experiment', id, params }));
 export const mapLink = (id, params = {}) => formatHash(withDefaults({ page: 'map', id, params }));

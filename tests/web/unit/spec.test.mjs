@@ -2,7 +2,7 @@
 // names the form field.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { buildSpec, defaultForm, trialCount } from '../../../web/js/spec.js';
+import { buildSpec, defaultForm, defaultMapSet, parseIdList, trialCount } from '../../../web/js/spec.js';
 
 const planners = {
   frontends: [{ name: 'jps', params: [] }, { name: 'rrtstar', params: [] }],
@@ -65,4 +65,49 @@ test('bad values name their field', () => {
   assert.deepEqual(fields(form({ extra: '[1]' })), ['extra']);
   assert.deepEqual(fields(form({ budget: '' })), ['budget']);
   assert.equal(buildSpec(form({ seed: 'x' }), planners).spec, null);
+});
+
+// Stored maps (kind db): the ids of the database rows, no count or params.
+const stored = (ids, more = []) => form({ mapSets: [{ kind: 'db', count: '1', params: {}, ids }, ...more] });
+
+test('a stored map set becomes {"kind":"db","ids":[...]}', () => {
+  const { spec, errors } = buildSpec(stored([12, 13, 12]), planners);
+  assert.deepEqual(errors, []);
+  assert.deepEqual(spec.maps, [{ kind: 'db', ids: [12, 13] }]); // a repeated id runs once
+  // 2 maps x 1 problem x 1 front-end x 2 back-ends; the ids count, not the untouched count field.
+  assert.equal(trialCount(spec), 2 * 1 * 1 * 2);
+  assert.equal(trialCount({ ...spec, problems_per_map: 3 }), 2 * 3 * 1 * 2);
+});
+
+test('stored and generated sets together; the count adds both', () => {
+  const { spec, errors } = buildSpec(stored([5], [{ kind: 'obstacle', count: '3', params: {} }]), planners);
+  assert.deepEqual(errors, []);
+  assert.deepEqual(spec.maps, [{ kind: 'db', ids: [5] }, { kind: 'obstacle', count: 3 }]);
+  assert.equal(trialCount(spec), (1 + 3) * 2);
+  // The server's canonical spec carries both count and ids for a db set: counted once.
+  assert.equal(trialCount({ ...spec, maps: [{ kind: 'db', count: 1, ids: [5] }] }), 2);
+});
+
+test('a stored set with no map chosen is an error naming it', () => {
+  for (const ids of [[], undefined]) {
+    const { spec, errors } = buildSpec(stored(ids), planners);
+    assert.equal(spec, null);
+    assert.deepEqual(errors.map((e) => e.field), ['maps[0].ids']);
+    assert.match(errors[0].message, /map set 1: choose at least one stored map/);
+  }
+  const second = buildSpec(form({ mapSets: [{ kind: 'maze', count: '1', params: {} }, defaultMapSet('db')] }), planners);
+  assert.deepEqual(second.errors.map((e) => e.field), ['maps[1].ids']);
+  assert.deepEqual(buildSpec(stored([0, 2.5]), planners).errors.map((e) => e.field), ['maps[0].ids']);
+});
+
+test('the URL\'s map ids open a stored set', () => {
+  const set = defaultMapSet('db', [7]);
+  assert.deepEqual(buildSpec(form({ mapSets: [set] }), planners).spec.maps, [{ kind: 'db', ids: [7] }]);
+});
+
+test('typed ids: lists, ranges and mistakes', () => {
+  assert.deepEqual(parseIdList('12, 40-42 7 12'), { ids: [12, 40, 41, 42, 7] });
+  assert.deepEqual(parseIdList('  '), { ids: [] });
+  for (const bad of ['x', '0', '5-3', '-4', '1.5']) assert.ok(parseIdList(bad).error, bad);
+  assert.match(parseIdList('1-1000000000').error, /more than/);
 });

@@ -1,10 +1,11 @@
 // URL state round trips: a shared link must reopen exactly the same view.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { formatHash, parseHash, mapLink, experimentLink, withParams } from '../../../web/js/state.js';
+import { formatHash, parseHash, mapLink, experimentLink, experimentsLink, withParams } from '../../../web/js/state.js';
 
 test('parses each route with its defaults', () => {
-  assert.deepEqual(parseHash('#/experiments'), { page: 'experiments', id: null, params: {} });
+  assert.deepEqual(parseHash('#/experiments'), { page: 'experiments', id: null, params: { map: [] } });
+  assert.deepEqual(parseHash('#/experiments?map=7,8').params, { map: [7, 8] });
   assert.deepEqual(parseHash('#/experiments/3?kind=maze'), {
     page: 'experiment', id: 3, params: { kind: 'maze', frontend: '', backend: '' },
   });
@@ -28,6 +29,8 @@ test('unknown routes, bad ids and unknown params fall back safely', () => {
 test('formatHash inverts parseHash and omits defaults', () => {
   for (const h of [
     '#/experiments',
+    '#/experiments?map=7',
+    '#/experiments?map=7,12',
     '#/experiments/3',
     '#/experiments/3?kind=maze&frontend=jps&backend=gcopter',
     '#/ecs?experiment=2&colour=pairs&view=3d',
@@ -41,6 +44,9 @@ test('formatHash inverts parseHash and omits defaults', () => {
 test('link helpers and withParams', () => {
   assert.equal(mapLink(5, { experiment: 2, trials: [1, 2] }), '#/maps/5?experiment=2&trials=1,2');
   assert.equal(experimentLink(4), '#/experiments/4');
+  // The map page's "run an experiment on this map"; no map = the plain list.
+  assert.equal(experimentsLink({ map: [7] }), '#/experiments?map=7');
+  assert.equal(experimentsLink(), '#/experiments');
   const v = withParams(parseHash('#/experiments/4'), { kind: 'obstacle' });
   assert.equal(formatHash(v), '#/experiments/4?kind=obstacle');
 });

@@ -1,15 +1,22 @@
 // The submission form, built from GET /api/planners (generators with their ParamSpecs,
 // front-ends, back-ends), so a new planner or generator parameter appears here with no web
-// change. Validation is spec.js's buildSpec; the server's refusal is shown verbatim.
+// change. Validation is spec.js's buildSpec; the server's refusal is shown verbatim. Besides the
+// generators, a map set can be "stored maps" (kind db): maps of the database, picked in
+// stored-maps.js; mapIds (the experiments URL's map=…) opens the form with such a set.
 import { h, replaceChildren } from '../dom.js';
 import { ApiError, submitExperiment } from '../api.js';
-import { buildSpec, defaultForm, defaultMapSet, trialCount } from '../spec.js';
+import { buildSpec, defaultForm, defaultMapSet, storedKind, trialCount } from '../spec.js';
 import { displayName } from '../format.js';
+import { storedMapPicker } from './stored-maps.js';
 
-export function experimentForm(planners, { onSubmitted }) {
+// Kinds a stored map can have: the generators' and uploaded point clouds' (docs/api.md).
+const storedKinds = (kinds) => [...new Set([...kinds, 'real'])];
+
+export function experimentForm(planners, { onSubmitted, mapIds = [] }) {
   const form = defaultForm();
   const kinds = (planners.generators ?? []).map((g) => g.kind);
-  form.mapSets.push(defaultMapSet(kinds[0] ?? 'maze'));
+  form.mapSets.push(mapIds.length ? defaultMapSet(storedKind, mapIds) : defaultMapSet(kinds[0] ?? 'maze'));
+  const mapCache = new Map(); // stored map records, shared by the stored sets' pickers
   form.frontends = planners.frontends?.[0] ? [planners.frontends[0].name] : [];
   form.backends = planners.backends?.[0] ? [planners.backends[0].name] : [];
 
@@ -46,21 +53,32 @@ export function experimentForm(planners, { onSubmitted }) {
     });
   }
 
+  // A generator set has a count and parameters; a stored set, the maps it runs on.
+  function mapSetBody(set) {
+    if (set.kind === storedKind) {
+      return storedMapPicker(set, { cache: mapCache, kinds: storedKinds(kinds), onChange: refreshCount });
+    }
+    return [
+      h('label', {}, ' count ',
+        h('input', { type: 'number', name: 'count', min: 1, step: 1, value: set.count,
+          oninput: (e) => { set.count = e.target.value; refreshCount(); } })),
+      h('div', { class: 'params', title: 'give one value to fix a parameter, two to draw it uniformly per map; empty = default' },
+        paramInputs(set)),
+    ];
+  }
+
   function renderMapSets() {
     replaceChildren(mapSetsEl, form.mapSets.map((set, i) =>
-      h('fieldset', { class: 'mapset', 'data-mapset': i },
-        h('legend', {}, `Map set ${i + 1}`),
+      h('fieldset', { class: 'mapset', 'data-mapset': i, 'data-kind': set.kind },
+        h('legend', {}, `Map set ${i + 1} `,
+          form.mapSets.length > 1
+            ? h('button', { type: 'button', class: 'link', onclick: () => { form.mapSets.splice(i, 1); renderMapSets(); } }, 'remove')
+            : null),
         h('label', {}, 'kind ',
-          h('select', { name: 'kind', onchange: (e) => { set.kind = e.target.value; set.params = {}; renderMapSets(); } },
-            kinds.map((k) => h('option', { value: k, selected: k === set.kind }, displayName(k))))),
-        h('label', {}, ' count ',
-          h('input', { type: 'number', name: 'count', min: 1, step: 1, value: set.count,
-            oninput: (e) => { set.count = e.target.value; refreshCount(); } })),
-        form.mapSets.length > 1
-          ? h('button', { type: 'button', class: 'link', onclick: () => { form.mapSets.splice(i, 1); renderMapSets(); } }, 'remove')
-          : null,
-        h('div', { class: 'params', title: 'give one value to fix a parameter, two to draw it uniformly per map; empty = default' },
-          paramInputs(set)))));
+          h('select', { name: 'kind', onchange: (e) => { set.kind = e.target.value; set.params = {}; set.ids = []; renderMapSets(); } },
+            kinds.map((k) => h('option', { value: k, selected: k === set.kind }, displayName(k))),
+            h('option', { value: storedKind, selected: set.kind === storedKind }, 'stored maps'))),
+        mapSetBody(set))));
     refreshCount();
   }
 

@@ -1,5 +1,6 @@
 // Experiments page: the list with live status and progress (server-sent events, with a slow
-// poll as a fallback while anything is active), cancel and delete, and the submission form.
+// poll as a fallback while anything is active), cancel and delete, and the submission form
+// (#/experiments?map=7 opens it with stored map 7 chosen: the map page's "run" link).
 import { h, replaceChildren } from '../dom.js';
 import {
   cancelExperiment, deleteExperiment, getExperiment, getPlanners, listExperiments, subscribeEvents,
@@ -11,7 +12,8 @@ import { markDrawn } from '../perf.js';
 
 const active = (e) => e.status === 'queued' || e.status === 'running';
 
-export function mount(root) {
+export function mount(root, view) {
+  const mapIds = view?.params?.map ?? [];
   const experiments = new Map(); // id -> Experiment, newest first when rendered
   const listEl = h('div', { class: 'experiment-list', 'data-testid': 'experiment-list' }, h('p', { class: 'loading' }, 'Loading…'));
   const errorEl = h('p', { class: 'error', role: 'alert' });
@@ -128,7 +130,11 @@ export function mount(root) {
 
   reload().then(() => markDrawn('experiments'));
   getPlanners()
-    .then((planners) => replaceChildren(formHost, experimentForm(planners, { onSubmitted: (id) => fetchOne(id) })))
+    .then((planners) => {
+      replaceChildren(formHost, experimentForm(planners, { onSubmitted: (id) => fetchOne(id), mapIds }));
+      // Coming from a map's page: the form is what the user came for, below the list.
+      if (mapIds.length) formHost.scrollIntoView({ block: 'start' });
+    })
     .catch((err) => replaceChildren(formHost, h('p', { class: 'error' }, `Cannot load planners: ${err.message}`)));
 
   return {

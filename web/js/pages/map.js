@@ -2,11 +2,12 @@
 // optimised trajectories and (toggle) corridor polytopes of any chosen trials, each planner
 // pair its own colour with a legend; speed colouring; a plot of speed and thrust against time
 // for the selected trajectory. The chosen trials, the selection and the toggles live in the
-// URL (#/maps/7?experiment=3&trials=12,15&selected=12&corridors=1).
+// URL (#/maps/7?experiment=3&trials=12,15&selected=12&corridors=1). "Run an experiment on this
+// map" opens the experiments form with this map as a stored map set (#/experiments?map=7).
 import * as THREE from 'three';
 import { h, replaceChildren } from '../dom.js';
 import { getExperiment, getMap, getTrial, getVoxels, listExperiments, listTrials } from '../api.js';
-import { formatHash, withParams } from '../state.js';
+import { experimentsLink, formatHash, withParams } from '../state.js';
 import { displayName, formatFixed, formatSeconds } from '../format.js';
 import { pairColour } from '../plots/palette.js';
 import { speedThrustFigure } from '../plots/speed-thrust.js';
@@ -49,6 +50,15 @@ export function mount(root, initialView) {
   const viewer = createViewer(viewerEl);
   const go = (changes) => { location.hash = formatHash(withParams(view, changes)); };
 
+  // Maps imported from result lines have no voxels, and the server refuses to run on them.
+  function runLink() {
+    if (map.has_voxels === false) {
+      return h('p', { class: 'hint', 'data-testid': 'no-run' }, 'No stored voxels: experiments cannot run on this map.');
+    }
+    return h('p', {}, h('a', { class: 'button', href: experimentsLink({ map: [map.id] }), 'data-testid': 'run-on-map' },
+      'Run an experiment on this map'));
+  }
+
   function renderInfo() {
     const e = map.ecs ?? {};
     replaceChildren(infoEl,
@@ -58,7 +68,8 @@ export function mount(root, initialView) {
         `density ${formatFixed(e.density, 4)} · clutter ${formatFixed(e.clutter, 4)} · structure ${formatFixed(e.structure, 4)}`),
       h('p', { class: 'meta', 'data-testid': 'voxel-count' }, voxelMesh
         ? `${voxelMesh.userData.voxels} occupied voxels in ${voxelMesh.userData.boxes} boxes`
-        : `no voxels: ${voxelNote}`));
+        : `no voxels: ${voxelNote}`),
+      runLink());
   }
 
   function renderToggles() {
