@@ -39,9 +39,10 @@ try {
   browser = await launchBrowser();
   const ctx = { suite, browser, artifacts, work, binary, api, startServer, servers };
   if (process.env.MPBENCH_E2E_SKIP_FUNCTIONAL !== '1') {
-    const server = await startServer({ binary, db: join(work, 'e2e.db'), log: join(artifacts, 'e2e-server.log') });
+    const db = join(work, 'e2e.db');
+    const server = await startServer({ binary, db, log: join(artifacts, 'e2e-server.log') });
     servers.push(server);
-    await functionalChecks({ ...ctx, base: server.url });
+    await functionalChecks({ ...ctx, base: server.url, db });
   }
   if (process.env.MPBENCH_E2E_SKIP_PERF !== '1') await performanceChecks(ctx);
 } catch (err) {

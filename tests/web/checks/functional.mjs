@@ -1,7 +1,11 @@
 // The dashboard against a real server with a small real experiment: submit through the form,
 // live progress to done, tables equal to the API's summary, one ECS point per map, WebGL
-// viewer with the chosen trajectories, the server's error for a bad value, cancel and delete.
+// viewer with the chosen trajectories, the server's error for a bad value, stored maps (kind db)
+// picked in the form and from a map's page, cancel and delete.
+import { execFileSync } from 'node:child_process';
+import { join } from 'node:path';
 import { assert, assertEq } from '../lib/harness.mjs';
+import { writeResultLines } from '../lib/fixture.mjs';
 import { keyedCells, openPage, shot } from '../lib/page.mjs';
 import { analysePng } from '../lib/pixels.mjs';
 import {
@@ -12,7 +16,7 @@ import { pairColour } from '../../../web/js/plots/palette.js';
 // A tiny maze experiment: two 10 m x 6 m x 3 m maps, JPS, both back-ends (4 trials).
 const smallMaze = { size_x: 10, size_y: 6, size_z: 3 };
 
-export async function functionalChecks({ suite, browser, artifacts, base, api }) {
+export async function functionalChecks({ suite, browser, artifacts, base, api, binary, work, db }) {
   const page = await browser.context.newPage();
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(e.message));
@@ -120,6 +124,8 @@ export async function functionalChecks({ suite, browser, artifacts, base, api })
     await viewerChecks({ suite, page, base, api, artifacts, experimentId });
   }
 
+  await storedMapChecks({ suite, page, base, api, artifacts, fillForm, backends, binary, work, db });
+
   await suite.check('cancel and delete from the list', async () => {
     // A bigger experiment so it is still queued or running when cancelled.
     const spec = {
@@ -144,6 +150,118 @@ export async function functionalChecks({ suite, browser, artifacts, base, api })
     assertEq(pageErrors, [], 'page errors');
   });
   await page.close();
+}
+
+// Stored maps (kind db): a small maze generated through the API is picked in the form's list
+// and run on with an iteration budget (a few trials, seconds); its trials must link to that
+// row. Then the map page's link, and a map imported from result lines (no voxels) that cannot
+// be picked.
+async function storedMapChecks({ suite, page, base, api, artifacts, fillForm, backends, binary, work, db }) {
+  const posted = await api(base, '/api/maps', {
+    method: 'POST', body: JSON.stringify({ kind: 'maze', seed: 11, params: smallMaze, resolution: 0.1, name: 'e2e-stored' }),
+  });
+  const stored = posted.body;
+  const set = page.locator('#submit-form [data-mapset="0"]');
+  const posts = [];
+  page.on('request', (r) => { if (r.url().endsWith('/api/experiments') && r.method() === 'POST') posts.push(r); });
+
+  // The first map set as "stored maps", its list loaded; budget in iterations.
+  async function storedForm(name) {
+    await openPage(page, base, '#/experiments', 'experiments');
+    await page.waitForSelector('#submit-form');
+    await fillForm(name);
+    await set.locator('select[name=kind]').selectOption('db');
+    await page.waitForSelector('#submit-form [data-mapset="0"][data-kind=db] [data-testid=stored-maps] :is(table, .empty)');
+    await page.locator('#submit-form select[name=budgetMode]').selectOption('iters');
+    await page.locator('#submit-form input[name=budget]').fill('20000');
+  }
+  // The list row of a map, paging on when it is not on the first page.
+  async function storedRow(id) {
+    const row = set.locator(`[data-testid=stored-maps] tr[data-map-id="${id}"]`);
+    for (let i = 0; i < 100 && !(await row.count()); i++) {
+      const next = set.locator('button[data-action=next]');
+      assert(!(await next.isDisabled()), `map ${id} is not in the stored list`);
+      const before = await set.locator('.pager').textContent();
+      await next.click();
+      await page.waitForFunction((t) => document.querySelector('#submit-form [data-mapset="0"] .pager')?.textContent !== t, before);
+    }
+    return row;
+  }
+
+  await suite.check('form: stored maps — none chosen is caught before sending, an unknown id shows the server\'s message', async () => {
+    assertEq(posted.status, 201, `POST /api/maps (${JSON.stringify(posted.body)})`);
+    await storedForm('e2e-stored-invalid');
+    const sent = posts.length;
+    await page.locator('#submit-form button[type=submit]').click();
+    await page.waitForSelector('[data-testid=form-errors] li[data-field="maps[0].ids"]');
+    await page.waitForTimeout(300);
+    assertEq(posts.length, sent, 'POSTs sent with no stored map chosen');
+    await set.locator('input[name=stored-ids]').fill('999999');
+    await set.locator('button[data-action=add-ids]').click();
+    await set.locator('[data-testid=selected-maps] .chip.fail[data-map-id="999999"]').waitFor({ timeout: 10_000 });
+    const [request] = await Promise.all([
+      page.waitForRequest((r) => r.url().endsWith('/api/experiments') && r.method() === 'POST'),
+      page.locator('#submit-form button[type=submit]').click(),
+    ]);
+    assertEq(request.postDataJSON().maps, [{ kind: 'db', ids: [999999] }], 'maps sent');
+    const shown = await page.locator('[data-testid=server-error]').textContent({ timeout: 20_000 });
+    const direct = await api(base, '/api/experiments', { method: 'POST', body: request.postData() });
+    assertEq(direct.status, 422, 'status of a spec with an unknown map id');
+    const message = direct.body?.error?.message;
+    assert(message && shown.includes(message) && /999999/.test(message), `page shows "${shown}", server says "${message}"`);
+  });
+
+  await suite.check('form: a stored map ticked in the list runs, and its trials link to that map', async () => {
+    await storedForm('e2e-stored');
+    await set.locator('select[name=stored-kind]').selectOption('maze');
+    const row = await storedRow(stored.id);
+    await row.locator('input[name=stored-map]').check();
+    await set.locator('[data-testid=selected-maps] .chip[data-map-id="' + stored.id + '"]').waitFor();
+    assertEq(await page.locator('[data-testid=trial-count]').textContent(), `${backends.length} trials`, 'trial count before sending');
+    const mapsBefore = (await api(base, '/api/maps?limit=1')).body.total;
+    const [request] = await Promise.all([
+      page.waitForRequest((r) => r.url().endsWith('/api/experiments') && r.method() === 'POST'),
+      page.locator('#submit-form button[type=submit]').click(),
+    ]);
+    assertEq(request.postDataJSON().maps, [{ kind: 'db', ids: [stored.id] }], 'maps sent');
+    await page.waitForFunction(() => /#\d+/.test(document.querySelector('[data-testid=form-status]')?.textContent ?? ''), null, { timeout: 20_000 });
+    const id = Number(/#(\d+)/.exec(await page.locator('[data-testid=form-status]').textContent())[1]);
+    await page.waitForSelector(`tr[data-experiment-id="${id}"] td.status[data-status=done]`, { timeout: 120_000 });
+    const { trials, total } = (await api(base, `/api/experiments/${id}/trials?limit=100`)).body;
+    assertEq(total, backends.length, 'trials');
+    assertEq(trials.map((t) => [t.map_id, t.map_uid]), trials.map(() => [stored.id, stored.uid]), 'map of each trial');
+    assertEq((await api(base, '/api/maps?limit=1')).body.total, mapsBefore, 'maps after the run (linked, not copied)');
+    await shot(page, artifacts, 'experiments-stored');
+  });
+
+  await suite.check('map page: "Run an experiment on this map" opens the form with that map chosen', async () => {
+    await openPage(page, base, `#/maps/${stored.id}`, 'map');
+    await page.locator('[data-testid=run-on-map]').click();
+    await page.waitForFunction((h) => location.hash === h, `#/experiments?map=${stored.id}`, { timeout: 10_000 });
+    await page.waitForSelector('#submit-form [data-mapset="0"][data-kind=db] [data-testid=stored-maps] table');
+    assertEq(await set.locator('select[name=kind]').inputValue(), 'db', 'map set kind');
+    assertEq(await set.locator('[data-testid=selected-maps] .chip').evaluateAll((els) => els.map((e) => Number(e.dataset.mapId))), [stored.id], 'chosen maps');
+    await set.locator(`.chip[data-map-id="${stored.id}"]`).filter({ hasText: 'e2e-stored' }).waitFor({ timeout: 10_000 });
+    // The form's default planners: the first front-end and back-end, one problem.
+    assertEq(await page.locator('[data-testid=trial-count]').textContent(), '1 trials', 'trial count of the pre-filled form');
+    await shot(page, artifacts, 'experiments-from-map');
+  });
+
+  await suite.check('stored maps without voxels (imported result lines) cannot be picked or run from their page', async () => {
+    const lines = join(work, 'e2e-imported.jsonl');
+    await writeResultLines(lines, { maps: 1, name: 'e2e-imported' });
+    execFileSync(binary, ['import', lines, '--db', db], { stdio: 'pipe' });
+    const { maps } = (await api(base, '/api/maps?kind=maze&limit=10000')).body;
+    const bare = maps.find((m) => m.has_voxels === false);
+    assert(bare, 'the imported map is not listed');
+    await openPage(page, base, `#/maps/${bare.id}`, 'map');
+    await page.waitForSelector('[data-testid=no-run]');
+    assertEq(await page.locator('[data-testid=run-on-map]').count(), 0, 'run links on a map without voxels');
+    await storedForm('e2e-stored-bare');
+    await set.locator('select[name=stored-kind]').selectOption('maze');
+    const row = await storedRow(bare.id);
+    assert(await row.locator('input[name=stored-map]').isDisabled(), 'a map without voxels can be ticked');
+  });
 }
 
 async function compareSummary(page, summary) {
