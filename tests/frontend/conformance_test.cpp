@@ -1,6 +1,7 @@
 // Every registered front-end, through the registry, on the same small maze and obstacle maps:
 // the properties any planner's result must have, whatever its algorithm. New planners are picked
 // up from frontend_names() automatically. Budgets are iteration counts, so runs are reproducible.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -42,8 +43,30 @@ FrontEndRequest request_on(const VoxelMap& map, const Problem& problem, int64_t 
   return req;
 }
 
-std::unique_ptr<FrontEnd> make(const std::string& name) {
-  auto made = make_frontend(name);
+// Planner variants beyond the registered defaults: "name:variant" -> (planner, parameters).
+struct Variant {
+  std::string label, planner;
+  nlohmann::json params;
+};
+const std::vector<Variant>& variants() {
+  static const std::vector<Variant> extra = {{"mpl:jerk", "mpl", {{"input", "jerk"}}}};
+  return extra;
+}
+std::vector<std::string> labels() {
+  std::vector<std::string> out = frontend_names();
+  for (const auto& v : variants()) out.push_back(v.label);
+  return out;
+}
+
+std::unique_ptr<FrontEnd> make(const std::string& label) {
+  std::string name = label;
+  nlohmann::json params;
+  for (const auto& v : variants())
+    if (v.label == label) {
+      name = v.planner;
+      params = v.params;
+    }
+  auto made = make_frontend(name, params);
   EXPECT_TRUE(made.ok()) << (made.ok() ? "" : made.error().message);
   return made.ok() ? std::move(*made) : nullptr;
 }
@@ -137,9 +160,11 @@ TEST_P(FrontEndConformance, StartOrGoalBlockedOrOutsideIsReported) {
             FrontEndStatus::goal_in_collision);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, FrontEndConformance, testing::ValuesIn(frontend_names()),
+INSTANTIATE_TEST_SUITE_P(All, FrontEndConformance, testing::ValuesIn(labels()),
                          [](const testing::TestParamInfo<std::string>& info) {
-                           return info.param;
+                           std::string name = info.param;
+                           std::replace(name.begin(), name.end(), ':', '_');
+                           return name;
                          });
 
 }  // namespace

@@ -1,5 +1,7 @@
 // MPL: plans follow the double-integrator dynamics exactly, respect the limits, and fail with
 // the documented statuses.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "frontend/test_maps.hpp"
@@ -62,6 +64,63 @@ TEST(Mpl, FreeSpacePlanFollowsDynamicsAndLimits) {
   EXPECT_LE(r.duration_s, 6.0);
 }
 
+// A jerk primitive against its closed form; its peak speed against dense sampling (the turning
+// point of the quadratic velocity lies inside here); the LQMT cost prices the jerk.
+TEST(MotionPrimitive, JerkPrimitiveClosedFormPeakSpeedAndCost) {
+  const MotionPrimitive m{{1, 2, 3}, {2, 0, -1},   {-2, 2, 0},
+                          1.5,       {1, -2, 0.5}, PrimitiveInput::jerk};
+  const double T = 1.5;
+  const Eigen::Vector3d p_expected(1 + 2 * T - T * T + T * T * T / 6, 2 + T * T - T * T * T / 3,
+                                   3 - T + T * T * T / 12);
+  EXPECT_TRUE(m.position(T).isApprox(p_expected, 1e-12));
+  EXPECT_TRUE(m.velocity(T).isApprox(
+      Eigen::Vector3d(2 - 2 * T + 0.5 * T * T, 2 * T - T * T, -1 + 0.25 * T * T), 1e-12));
+  EXPECT_TRUE(m.acceleration(T).isApprox(Eigen::Vector3d(-2 + T, 2 - 2 * T, 0.5 * T), 1e-12));
+  Eigen::Vector3d dense = Eigen::Vector3d::Zero();
+  for (int k = 0; k <= 30000; ++k) dense = dense.cwiseMax(m.velocity(T * k / 30000).cwiseAbs());
+  EXPECT_TRUE(m.peak_speed().isApprox(dense, 1e-6)) << m.peak_speed().transpose();
+  EXPECT_NEAR(m.peak_speed().y(), 1.0, 1e-12);  // at t = 1, above both ends (0 and 0.75)
+  EXPECT_NEAR(m.cost(10.0), (1 + 4 + 0.25 + 10) * T, 1e-12);
+  const auto s = m.samples(0.05);
+  for (size_t k = 1; k < s.size(); ++k) EXPECT_LE((s[k] - s[k - 1]).norm(), 0.05 + 1e-12);
+}
+
+// With jerk inputs the plan is a triple integrator's: consecutive states are joined by a constant
+// jerk from the grid, acceleration is continuous and bounded, velocity is bounded along the whole
+// primitive, not only at its ends.
+TEST(Mpl, JerkInputPlanFollowsTheTripleIntegratorAndLimits) {
+  VoxelMap map(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(100, 40, 30));
+  FrontEndRequest req;
+  req.map = &map;
+  req.problem = {{0.5, 2.0, 1.5}, {8.0, 2.5, 1.0}};
+  req.budget.iterations = 200000;
+  const double dt = 0.5, j_max = 4.0;
+  const FrontEndResult r = mpl({{"input", "jerk"}, {"jerk_max", j_max}})->plan(req);
+  ASSERT_TRUE(r.success()) << r.reason;
+  ASSERT_GE(r.states.size(), 2u);
+  EXPECT_TRUE(r.states.front().v.isZero() && r.states.front().a.isZero());
+  for (size_t k = 0; k + 1 < r.states.size(); ++k) {
+    const TimedState &s = r.states[k], &n = r.states[k + 1];
+    const Eigen::Vector3d j = (n.a - s.a) / dt;
+    for (int i = 0; i < 3; ++i) {  // one of the levels {-j_max, 0, j_max}
+      EXPECT_NEAR(std::abs(j[i]) * (std::abs(j[i]) - j_max), 0, 1e-9) << k;
+    }
+    const MotionPrimitive prim{s.p, s.v, s.a, dt, j, PrimitiveInput::jerk};
+    EXPECT_LE((n.p - prim.position(dt)).norm(), 1e-9) << k;
+    EXPECT_LE((n.v - prim.velocity(dt)).norm(), 1e-9) << k;
+    EXPECT_LE(n.a.cwiseAbs().maxCoeff(), req.limits.a_max + 1e-9) << k;
+    for (int q = 0; q <= 50; ++q)
+      EXPECT_LE(prim.velocity(dt * q / 50).cwiseAbs().maxCoeff(), req.limits.v_max + 1e-9) << k;
+  }
+  EXPECT_LE((r.states.back().p - req.problem.goal).norm(), req.goal_threshold);
+  EXPECT_NEAR(r.duration_s, dt * (r.states.size() - 1), 1e-12);
+  // Smoother inputs cannot be faster: the acceleration-input optimum is a lower bound (same rho;
+  // both searches are admissible A* on their lattices, so each plan is optimal for its own).
+  const FrontEndResult a = mpl()->plan(req);
+  ASSERT_TRUE(a.success());
+  EXPECT_GE(r.duration_s, a.duration_s - 1e-9);
+}
+
 TEST(Mpl, HigherRhoNeverGivesALongerPlan) {
   VoxelMap map(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(80, 40, 20));
   test::fill_box(map, {40, 0, 0}, {42, 30, 19});
@@ -94,6 +153,8 @@ TEST(Mpl, ExpansionCapIsTheDocumentedFailure) {
 TEST(Mpl, RejectsBadParameters) {
   EXPECT_FALSE(make_frontend("mpl", {{"dt", 5.0}}).ok());
   EXPECT_FALSE(make_frontend("mpl", {{"levels", 3}}).ok());
+  EXPECT_FALSE(make_frontend("mpl", {{"input", "snap"}}).ok());
+  EXPECT_FALSE(make_frontend("mpl", {{"jerk_max", 0.0}}).ok());
 }
 
 }  // namespace

@@ -7,13 +7,25 @@ namespace mpb {
 namespace {
 
 int sample_intervals(const MotionPrimitive& m, double spacing) {
-  // Speed is linear in t, so its largest value is at an end: a bound on the arc length.
-  const double top_speed = std::max(m.v0.norm(), m.velocity(m.duration).norm());
-  const double length = top_speed * m.duration;
+  // Bounds on the largest speed: with j = 0 the speed is linear in t, so an end holds it; with a
+  // jerk, the per-axis peaks (which may come at different times) bound it.
+  const double top =
+      m.j.isZero() ? std::max(m.v0.norm(), m.velocity(m.duration).norm()) : m.peak_speed().norm();
+  const double length = top * m.duration;  // >= the arc length
   return std::max(1, static_cast<int>(std::ceil(length / spacing)));
 }
 
 }  // namespace
+
+Eigen::Vector3d MotionPrimitive::peak_speed() const {
+  Eigen::Vector3d peak = v0.cwiseAbs().cwiseMax(velocity(duration).cwiseAbs());
+  for (int i = 0; i < 3; ++i) {
+    if (j[i] == 0) continue;
+    const double t = -a0[i] / j[i];  // where v_i' = a0_i + j_i t vanishes
+    if (t > 0 && t < duration) peak[i] = std::max(peak[i], std::abs(velocity(t)[i]));
+  }
+  return peak;
+}
 
 std::vector<Eigen::Vector3d> MotionPrimitive::samples(double spacing) const {
   const int n = sample_intervals(*this, spacing);

@@ -14,7 +14,7 @@ namespace mpb {
 namespace {
 
 struct Node {
-  Eigen::Vector3d p, v;
+  Eigen::Vector3d p, v, a;  // a: the state's acceleration (jerk inputs; zero otherwise)
   double g;
   int32_t parent;
   int32_t input;  // index into the input set of the primitive that reached this node
@@ -34,7 +34,7 @@ bool after(const Open& a, const Open& b) {
 
 // Lattice coordinates of a state, relative to the start.
 struct Key {
-  std::array<int32_t, 6> k;
+  std::array<int32_t, 9> k;  // p, v, and a (jerk inputs only; zero otherwise)
   bool operator==(const Key& o) const { return k == o.k; }
 };
 struct KeyHash {
@@ -70,6 +70,15 @@ ParamSpecs MplFrontEnd::param_specs() {
        "A* heuristic factor; 1 keeps the plan optimal",
        false,
        {}},
+      {"input",
+       0,
+       0,
+       1,
+       "acceleration: (p, v) states, constant-acceleration primitives (the paper); jerk: "
+       "(p, v, a) states, constant-jerk primitives, continuous acceleration",
+       true,
+       {"acceleration", "jerk"}},
+      {"jerk_max", 4.0, 0.1, 100.0, "m/s^3; per-axis jerk bound of the jerk inputs", false, {}},
       {"max_expansions",
        100000,
        10,
@@ -85,6 +94,9 @@ MplFrontEnd::MplFrontEnd(const ParamValues& params)
       accel_levels_(params.get_int("accel_levels")),
       rho_(params.get("rho")),
       heuristic_weight_(params.get("heuristic_weight")),
+      input_(params.get_choice("input") == "jerk" ? PrimitiveInput::jerk
+                                                  : PrimitiveInput::acceleration),
+      jerk_max_(params.get("jerk_max")),
       max_expansions_(static_cast<int64_t>(params.get("max_expansions"))) {}
 
 FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
@@ -96,23 +108,37 @@ FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
   const double radius = request.goal_threshold;
   const double spacing = map.resolution();
 
-  // The input set: every combination of the per-axis levels.
-  const double a_step = 2 * a_max / (accel_levels_ - 1);
+  // The input set: every combination of the per-axis levels of the input (acceleration or jerk).
+  const bool jerk = input_ == PrimitiveInput::jerk;
+  const double u_max = jerk ? jerk_max_ : a_max;
+  const double u_step = 2 * u_max / (accel_levels_ - 1);
   std::vector<Eigen::Vector3d> inputs;
   for (int i = 0; i < accel_levels_; ++i)
     for (int j = 0; j < accel_levels_; ++j)
       for (int k = 0; k < accel_levels_; ++k)
-        inputs.emplace_back(-a_max + i * a_step, -a_max + j * a_step, -a_max + k * a_step);
+        inputs.emplace_back(-u_max + i * u_step, -u_max + j * u_step, -u_max + k * u_step);
+  auto primitive = [&](const Node& from, const Eigen::Vector3d& u) {
+    return jerk ? MotionPrimitive{from.p, from.v, from.a, dt_, u, PrimitiveInput::jerk}
+                : MotionPrimitive{from.p, from.v, u, dt_};
+  };
 
-  const double qp = a_step * dt_ * dt_ / 2, qv = a_step * dt_;
-  auto key_of = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+  // Lattice steps from a start at rest: acceleration inputs put p on multiples of u dt^2 / 2 and
+  // v on multiples of u dt; jerk inputs put p on multiples of u dt^3 / 6, v on u dt^2 / 2 and a
+  // on u dt (u = the input step).
+  const double qp = jerk ? u_step * dt_ * dt_ * dt_ / 6 : u_step * dt_ * dt_ / 2;
+  const double qv = jerk ? u_step * dt_ * dt_ / 2 : u_step * dt_;
+  const double qa = u_step * dt_;
+  auto key_of = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& a) {
     Key key;
     for (int i = 0; i < 3; ++i) {
       key.k[i] = static_cast<int32_t>(std::lround((p[i] - start[i]) / qp));
       key.k[3 + i] = static_cast<int32_t>(std::lround(v[i] / qv));
+      key.k[6 + i] = jerk ? static_cast<int32_t>(std::lround(a[i] / qa)) : 0;
     }
     return key;
   };
+  // Admissible for both orders: a jerk-limited trajectory with |a_i| <= a_max is one of those the
+  // acceleration bound considers.
   auto heuristic = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
     double t = 0;
     for (int i = 0; i < 3; ++i) {
@@ -132,8 +158,9 @@ FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
     open.push_back({nodes[n].g + heuristic(nodes[n].p, nodes[n].v), nodes[n].g, n});
     std::push_heap(open.begin(), open.end(), after);
   };
-  nodes.push_back({start, Eigen::Vector3d::Zero(), 0.0, -1, -1, false});
-  index.emplace(key_of(start, Eigen::Vector3d::Zero()), 0);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  nodes.push_back({start, zero, zero, 0.0, -1, -1, false});
+  index.emplace(key_of(start, zero, zero), 0);
   push(0);
 
   FrontEndResult result;
@@ -162,27 +189,29 @@ FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
     }
     node.closed = true;
     ++result.expansions;
-    const Eigen::Vector3d p = node.p, v = node.v;
-    const double g = node.g;
+    const Node from = node;
     for (size_t u = 0; u < inputs.size(); ++u) {
-      const MotionPrimitive prim{p, v, inputs[u], dt_};
-      const Eigen::Vector3d v1 = prim.velocity(dt_);
-      if ((v1.array().abs() > v_max + 1e-9).any()) continue;
-      const Eigen::Vector3d p1 = prim.position(dt_);
+      const MotionPrimitive prim = primitive(from, inputs[u]);
+      // v_max holds per axis over the whole primitive (the ends for a linear v, the turning point
+      // of a quadratic one); a is linear in t, so its ends bound it.
+      if ((prim.peak_speed().array() > v_max + 1e-9).any()) continue;
+      const Eigen::Vector3d a1 = jerk ? prim.acceleration(dt_) : zero;
+      if ((a1.array().abs() > a_max + 1e-9).any()) continue;
+      const Eigen::Vector3d p1 = prim.position(dt_), v1 = prim.velocity(dt_);
       if (!map.contains(p1)) continue;
-      const double g1 = g + prim.cost(rho_);
-      const Key key = key_of(p1, v1);
+      const double g1 = from.g + prim.cost(rho_);
+      const Key key = key_of(p1, v1, a1);
       auto it = index.find(key);
       if (it != index.end() && g1 >= nodes[it->second].g) continue;  // no better: skip the check
       if (!prim.collision_free(map, spacing)) continue;
       int32_t n;
       if (it == index.end()) {
         n = static_cast<int32_t>(nodes.size());
-        nodes.push_back({p1, v1, g1, top.node, static_cast<int32_t>(u), false});
+        nodes.push_back({p1, v1, a1, g1, top.node, static_cast<int32_t>(u), false});
         index.emplace(key, n);
       } else {
         n = it->second;
-        nodes[n] = {p1, v1, g1, top.node, static_cast<int32_t>(u), false};  // reopened
+        nodes[n] = {p1, v1, a1, g1, top.node, static_cast<int32_t>(u), false};  // reopened
       }
       push(n);
     }
@@ -218,13 +247,18 @@ FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
     s.t = t;
     s.p = n.p;
     s.v = n.v;
-    if (k + 1 < chain.size())
+    // The acceleration at this instant: the state's own with jerk inputs; with acceleration
+    // inputs the one held from here on (the last state repeats the final primitive's).
+    if (jerk)
+      s.a = n.a;
+    else if (k + 1 < chain.size())
       s.a = inputs[static_cast<size_t>(nodes[chain[k + 1]].input)];
     else if (n.input >= 0)
-      s.a = inputs[static_cast<size_t>(n.input)];  // the acceleration held until the end
+      s.a = inputs[static_cast<size_t>(n.input)];
     result.states.push_back(s);
     if (k + 1 < chain.size()) {
-      const MotionPrimitive prim{n.p, n.v, s.a, dt_};
+      const MotionPrimitive prim =
+          primitive(n, inputs[static_cast<size_t>(nodes[chain[k + 1]].input)]);
       const auto samples = prim.samples(spacing);
       result.path.insert(result.path.end(), samples.begin() + 1, samples.end());
       t += dt_;

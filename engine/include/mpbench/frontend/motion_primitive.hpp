@@ -1,7 +1,10 @@
 #pragma once
-// A motion primitive of the double integrator: from state (p0, v0), the constant acceleration a
-// applied for duration T, p(t) = p0 + v0 t + a t^2 / 2, v(t) = v0 + a t. Its LQMT cost
-// (Liu et al. 2017, eq. 5 with the input u = a) is (|a|^2 + rho) T.
+// A motion primitive of an integrator chain: from state (p0, v0, a0), the constant jerk j applied
+// for duration T,
+//   p(t) = p0 + v0 t + a0 t^2 / 2 + j t^3 / 6,  v(t) = v0 + a0 t + j t^2 / 2,  a(t) = a0 + j t.
+// MPL's two input orders (Liu et al. 2017): with acceleration inputs (double integrator) the
+// input is a0 and j = 0; with jerk inputs (triple integrator) the input is j. The LQMT cost (eq. 5)
+// is (|u|^2 + rho) T for the input u of the primitive's order.
 #include <vector>
 
 #include <Eigen/Core>
@@ -10,15 +13,26 @@
 
 namespace mpb {
 
+enum class PrimitiveInput { acceleration, jerk };
+
 struct MotionPrimitive {
   Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
   Eigen::Vector3d v0 = Eigen::Vector3d::Zero();
-  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a0 = Eigen::Vector3d::Zero();
   double duration = 0;
+  Eigen::Vector3d j = Eigen::Vector3d::Zero();
+  PrimitiveInput input = PrimitiveInput::acceleration;
 
-  Eigen::Vector3d position(double t) const { return p0 + (v0 + 0.5 * t * a) * t; }
-  Eigen::Vector3d velocity(double t) const { return v0 + a * t; }
-  double cost(double rho) const { return (a.squaredNorm() + rho) * duration; }
+  Eigen::Vector3d position(double t) const { return p0 + (v0 + (a0 / 2 + j * (t / 6)) * t) * t; }
+  Eigen::Vector3d velocity(double t) const { return v0 + (a0 + j * (t / 2)) * t; }
+  Eigen::Vector3d acceleration(double t) const { return a0 + j * t; }
+  double cost(double rho) const {
+    const Eigen::Vector3d& u = input == PrimitiveInput::jerk ? j : a0;
+    return (u.squaredNorm() + rho) * duration;
+  }
+  // max over [0, T] of |v_i(t)| per axis: the ends, and for a jerk primitive the turning point
+  // of the quadratic v_i when it falls inside.
+  Eigen::Vector3d peak_speed() const;
 
   // Samples at equal time steps, both ends included, spaced no more than `spacing` apart along
   // the curve (the arc length is bounded by the largest speed times the duration).

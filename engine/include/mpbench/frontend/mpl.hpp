@@ -4,7 +4,9 @@
 // paper's input-space search front-end (section IV-B).
 //
 // State (p, v) of a double integrator; inputs are the constant accelerations on a uniform grid
-// of `accel_levels` values per axis in [-a_max, a_max]^3, each held for `dt`. Edge cost is the
+// of `accel_levels` values per axis in [-a_max, a_max]^3, each held for `dt`. With `input` =
+// jerk, the state is (p, v, a) of a triple integrator and the inputs are constant jerks in
+// [-jerk_max, jerk_max]^3 (|a_i| <= a_max enforced at every state). Edge cost is the
 // LQMT cost (|u|^2 + rho) dt. A* with the admissible heuristic rho * T_min, where T_min is the
 // largest over the axes of the minimum time to come within the goal threshold along that axis
 // under |v_i| <= v_max and |a_i| <= a_max. v_max holds per axis at every instant (velocity is
@@ -18,6 +20,7 @@
 
 #include "mpbench/core/params.hpp"
 #include "mpbench/frontend/frontend.hpp"
+#include "mpbench/frontend/motion_primitive.hpp"
 
 namespace mpb {
 
@@ -32,6 +35,8 @@ class MplFrontEnd : public FrontEnd {
   int accel_levels_;         // acceleration values per axis, spread uniformly over [-a_max, a_max]
   double rho_;               // weight of time against control effort in the LQMT cost
   double heuristic_weight_;  // > 1 trades optimality for speed (weighted A*)
+  PrimitiveInput input_;     // acceleration: (p, v) states; jerk: (p, v, a) states
+  double jerk_max_;          // m/s^3, per axis, for jerk inputs
   int64_t max_expansions_;
 };
 
