@@ -143,6 +143,14 @@ export const getVoxels = (id) => request('GET', `/api/maps/${id}/voxels`);
 export const getEcs = ({ experimentId } = {}) =>
   request('GET', '/api/ecs', { query: { experiment_id: experimentId } });
 
+// "Which pair to fly here?": the pairs that did best on the k maps nearest in ECS space, either
+// to a stored map ({mapId}) or to a point ({density, clutter, structure}); experimentId narrows
+// to one experiment's trials. The server ranks (docs/api.md, GET /api/recommend).
+export const getRecommendation = ({ mapId, density, clutter, structure, k, experimentId } = {}) =>
+  request('GET', '/api/recommend', {
+    query: { map_id: mapId, density, clutter, structure, k, experiment_id: experimentId },
+  });
+
 // Server-sent events (progress and status changes). Not fetch(), but still network, so it
 // lives here. Returns a function that closes the stream.
 export function subscribeEvents({ onProgress, onExperiment, onError } = {}) {

@@ -6,7 +6,7 @@
 //   #/experiments?map=7,8            (the submission form opens with these stored maps)
 //   #/experiments/3?kind=maze&frontend=jps&backend=gcopter
 //   #/ecs?experiment=3&colour=pairs&view=3d
-//   #/maps/7?experiment=3&trials=12,15&selected=12&corridors=1&speed=1&flown=1
+//   #/maps/7?experiment=3&trials=12,15&selected=12&corridors=1&speed=1&flown=1&k=50
 //
 // Parameters equal to their default are left out of the URL, so links stay short and the
 // same view always has the same URL.
@@ -24,6 +24,7 @@ const pageParams = {
     speed: ['bool', false],
     paths: ['bool', true],
     flown: ['bool', false],
+    k: ['int', 20], // neighbours of "Which pair to fly here?"
   },
 };
 

@@ -35,10 +35,12 @@ test('formatHash inverts parseHash and omits defaults', () => {
     '#/experiments/3?kind=maze&frontend=jps&backend=gcopter',
     '#/ecs?experiment=2&colour=pairs&view=3d',
     '#/maps/7?experiment=3&trials=12,15&selected=12&corridors=1&speed=1&paths=0',
+    '#/maps/7?k=50',
   ]) {
     assert.equal(formatHash(parseHash(h)), h);
   }
   assert.equal(formatHash(parseHash('#/ecs?colour=kind&view=2d')), '#/ecs');
+  assert.equal(formatHash(parseHash('#/maps/7?k=20')), '#/maps/7'); // the recommendation's default k
 });
 
 test('link helpers and withParams', () => {

@@ -4,6 +4,8 @@
 // for the selected trajectory. The chosen trials, the selection and the toggles live in the
 // URL (#/maps/7?experiment=3&trials=12,15&selected=12&corridors=1). "Run an experiment on this
 // map" opens the experiments form with this map as a stored map set (#/experiments?map=7).
+// Below the plot, "Which pair to fly here?" ranks the planner pairs that did best on the maps
+// nearest to this one in ECS space (pages/recommendation.js; k in the URL, &k=50).
 import * as THREE from 'three';
 import { h, replaceChildren } from '../dom.js';
 import { getExperiment, getMap, getTrial, getVoxels, listExperiments, listTrials } from '../api.js';
@@ -16,6 +18,7 @@ import { createViewer } from '../viewer/scene.js';
 import { buildVoxelMesh, setVoxelCut, setVoxelOpacity } from '../viewer/voxels.js';
 import { marker, polyline, polytopeMesh, speedColours } from '../viewer/overlays.js';
 import { markDrawn } from '../perf.js';
+import { recommendationSection } from './recommendation.js';
 
 const trialsListLimit = 1000;
 const pairLabel = (t) => `${displayName(t.frontend)} + ${displayName(t.backend)}`;
@@ -38,6 +41,9 @@ export function mount(root, initialView) {
   const plotEl = h('div', { class: 'plot speed-plot', 'data-testid': 'speed-plot' });
   const viewerEl = h('div', { class: 'viewer', 'data-testid': 'viewer' });
   const errorEl = h('p', { class: 'error', role: 'alert' });
+  const go = (changes) => { location.hash = formatHash(withParams(view, changes)); };
+  // Starts its request now, beside the map and voxels, and draws when it arrives.
+  const recommendation = recommendationSection({ mapId, k: view.params.k, onK: (k) => go({ k }) });
 
   root.append(h('div', { class: 'map-page' },
     h('aside', { class: 'sidebar panel' },
@@ -45,10 +51,9 @@ export function mount(root, initialView) {
       h('h3', {}, 'Trials on this map'), h('label', {}, 'experiment ', experimentSelect), trialsEl,
       h('h3', {}, 'Display'), togglesEl,
       h('h3', {}, 'Chosen pairs'), legendEl),
-    h('div', { class: 'main-col' }, viewerEl, plotEl)));
+    h('div', { class: 'main-col' }, viewerEl, plotEl, recommendation.el)));
 
   const viewer = createViewer(viewerEl);
-  const go = (changes) => { location.hash = formatHash(withParams(view, changes)); };
 
   // Maps imported from result lines have no voxels, and the server refuses to run on them.
   function runLink() {
@@ -249,8 +254,12 @@ export function mount(root, initialView) {
 
   return {
     update(next) {
+      // Only k changed: re-rank, and leave the scene and plot alone.
+      const rest = (v) => JSON.stringify({ ...v.params, k: null });
+      const onlyK = next.params.k !== view.params.k && rest(next) === rest(view);
       view = next;
-      refresh();
+      recommendation.setK(view.params.k);
+      if (!onlyK) refresh();
     },
     unmount() {
       viewer.dispose();
