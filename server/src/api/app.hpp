@@ -39,6 +39,8 @@ int64_t path_id(const httplib::Request& req, size_t index = 1);
 int64_t query_int(const httplib::Request& req, const std::string& name, int64_t fallback,
                   int64_t min, int64_t max);
 std::string query_str(const httplib::Request& req, const std::string& name);
+// A finite number, or `fallback` when absent; 400 naming the parameter otherwise.
+double query_number(const httplib::Request& req, const std::string& name, double fallback);
 
 // Handlers, one per route (routes.cpp holds the table).
 void get_health(App&, const httplib::Request&, httplib::Response&);
@@ -60,6 +62,7 @@ void get_results_csv(App&, const httplib::Request&, httplib::Response&);
 void get_ompl_export(App&, const httplib::Request&, httplib::Response&);
 void get_trial(App&, const httplib::Request&, httplib::Response&);
 void get_ecs(App&, const httplib::Request&, httplib::Response&);
+void get_recommendation(App&, const httplib::Request&, httplib::Response&);
 void get_events(App&, const httplib::Request&, httplib::Response&);
 void get_static(App&, const httplib::Request&, httplib::Response&);
 

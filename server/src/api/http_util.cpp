@@ -1,4 +1,5 @@
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 
 #include "app.hpp"
@@ -43,6 +44,17 @@ int64_t query_int(const httplib::Request& req, const std::string& name, int64_t 
     throw ApiError(ErrorCode::bad_request, "query parameter '" + name +
                                                "' must be an integer in [" + std::to_string(min) +
                                                ", " + std::to_string(max) + "], got '" + s + "'");
+  return v;
+}
+
+double query_number(const httplib::Request& req, const std::string& name, double fallback) {
+  if (!req.has_param(name)) return fallback;
+  const std::string s = req.get_param_value(name);
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !std::isfinite(v))
+    throw ApiError(ErrorCode::bad_request,
+                   "query parameter '" + name + "' must be a finite number, got '" + s + "'");
   return v;
 }
 

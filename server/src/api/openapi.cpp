@@ -42,6 +42,13 @@ nlohmann::json query_params(const std::string& method, const std::string& path) 
     }
   } else if (path == "/api/ecs") {
     out.push_back(q("experiment_id", "integer", "count successes over this experiment only"));
+  } else if (path == "/api/recommend") {
+    out.push_back(q("map_id", "integer", "rank pairs for this map's ECS"));
+    out.push_back(q("density", "number", "or give the ECS: density"));
+    out.push_back(q("clutter", "number", "ECS clutter"));
+    out.push_back(q("structure", "number", "ECS structure"));
+    out.push_back(q("k", "integer", "nearest maps to pool, 1-1000 (20)"));
+    out.push_back(q("experiment_id", "integer", "only this experiment's trials"));
   } else if (path == "/api/events") {
     out.push_back(q("token", "string", "bearer token (EventSource cannot send headers)"));
   }

@@ -28,6 +28,7 @@ const std::vector<Route>& routes() {
     {"GET",    "/api/experiments/{id}/export/ompl",      get_ompl_export,   "SQLite file in OMPL's benchmark schema", 200},
     {"GET",    "/api/trials/{id}",                       get_trial,         "One trial with its trajectories",        200},
     {"GET",    "/api/ecs",                               get_ecs,           "Every map's ECS with success counts",    200},
+    {"GET",    "/api/recommend",                         get_recommendation, "Planner pairs ranked on the ECS-nearest maps", 200},
     {"GET",    "/api/events",                            get_events,        "Server-sent events: progress, status",   200},
   };
   // clang-format on
