@@ -1,7 +1,8 @@
 // The dashboard against a real server with a small real experiment: submit through the form,
 // live progress to done, tables equal to the API's summary, one ECS point per map, WebGL
 // viewer with the chosen trajectories, the server's error for a bad value, stored maps (kind db)
-// picked in the form and from a map's page, cancel and delete.
+// picked in the form and from a map's page, "Which pair to fly here?" on a map's page equal to
+// GET /api/recommend (empty database, ranked pairs, k selector, errors), cancel and delete.
 import { execFileSync } from 'node:child_process';
 import { join } from 'node:path';
 import { assert, assertEq } from '../lib/harness.mjs';
@@ -9,9 +10,10 @@ import { writeResultLines } from '../lib/fixture.mjs';
 import { keyedCells, openPage, shot } from '../lib/page.mjs';
 import { analysePng } from '../lib/pixels.mjs';
 import {
-  formatCm, formatJerk, formatMs, formatPercent, formatRpm3, formatSeconds,
+  displayName, formatCm, formatJerk, formatMs, formatPercent, formatRpm3, formatSeconds,
 } from '../../../web/js/format.js';
 import { pairColour } from '../../../web/js/plots/palette.js';
+import { formatSuccess, recommendationCaption, recommendationColumns } from '../../../web/js/tables/recommendation-table.js';
 
 // A tiny maze experiment: two 10 m x 6 m x 3 m maps, JPS, both back-ends (4 trials).
 const smallMaze = { size_x: 10, size_y: 6, size_z: 3 };
@@ -51,6 +53,9 @@ export async function functionalChecks({ suite, browser, artifacts, base, api, b
     }
     await form.locator('input[name=budget]').fill('200');
   }
+
+  // Before any experiment: the database has no trials, so nothing can be ranked.
+  await recommendationEmptyCheck({ suite, page, base, api, artifacts });
 
   await suite.check('experiments page: list and a form built from /api/planners', async () => {
     await openPage(page, base, '#/experiments', 'experiments');
@@ -122,6 +127,7 @@ export async function functionalChecks({ suite, browser, artifacts, base, api, b
     await experimentPageChecks({ suite, page, base, api, artifacts, experimentId });
     await ecsChecks({ suite, page, base, api, artifacts, experimentId });
     await viewerChecks({ suite, page, base, api, artifacts, experimentId });
+    await recommendationChecks({ suite, page, base, api, artifacts, experimentId });
   }
 
   await storedMapChecks({ suite, page, base, api, artifacts, fillForm, backends, binary, work, db });
@@ -440,5 +446,106 @@ async function viewerChecks({ suite, page, base, api, artifacts, experimentId })
     const a = await analysePng(page, png);
     assert(a.distinctColours > 20, 'canvas blank after toggles');
     await shot(page, artifacts, 'viewer-corridors-speed');
+  });
+}
+
+// The recommendation section of a map page once it has settled (data-state is not loading and
+// data-k is the k asked for); an error or empty state fails with what the section says when
+// `want` is 'ready'.
+async function settledRecommendation(page, k, want = 'ready') {
+  const section = '[data-testid=recommendation]';
+  await page.waitForFunction(({ sel, k }) => {
+    const el = document.querySelector(sel);
+    return el && el.dataset.k === String(k) && el.dataset.state && el.dataset.state !== 'loading';
+  }, { sel: section, k }, { timeout: 30_000 });
+  const state = await page.$eval(section, (el) => el.dataset.state);
+  if (state !== want) {
+    throw new Error(`recommendation is ${state}, not ${want}: ${await page.locator(section).textContent()}`);
+  }
+  return section;
+}
+
+// Every row of the recommendation table, in order, against the endpoint's pairs, formatted the
+// same way (tables/recommendation-table.js); the caption too.
+async function compareRecommendation(page, rec) {
+  const rows = await page.$$eval('[data-testid=recommendation-table] tbody tr', (trs) => trs.map((tr) =>
+    Object.fromEntries([...tr.querySelectorAll('[data-key]')].map((c) => [c.dataset.key.split('/').pop(), { text: c.textContent, value: c.dataset.value ?? null }]))));
+  assertEq(rows.length, rec.pairs.length, 'recommendation rows');
+  rec.pairs.forEach((p, i) => {
+    const row = rows[i];
+    const at = `row ${i + 1} (${p.frontend} + ${p.backend})`;
+    assertEq(row.rank.text, String(i + 1), `${at} rank`);
+    assertEq(row.method.text, `${displayName(p.frontend)} + ${displayName(p.backend)}`, `${at} pair`);
+    assertEq(row.success.text, formatSuccess(p.success_rate, p.success_lower), `${at} success`);
+    assertEq(row.success.value, String(p.success_rate), `${at} success data-value`);
+    for (const [field, , format] of recommendationColumns) {
+      const v = p[field] ?? null;
+      assertEq(row[field].text, v === null ? '–' : format(v), `${at} ${field}`);
+    }
+  });
+  assertEq(await page.locator('[data-testid=recommendation-caption]').textContent(), recommendationCaption(rec), 'caption');
+}
+
+async function recommendationEmptyCheck({ suite, page, base, api, artifacts }) {
+  await suite.check('map page: with no trials in the database the recommendation says so', async () => {
+    const posted = await api(base, '/api/maps', {
+      method: 'POST', body: JSON.stringify({ kind: 'maze', seed: 13, params: smallMaze, resolution: 0.1, name: 'e2e-rec-empty' }),
+    });
+    assertEq(posted.status, 201, `POST /api/maps (${JSON.stringify(posted.body)})`);
+    const rec = await api(base, `/api/recommend?map_id=${posted.body.id}`);
+    assertEq(rec.status, 200, `GET /api/recommend (${JSON.stringify(rec.body)})`);
+    assertEq([rec.body.neighbours, rec.body.pairs], [[], []], 'neighbours and pairs of an empty database');
+    await openPage(page, base, `#/maps/${posted.body.id}`, 'map');
+    const section = await settledRecommendation(page, 20, 'empty');
+    const text = await page.locator(section).textContent();
+    assert(/no trials in the database yet/i.test(text), `empty note: ${text}`);
+    assertEq(await page.locator(`${section} table`).count(), 0, 'tables in an empty recommendation');
+    await shot(page, artifacts, 'recommendation-empty', section);
+  });
+}
+
+async function recommendationChecks({ suite, page, base, api, artifacts, experimentId }) {
+  const { trials } = (await api(base, `/api/experiments/${experimentId}/trials?limit=1`)).body;
+  const mapId = trials[0]?.map_id;
+
+  await suite.check('map page: "Which pair to fly here?" shows the pairs and rates GET /api/recommend returns', async () => {
+    assert(mapId, 'no trial to take a map from');
+    await openPage(page, base, `#/maps/${mapId}`, 'map');
+    await settledRecommendation(page, 20);
+    const rec = await api(base, `/api/recommend?map_id=${mapId}`);
+    assertEq(rec.status, 200, `GET /api/recommend (${JSON.stringify(rec.body)})`);
+    assert(rec.body.pairs.length > 0, 'the endpoint ranks no pair for a map with trials');
+    assert(rec.body.neighbours.some((n) => n.map_id === mapId), `map ${mapId} is not among its own neighbours`);
+    await compareRecommendation(page, rec.body);
+    await shot(page, artifacts, 'recommendation', '[data-testid=recommendation]');
+  });
+
+  await suite.check('map page: the k selector asks for k nearest maps, in the URL, without redrawing the scene', async () => {
+    const renders = await page.$eval('[data-testid=viewer]', (el) => Number(el.dataset.renders));
+    const [request] = await Promise.all([
+      page.waitForRequest((r) => r.url().includes('/api/recommend?')),
+      page.locator('[data-testid=recommendation] select[name=k]').selectOption('5'),
+    ]);
+    const sent = new URL(request.url()).searchParams;
+    assertEq([sent.get('map_id'), sent.get('k')], [String(mapId), '5'], 'map_id and k sent');
+    await page.waitForFunction(() => /[?&]k=5\b/.test(location.hash));
+    await settledRecommendation(page, 5);
+    await compareRecommendation(page, (await api(base, `/api/recommend?map_id=${mapId}&k=5`)).body);
+    assertEq(await page.$eval('[data-testid=viewer]', (el) => Number(el.dataset.renders)), renders, 'scene renders after changing k');
+    // The URL alone reopens it with k = 5.
+    await openPage(page, base, `#/maps/${mapId}?k=5`, 'map');
+    await settledRecommendation(page, 5);
+    assertEq(await page.locator('[data-testid=recommendation] select[name=k]').inputValue(), '5', 'k after reload');
+  });
+
+  await suite.check('map page: a recommendation the server refuses shows the server\'s message', async () => {
+    const missing = 999999;
+    const direct = await api(base, `/api/recommend?map_id=${missing}`);
+    assertEq(direct.status, 404, 'status for an unknown map');
+    await openPage(page, base, `#/maps/${missing}`, 'map');
+    await settledRecommendation(page, 20, 'error');
+    const shown = await page.locator('[data-testid=recommendation-error]').textContent();
+    const message = direct.body?.error?.message;
+    assert(message && shown.includes(message), `page shows "${shown}", server says "${message}"`);
   });
 }

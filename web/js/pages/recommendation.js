@@ -9,8 +9,16 @@ import {
   isEmptyRecommendation, recommendationCaption, recommendationTableModel,
 } from '../tables/recommendation-table.js';
 import { renderTable } from '../tables/render.js';
+import { formatFixed } from '../format.js';
 
 export const kChoices = [5, 20, 50];
+
+// The server divides each ECS axis by its standard deviation over the maps with trials before
+// measuring distances (the answer's "scale"); the caption's tooltip says so, since a radius of
+// 3 means little otherwise.
+const scaleNote = (scale) => (scale
+  ? `Distances in ECS space with each axis divided by its standard deviation over the maps with trials: density ${formatFixed(scale.density, 3)}, clutter ${formatFixed(scale.clutter, 3)}, structure ${formatFixed(scale.structure, 3)}.`
+  : '');
 
 // mapId: the map; k: the neighbours to ask for; onK(k): the selector changed (the page puts it
 // in the URL and calls setK back). Returns {el, setK(k)}. The section's data-state is
@@ -21,14 +29,14 @@ export function recommendationSection({ mapId, k, onK }) {
   // A k typed into the URL (the server takes 1–1000) gets its own option.
   function choose(n) {
     const values = [...new Set([...kChoices, n])].sort((a, b) => a - b);
-    replaceChildren(select, values.map((v) => h('option', { value: v }, `${v} nearest maps`)));
+    replaceChildren(select, values.map((v) => h('option', { value: v }, String(v))));
     select.value = String(n);
   }
   const captionEl = h('p', { class: 'meta', 'data-testid': 'recommendation-caption' });
   const bodyEl = h('div', { 'data-testid': 'recommendation-table' });
   const el = h('section', { class: 'panel recommendation', 'data-testid': 'recommendation' },
     h('h3', {}, 'Which pair to fly here?'),
-    h('p', { class: 'controls' }, h('label', {}, 'based on ', select)),
+    h('p', { class: 'controls' }, h('label', {}, 'nearest maps ', select)),
     captionEl, bodyEl);
 
   let current = k;
@@ -54,6 +62,7 @@ export function recommendationSection({ mapId, k, onK }) {
         return;
       }
       replaceChildren(captionEl, recommendationCaption(rec));
+      captionEl.title = scaleNote(rec.scale);
       replaceChildren(bodyEl, renderTable(recommendationTableModel(rec)));
       show('ready', kNow);
     } catch (err) {
