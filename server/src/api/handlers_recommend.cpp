@@ -1,6 +1,10 @@
 // GET /api/recommend: "which planner pair should I fly here?" from the results database — the
 // pairs ranked on the maps nearest in ECS space to a stored map or to given ECS values.
-#include <cstdio>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
 
 #include "app.hpp"
 #include "mpbench/db/ecs_scatter.hpp"
@@ -34,6 +38,33 @@ Eigen::Vector3d target_of(App& app, const httplib::Request& req) {
           query_number(req, "structure", 0)};
 }
 
+// The per-(map, pair) outcomes, aggregated in SQL over every trial (94 ms for 20,000 trials),
+// kept until the results or maps change. Every target reuses them: ranking for one map page is
+// then a sort over the maps, well under a millisecond.
+std::shared_ptr<const std::vector<MapPairOutcome>> outcomes_of(App& app, int64_t experiment) {
+  struct Entry {
+    std::string version;
+    std::shared_ptr<const std::vector<MapPairOutcome>> outcomes;
+  };
+  static std::mutex mutex;
+  static std::map<std::string, Entry> entries;  // key: database path + experiment
+  std::string version;
+  app.db.read(
+      [&](db::Connection& c) { version = db::results_version(c) + "/" + db::maps_version(c); });
+  const std::string key = app.db.path() + "#" + std::to_string(experiment);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = entries.find(key);
+    if (it != entries.end() && it->second.version == version) return it->second.outcomes;
+  }
+  auto fresh = std::make_shared<const std::vector<MapPairOutcome>>(
+      app.db.read([&](db::Connection& c) { return db::map_pair_outcomes(c, experiment); }));
+  std::lock_guard<std::mutex> lock(mutex);
+  if (entries.size() > 64) entries.clear();  // one per experiment asked about; bounded anyway
+  entries[key] = {version, fresh};
+  return fresh;
+}
+
 }  // namespace
 
 void get_recommendation(App& app, const httplib::Request& req, httplib::Response& res) {
@@ -45,20 +76,7 @@ void get_recommendation(App& app, const httplib::Request& req, httplib::Response
         [&](db::Connection& c) { return db::get_experiment(c, experiment).has_value(); });
     if (!found) throw ApiError(ErrorCode::not_found, "no experiment " + std::to_string(experiment));
   }
-  std::string version;
-  app.db.read(
-      [&](db::Connection& c) { version = db::results_version(c) + "/" + db::maps_version(c); });
-  char key[160];
-  std::snprintf(key, sizeof key, "recommend:%lld:%d:%.17g:%.17g:%.17g",
-                static_cast<long long>(experiment), k, target.x(), target.y(), target.z());
-  res.set_content(app.cache.get(key, version,
-                                [&] {
-                                  const auto outcomes = app.db.read([&](db::Connection& c) {
-                                    return db::map_pair_outcomes(c, experiment);
-                                  });
-                                  return to_json(recommend_pairs(target, outcomes, k), k).dump();
-                                }),
-                  "application/json");
+  send_json(res, to_json(recommend_pairs(target, *outcomes_of(app, experiment), k), k));
 }
 
 }  // namespace mpb::server
