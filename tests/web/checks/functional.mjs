@@ -223,7 +223,7 @@ async function storedMapChecks({ suite, page, base, api, artifacts, fillForm, ba
     const row = await storedRow(stored.id);
     await row.locator('input[name=stored-map]').check();
     await set.locator('[data-testid=selected-maps] .chip[data-map-id="' + stored.id + '"]').waitFor();
-    assertEq(await page.locator('[data-testid=trial-count]').textContent(), `${backends.length} trials`, 'trial count before sending');
+    assertEq(await page.locator('[data-testid=trial-count]').textContent(), `${backends.length} ${backends.length === 1 ? 'trial' : 'trials'}`, 'trial count before sending');
     const mapsBefore = (await api(base, '/api/maps?limit=1')).body.total;
     const [request] = await Promise.all([
       page.waitForRequest((r) => r.url().endsWith('/api/experiments') && r.method() === 'POST'),
@@ -249,7 +249,7 @@ async function storedMapChecks({ suite, page, base, api, artifacts, fillForm, ba
     assertEq(await set.locator('[data-testid=selected-maps] .chip').evaluateAll((els) => els.map((e) => Number(e.dataset.mapId))), [stored.id], 'chosen maps');
     await set.locator(`.chip[data-map-id="${stored.id}"]`).filter({ hasText: 'e2e-stored' }).waitFor({ timeout: 10_000 });
     // The form's default planners: the first front-end and back-end, one problem.
-    assertEq(await page.locator('[data-testid=trial-count]').textContent(), '1 trials', 'trial count of the pre-filled form');
+    assertEq(await page.locator('[data-testid=trial-count]').textContent(), '1 trial', 'trial count of the pre-filled form');
     await shot(page, artifacts, 'experiments-from-map');
   });
 

@@ -29,7 +29,8 @@ export function experimentForm(planners, { onSubmitted, mapIds = [] }) {
 
   function refreshCount() {
     const { spec } = buildSpec(form, planners);
-    countEl.textContent = spec ? `${trialCount(spec)} trials` : '';
+    const n = spec ? trialCount(spec) : null;
+    countEl.textContent = n === null ? '' : `${n} ${n === 1 ? 'trial' : 'trials'}`;
   }
 
   function paramInputs(set) {
