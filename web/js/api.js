@@ -78,11 +78,16 @@ function request(method, path, options = {}) {
   return send(method, path, options);
 }
 
-async function send(method, path, { query, body, signal } = {}) {
+// body: sent as JSON; raw: sent as it is (an uploaded file's bytes: no multipart, the server
+// reads the request body as the file).
+async function send(method, path, { query, body, raw, signal } = {}) {
   const init = { method, signal, headers: {} };
   if (body !== undefined) {
     init.headers['content-type'] = 'application/json';
     init.body = JSON.stringify(body);
+  } else if (raw !== undefined) {
+    init.headers['content-type'] = 'application/octet-stream';
+    init.body = raw;
   }
   let res;
   try {
@@ -139,6 +144,11 @@ export const resultsCsvUrl = (id) => `${base}/api/experiments/${id}/results.csv`
 
 export const listMaps = (query = {}) => request('GET', '/api/maps', { query });
 export const getMap = (id) => request('GET', `/api/maps/${id}`);
+// A generated map ({kind, seed, params, resolution, name}) -> the stored Map (201).
+export const createMap = (body) => request('POST', '/api/maps', { body });
+// A point cloud file's bytes (ArrayBuffer, Blob) with maps.js's buildUploadQuery -> the
+// stored Map (201); 422 with the reader's message for a bad cloud, 413 when too large.
+export const uploadMap = (bytes, query) => request('POST', '/api/maps/upload', { query, raw: bytes });
 export const getVoxels = (id) => request('GET', `/api/maps/${id}/voxels`);
 export const getEcs = ({ experimentId } = {}) =>
   request('GET', '/api/ecs', { query: { experiment_id: experimentId } });

@@ -40,7 +40,8 @@ export function parseIdList(text) {
 
 const trimmed = (s) => String(s ?? '').trim();
 
-function parseNumber(text, { integer = false, min = -Infinity, max = Infinity } = {}) {
+// Also the maps page's (maps.js): one way to read and judge a typed number.
+export function parseNumber(text, { integer = false, min = -Infinity, max = Infinity } = {}) {
   const s = trimmed(text);
   if (s === '') return { empty: true };
   const value = Number(s);

@@ -6,6 +6,7 @@
 //   #/experiments?map=7,8            (the submission form opens with these stored maps)
 //   #/experiments/3?kind=maze&frontend=jps&backend=gcopter
 //   #/ecs?experiment=3&colour=pairs&view=3d
+//   #/maps?kind=real&offset=25         (upload, generate, and the stored maps a page at a time)
 //   #/maps/7?experiment=3&trials=12,15&selected=12&corridors=1&speed=1&flown=1&k=50
 //
 // Parameters equal to their default are left out of the URL, so links stay short and the
@@ -16,6 +17,7 @@ const pageParams = {
   experiments: { map: ['ints', []] },
   experiment: { kind: ['str', ''], frontend: ['str', ''], backend: ['str', ''] },
   ecs: { experiment: ['int', null], colour: ['str', 'kind'], view: ['str', '2d'] },
+  maps: { kind: ['str', ''], offset: ['int', 0] }, // the list's kind filter and page
   map: {
     experiment: ['int', null],
     trials: ['ints', []],
@@ -29,8 +31,8 @@ const pageParams = {
 };
 
 // Route path segment -> page; pages with an id take it as the second segment.
-const routes = { experiments: ['experiments', 'experiment'], ecs: ['ecs', null], maps: [null, 'map'] };
-const pathOf = { experiments: 'experiments', experiment: 'experiments', ecs: 'ecs', map: 'maps' };
+const routes = { experiments: ['experiments', 'experiment'], ecs: ['ecs', null], maps: ['maps', 'map'] };
+const pathOf = { experiments: 'experiments', experiment: 'experiments', ecs: 'ecs', maps: 'maps', map: 'maps' };
 
 export const defaultView = () => ({ page: 'experiments', id: null, params: {} });
 
@@ -116,4 +118,5 @@ export const experimentsLink = (params = {}) =>
 export const experimentLink = (id, params = {}) =>
   formatHash(withDefaults({ page: 'experiment', id, params }));
 export const mapLink = (id, params = {}) => formatHash(withDefaults({ page: 'map', id, params }));
+export const mapsLink = (params = {}) => formatHash(withDefaults({ page: 'maps', id: null, params }));
 export const ecsLink = (params = {}) => formatHash(withDefaults({ page: 'ecs', id: null, params }));

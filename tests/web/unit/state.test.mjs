@@ -1,7 +1,7 @@
 // URL state round trips: a shared link must reopen exactly the same view.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { formatHash, parseHash, mapLink, experimentLink, experimentsLink, withParams } from '../../../web/js/state.js';
+import { formatHash, parseHash, mapLink, mapsLink, experimentLink, experimentsLink, withParams } from '../../../web/js/state.js';
 
 test('parses each route with its defaults', () => {
   assert.deepEqual(parseHash('#/experiments'), { page: 'experiments', id: null, params: { map: [] } });
@@ -16,13 +16,14 @@ test('parses each route with its defaults', () => {
   assert.deepEqual(map.params.trials, [12, 15]);
   assert.equal(map.params.corridors, true);
   assert.equal(map.params.paths, true);
+  assert.deepEqual(parseHash('#/maps'), { page: 'maps', id: null, params: { kind: '', offset: 0 } });
+  assert.deepEqual(parseHash('#/maps?kind=real&offset=25').params, { kind: 'real', offset: 25 });
 });
 
 test('unknown routes, bad ids and unknown params fall back safely', () => {
   assert.equal(parseHash('').page, 'experiments');
   assert.equal(parseHash('#/nowhere/9').page, 'experiments');
   assert.equal(parseHash('#/maps/abc').page, 'experiments');
-  assert.equal(parseHash('#/maps').page, 'experiments'); // the map page needs an id
   assert.deepEqual(parseHash('#/ecs?bogus=1&experiment=x').params.experiment, null);
 });
 
@@ -36,6 +37,8 @@ test('formatHash inverts parseHash and omits defaults', () => {
     '#/ecs?experiment=2&colour=pairs&view=3d',
     '#/maps/7?experiment=3&trials=12,15&selected=12&corridors=1&speed=1&paths=0',
     '#/maps/7?k=50',
+    '#/maps',
+    '#/maps?kind=real&offset=25',
   ]) {
     assert.equal(formatHash(parseHash(h)), h);
   }
@@ -49,6 +52,8 @@ test('link helpers and withParams', () => {
   // The map page's "run an experiment on this map"; no map = the plain list.
   assert.equal(experimentsLink({ map: [7] }), '#/experiments?map=7');
   assert.equal(experimentsLink(), '#/experiments');
+  assert.equal(mapsLink(), '#/maps');
+  assert.equal(mapsLink({ kind: 'maze', offset: 0 }), '#/maps?kind=maze');
   const v = withParams(parseHash('#/experiments/4'), { kind: 'obstacle' });
   assert.equal(formatHash(v), '#/experiments/4?kind=obstacle');
 });

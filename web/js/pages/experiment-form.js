@@ -8,9 +8,7 @@ import { ApiError, submitExperiment } from '../api.js';
 import { buildSpec, defaultForm, defaultMapSet, storedKind, trialCount } from '../spec.js';
 import { displayName } from '../format.js';
 import { storedMapPicker } from './stored-maps.js';
-
-// Kinds a stored map can have: the generators' and uploaded point clouds' (docs/api.md).
-const storedKinds = (kinds) => [...new Set([...kinds, 'real'])];
+import { storedKinds } from './map-list.js';
 
 export function experimentForm(planners, { onSubmitted, mapIds = [] }) {
   const form = defaultForm();
@@ -57,7 +55,7 @@ export function experimentForm(planners, { onSubmitted, mapIds = [] }) {
   // A generator set has a count and parameters; a stored set, the maps it runs on.
   function mapSetBody(set) {
     if (set.kind === storedKind) {
-      return storedMapPicker(set, { cache: mapCache, kinds: storedKinds(kinds), onChange: refreshCount });
+      return storedMapPicker(set, { cache: mapCache, kinds: storedKinds(planners.generators), onChange: refreshCount });
     }
     return [
       h('label', {}, ' count ',

@@ -1,21 +1,14 @@
 // The picker of a "stored maps" map set (kind "db"): maps already in the lab database, listed
-// from GET /api/maps one page at a time with its kind filter, so a database of thousands of maps
-// costs one small request per page. Ticks and typed ids both edit set.ids, which is what
-// buildSpec sends; whether an id can run (exists, has voxels) the server judges on submit.
+// from GET /api/maps one page at a time with its kind filter (map-list.js, shared with the maps
+// page). Ticks and typed ids both edit set.ids, which is what buildSpec sends; whether an id can
+// run (exists, has voxels) the server judges on submit.
 import { h, replaceChildren } from '../dom.js';
-import { getMap, listMaps } from '../api.js';
+import { getMap } from '../api.js';
 import { parseIdList } from '../spec.js';
 import { displayName } from '../format.js';
+import { cellText, dimsText, mapLabel, noMapsText, pagedMaps, runnable } from './map-list.js';
 
-const pageSize = 25;
 const shownSelected = 12; // chips for the first ids; a bulk selection is summarised by count
-
-const mapLabel = (m) => m.name || m.uid || '';
-// Maps imported from result lines have no grid: their dims and cell size are 0.
-const dimsText = (m) => (m.dims?.length && m.dims.every((n) => n > 0) ? m.dims.join('×') : '–');
-const cellText = (m) => (m.resolution > 0 ? `${m.resolution} m` : '–');
-// Maps imported from result lines carry no voxels: the server refuses them, so no tick.
-const runnable = (m) => m.has_voxels !== false;
 
 // set: the form's map set ({kind:'db', ids, browse}); cache: id -> Map record (or {missing}),
 // shared by the form's pickers; kinds: the filter's choices; onChange: after set.ids changed.
@@ -23,10 +16,8 @@ export function storedMapPicker(set, { cache, kinds, onChange }) {
   const browse = (set.browse ??= { kind: '', offset: 0 }); // kept on the set across re-renders
   let page = { maps: [], total: 0 };
   let loaded = false;
-  let loading = 0; // guards against an older page arriving after a newer one
 
   const listEl = h('div', { class: 'stored-list', 'data-testid': 'stored-maps' }, h('p', { class: 'loading' }, 'Loading stored maps…'));
-  const pagerEl = h('span', { class: 'pager' });
   const selectedEl = h('div', { class: 'stored-selected', 'data-testid': 'selected-maps' });
   const idsInput = h('input', { type: 'text', name: 'stored-ids', placeholder: 'e.g. 12, 40-45', size: 14,
     onkeydown: (e) => { if (e.key === 'Enter') { e.preventDefault(); addTyped(); } } });
@@ -49,42 +40,22 @@ export function storedMapPicker(set, { cache, kinds, onChange }) {
     setIds([...set.ids, ...ids]);
   }
 
-  async function load() {
-    const token = ++loading;
-    try {
-      const next = await listMaps({ kind: browse.kind || undefined, limit: pageSize, offset: browse.offset });
-      if (token !== loading) return;
+  const list = pagedMaps({
+    browse, kinds, selectName: 'stored-kind',
+    onPage(next) {
       page = next;
       loaded = true;
       for (const m of page.maps) cache.set(m.id, m);
-      // The filter narrowed the list below this page: go to its last page.
-      if (!page.maps.length && page.total > 0 && browse.offset > 0) {
-        browse.offset = Math.floor((page.total - 1) / pageSize) * pageSize;
-        return load();
-      }
       renderList();
       renderSelected();
-    } catch (err) {
-      if (token === loading) replaceChildren(listEl, h('p', { class: 'error' }, `Cannot list stored maps: ${err.message}`));
-    }
-  }
-  const goTo = (offset) => { browse.offset = Math.max(0, offset); load(); };
-
-  function renderPager() {
-    const { total } = page;
-    replaceChildren(pagerEl,
-      h('button', { type: 'button', 'data-action': 'prev', disabled: browse.offset === 0, onclick: () => goTo(browse.offset - pageSize) }, '‹ prev'),
-      ` ${total ? browse.offset + 1 : 0}–${Math.min(total, browse.offset + pageSize)} of ${total} `,
-      h('button', { type: 'button', 'data-action': 'next', disabled: browse.offset + pageSize >= total, onclick: () => goTo(browse.offset + pageSize) }, 'next ›'));
-  }
+    },
+    onError: (err) => replaceChildren(listEl, h('p', { class: 'error' }, `Cannot list stored maps: ${err.message}`)),
+  });
 
   function renderList() {
     if (!loaded) return; // still 'Loading…'
-    renderPager();
     if (!page.maps.length) {
-      replaceChildren(listEl, h('p', { class: 'empty' }, browse.kind
-        ? `No stored ${displayName(browse.kind)} maps.`
-        : 'No maps in the database yet: generate or upload one, or run an experiment.'));
+      replaceChildren(listEl, h('p', { class: 'empty' }, noMapsText(browse.kind)));
       return;
     }
     const chosen = selected();
@@ -145,17 +116,14 @@ export function storedMapPicker(set, { cache, kinds, onChange }) {
 
   const el = h('div', { class: 'stored-picker' },
     h('div', { class: 'row' },
-      h('label', {}, 'show ',
-        h('select', { name: 'stored-kind', onchange: (e) => { browse.kind = e.target.value; browse.offset = 0; load(); } },
-          h('option', { value: '' }, 'all kinds'),
-          kinds.map((k) => h('option', { value: k, selected: k === browse.kind }, displayName(k))))),
-      pagerEl,
+      h('label', {}, 'show ', list.kindSelect),
+      list.pagerEl,
       h('label', { title: 'ids of the map pages and of GET /api/maps; a-b for a range' }, 'add ids ', idsInput),
       h('button', { type: 'button', 'data-action': 'add-ids', onclick: addTyped }, 'add'),
       idsError),
     selectedEl,
     listEl);
   renderSelected();
-  load();
+  list.load();
   return el;
 }
