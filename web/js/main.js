@@ -3,8 +3,9 @@
 // rather than rebuilt.
 import { parseHash } from './state.js';
 import {
-  getEcs, getExperiment, getHealth, getMap, getPlanners, getSummary, getVoxels, listExperiments, prefetch,
+  getEcs, getExperiment, getHealth, getMap, getPlanners, getSummary, getVoxels, listExperiments, listMaps, prefetch,
 } from './api.js';
+import { mapsListQuery } from './maps.js';
 import { loadPlotly } from './plotly.js';
 
 // Pages load on demand: the ECS page never downloads three.js, the experiments list never
@@ -14,6 +15,7 @@ const pages = {
   experiment: () => import('./pages/experiment.js'),
   ecs: () => import('./pages/ecs.js'),
   map: () => import('./pages/map.js'),
+  maps: () => import('./pages/maps.js'),
 };
 // Pages whose first paint is a plot start Plotly before their own module arrives.
 const plotFirst = new Set(['ecs']);
@@ -24,7 +26,10 @@ const firstRequests = {
   experiment: (v) => { getExperiment(v.id); getSummary(v.id, v.params); },
   ecs: (v) => { getEcs({ experimentId: v.params.experiment ?? undefined }); },
   map: (v) => { getMap(v.id); getVoxels(v.id); },
+  maps: (v) => { listMaps(mapsListQuery(v.params)); getPlanners(); },
 };
+// The navigation entry a page belongs to (a single experiment under the list, a map under Maps).
+const navOf = { experiment: 'experiments', map: 'maps' };
 const root = document.getElementById('app');
 let current = null; // {page, id, instance}
 let routing = 0; // guards against a slow page module finishing after a newer route
@@ -32,7 +37,7 @@ let routing = 0; // guards against a slow page module finishing after a newer ro
 async function route() {
   const view = parseHash(location.hash);
   for (const a of document.querySelectorAll('[data-nav]')) {
-    a.classList.toggle('active', a.dataset.nav === view.page || (a.dataset.nav === 'experiments' && view.page === 'experiment'));
+    a.classList.toggle('active', a.dataset.nav === (navOf[view.page] ?? view.page));
   }
   if (current && current.page === view.page && current.id === view.id && current.instance.update) {
     current.instance.update(view);

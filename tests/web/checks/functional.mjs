@@ -2,7 +2,9 @@
 // live progress to done, tables equal to the API's summary, one ECS point per map, WebGL
 // viewer with the chosen trajectories, the server's error for a bad value, stored maps (kind db)
 // picked in the form and from a map's page, "Which pair to fly here?" on a map's page equal to
-// GET /api/recommend (empty database, ranked pairs, k selector, errors), cancel and delete.
+// GET /api/recommend (empty database, ranked pairs, k selector, errors), the maps page (a point
+// cloud uploaded through the file input, the server's 422 and 413 messages, a maze generated
+// through its form, the stored list), cancel and delete.
 import { execFileSync } from 'node:child_process';
 import { join } from 'node:path';
 import { assert, assertEq } from '../lib/harness.mjs';
@@ -18,7 +20,7 @@ import { formatSuccess, recommendationCaption, recommendationColumns } from '../
 // A tiny maze experiment: two 10 m x 6 m x 3 m maps, JPS, both back-ends (4 trials).
 const smallMaze = { size_x: 10, size_y: 6, size_z: 3 };
 
-export async function functionalChecks({ suite, browser, artifacts, base, api, binary, work, db }) {
+export async function functionalChecks({ suite, browser, artifacts, base, api, binary, work, db, startServer, servers }) {
   const page = await browser.context.newPage();
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(e.message));
@@ -131,6 +133,7 @@ export async function functionalChecks({ suite, browser, artifacts, base, api, b
   }
 
   await storedMapChecks({ suite, page, base, api, artifacts, fillForm, backends, binary, work, db });
+  await mapsPageChecks({ suite, page, base, api, artifacts, binary, work, startServer, servers });
 
   await suite.check('cancel and delete from the list', async () => {
     // A bigger experiment so it is still queued or running when cancelled.
@@ -268,6 +271,164 @@ async function storedMapChecks({ suite, page, base, api, artifacts, fillForm, ba
     const row = await storedRow(bare.id);
     assert(await row.locator('input[name=stored-map]').isDisabled(), 'a map without voxels can be ticked');
   });
+}
+
+// A small scan as an XYZ file (one "x y z" line per point): a floor of 4 m x 3 m and a wall
+// across it at x = 2 m, 1.5 m high, with a 1 m gap; about 1,600 points, 30 kB.
+function smallCloud() {
+  const lines = [];
+  for (let x = 0.05; x < 4; x += 0.1) for (let y = 0.05; y < 3; y += 0.1) lines.push(`${x.toFixed(2)} ${y.toFixed(2)} 0.05`);
+  for (let y = 0.05; y < 2; y += 0.1) for (let z = 0.05; z < 1.5; z += 0.1) lines.push(`2.05 ${y.toFixed(2)} ${z.toFixed(2)}`);
+  return Buffer.from(lines.join('\n') + '\n');
+}
+
+// The maps page: a point cloud uploaded through the file input lands on its map page as a
+// "real" map with its name; a cloud the server cannot read, or one above its body limit, shows
+// the server's message and keeps the form; a bad crop is caught before sending; a maze
+// generated through the form opens its page; the list is GET /api/maps a page at a time.
+async function mapsPageChecks({ suite, page, base, api, artifacts, binary, work, startServer, servers }) {
+  const upload = page.locator('#upload-form');
+  const uploads = [];
+  const onRequest = (r) => { if (r.url().includes('/api/maps/upload') && r.method() === 'POST') uploads.push(r); };
+  page.on('request', onRequest);
+  let uploaded = null;
+  // The map page after a form sent us there: the URL is the new map's, and its page drew.
+  async function landedOnMap() {
+    await page.waitForFunction(() => /^#\/maps\/\d+$/.test(location.hash), null, { timeout: 60_000 });
+    await page.waitForFunction(() => document.body.dataset.drawn === 'map', null, { timeout: 60_000 });
+    return Number(/^#\/maps\/(\d+)$/.exec(await page.evaluate(() => location.hash))[1]);
+  }
+  // The same bytes and query straight to the API, to compare the page's message with. (The
+  // page sends the File itself, whose bytes the browser streams and Playwright does not see.)
+  const direct = (r, bytes) => fetch(r.url(), { method: 'POST', body: bytes, headers: { 'content-type': 'application/octet-stream' } })
+    .then(async (res) => ({ status: res.status, body: await res.json() }));
+
+  await suite.check('maps page: a point cloud uploaded through the file input opens its map page', async () => {
+    await openPage(page, base, '#/maps', 'maps');
+    assert(await page.locator('header nav a[data-nav=maps].active').count() === 1, 'Maps is not the active navigation entry');
+    const cloud = smallCloud();
+    await upload.locator('input[name=file]').setInputFiles({ name: 'e2e-lab.xyz', mimeType: 'text/plain', buffer: cloud });
+    assertEq(await upload.locator('select[name=format] option[value=""]').textContent(), 'from the file name (xyz)', 'format read off the name');
+    await upload.locator('input[name=crop]').fill('0,0,0,4,3,2');
+    await upload.locator('input[name=name]').fill('e2e-lab');
+    const [request] = await Promise.all([
+      page.waitForRequest((r) => r.url().includes('/api/maps/upload') && r.method() === 'POST'),
+      upload.locator('button[type=submit]').click(),
+    ]);
+    // The file's bytes are the body (no multipart: the server counts the cloud's points below),
+    // the options the query.
+    assertEq(request.headers()['content-type'], 'application/octet-stream', 'content type');
+    assertEq(Object.fromEntries(new URL(request.url()).searchParams), { format: 'xyz', resolution: '0.1', crop: '0,0,0,4,3,2', name: 'e2e-lab' }, 'query');
+    const id = await landedOnMap();
+    const { maps } = (await api(base, '/api/maps?kind=real&limit=10000')).body;
+    uploaded = maps.find((m) => m.id === id);
+    assert(uploaded, `map ${id} is not in GET /api/maps?kind=real`);
+    assertEq([uploaded.kind, uploaded.name, uploaded.has_voxels], ['real', 'e2e-lab', true], 'kind, name, voxels of the upload');
+    assertEq(uploaded.params?.points, cloud.toString().trim().split('\n').length, 'points the server read');
+    await page.waitForSelector('[data-testid=viewer][data-ready="1"]');
+    const voxels = await page.locator('[data-testid=voxel-count]').textContent();
+    assert(/^\d+ occupied voxels/.test(voxels) && !voxels.startsWith('0 '), `voxel count: ${voxels}`);
+    await page.locator('[data-testid=run-on-map]').waitFor();
+    await page.locator('[data-testid=recommendation]').waitFor();
+    await shot(page, artifacts, 'maps-uploaded');
+  });
+
+  await suite.check('maps page: a bad crop is caught before sending', async () => {
+    await openPage(page, base, '#/maps', 'maps');
+    await upload.locator('input[name=file]').setInputFiles({ name: 'e2e-lab.xyz', mimeType: 'text/plain', buffer: smallCloud() });
+    await upload.locator('input[name=crop]').fill('0,0,0,4,3');
+    const sent = uploads.length;
+    await upload.locator('button[type=submit]').click();
+    await page.waitForSelector('[data-testid=upload-errors] li[data-field=crop]');
+    await page.waitForTimeout(300);
+    assertEq(uploads.length, sent, 'uploads sent with a bad crop');
+  });
+
+  await suite.check('maps page: a cloud the server cannot read shows its 422 message and keeps the form', async () => {
+    await openPage(page, base, '#/maps', 'maps');
+    const junk = Buffer.from('this is not a point cloud at all\n');
+    await upload.locator('input[name=file]').setInputFiles({ name: 'junk.pcd', mimeType: 'application/octet-stream', buffer: junk });
+    await upload.locator('input[name=resolution]').fill('0.2');
+    await upload.locator('input[name=name]').fill('e2e-junk');
+    const [request] = await Promise.all([
+      page.waitForRequest((r) => r.url().includes('/api/maps/upload') && r.method() === 'POST'),
+      upload.locator('button[type=submit]').click(),
+    ]);
+    const shown = await page.locator('[data-testid=upload-error]').textContent({ timeout: 20_000 });
+    const answer = await direct(request, junk);
+    assertEq(answer.status, 422, 'status of a garbage cloud');
+    const message = answer.body?.error?.message;
+    assert(message && shown.includes(message), `page shows "${shown}", server says "${message}"`);
+    assertEq(await page.evaluate(() => location.hash), '#/maps', 'URL after a refused upload');
+    assertEq([await upload.locator('input[name=resolution]').inputValue(), await upload.locator('input[name=name]').inputValue(),
+      await upload.locator('input[name=file]').evaluate((el) => el.files[0]?.name)], ['0.2', 'e2e-junk', 'junk.pcd'], 'form after a refused upload');
+    const { maps } = (await api(base, '/api/maps?limit=10000')).body;
+    assert(!maps.some((m) => m.name === 'e2e-junk'), 'a refused cloud was stored');
+    await shot(page, artifacts, 'maps-refused');
+  });
+
+  await suite.check('maps page: a cloud above the server\'s body limit shows its 413 message', async () => {
+    const small = await startServer({ binary, db: join(work, 'e2e-small-body.db'), log: join(artifacts, 'e2e-small-body-server.log'), extraArgs: ['--max-body-mb', '1'] });
+    servers.push(small);
+    try {
+      await openPage(page, small.url, '#/maps', 'maps');
+      const big = Buffer.alloc(1_500_000, '1 2 3\n');
+      await upload.locator('input[name=file]').setInputFiles({ name: 'big.xyz', mimeType: 'text/plain', buffer: big });
+      const [request] = await Promise.all([
+        page.waitForRequest((r) => r.url().includes('/api/maps/upload') && r.method() === 'POST'),
+        upload.locator('button[type=submit]').click(),
+      ]);
+      const shown = await page.locator('[data-testid=upload-error]').textContent({ timeout: 30_000 });
+      const answer = await direct(request, big);
+      assertEq(answer.status, 413, 'status of an oversized cloud');
+      const message = answer.body?.error?.message;
+      assert(message && shown.includes(message), `page shows "${shown}", server says "${message}"`);
+    } finally {
+      await small.stop();
+    }
+  });
+
+  await suite.check('maps page: a maze generated through the form opens its map page', async () => {
+    await openPage(page, base, '#/maps', 'maps');
+    const form = page.locator('#generate-form');
+    await form.locator('select[name=kind]').selectOption('maze');
+    await form.locator('input[name=seed]').fill('21');
+    for (const [key, value] of Object.entries(smallMaze)) await form.locator(`input[name="param-${key}"]`).fill(String(value));
+    await form.locator('input[name=name]').fill('e2e-generated');
+    const [request] = await Promise.all([
+      page.waitForRequest((r) => r.url().endsWith('/api/maps') && r.method() === 'POST'),
+      form.locator('button[type=submit]').click(),
+    ]);
+    assertEq(request.postDataJSON(), { kind: 'maze', seed: 21, params: smallMaze, resolution: 0.1, name: 'e2e-generated' }, 'body sent');
+    const id = await landedOnMap();
+    const m = (await api(base, `/api/maps/${id}`)).body;
+    assertEq([m.kind, m.seed, m.name, m.has_voxels], ['maze', 21, 'e2e-generated', true], 'the generated map');
+    for (const [key, value] of Object.entries(smallMaze)) assertEq(m.params[key], value, `param ${key}`);
+    await page.waitForSelector('[data-testid=viewer][data-ready="1"]');
+  });
+
+  await suite.check('maps page: the stored list is GET /api/maps a page at a time, filtered by kind, linking to each map', async () => {
+    await openPage(page, base, '#/maps', 'maps');
+    const list = '[data-testid=maps-list]';
+    const rowIds = () => page.$$eval(`${list} tbody tr`, (trs) => trs.map((tr) => Number(tr.dataset.mapId)));
+    const all = (await api(base, '/api/maps?limit=25&offset=0')).body;
+    assertEq(await rowIds(), all.maps.map((m) => m.id), 'rows of the first page');
+    const pager = await page.locator('.panel .pager').textContent();
+    assert(pager.includes(`of ${all.total}`), `pager: ${pager}`);
+    await page.locator('select[name=maps-kind]').selectOption('real');
+    await page.waitForFunction(() => location.hash === '#/maps?kind=real');
+    await page.waitForSelector(`${list}[data-kind=real]`);
+    const real = (await api(base, '/api/maps?kind=real&limit=25&offset=0')).body;
+    assertEq(await rowIds(), real.maps.map((m) => m.id), 'rows of the real maps');
+    assert(uploaded, 'no uploaded map to find (see the upload check)');
+    const row = page.locator(`${list} tr[data-map-id="${uploaded.id}"]`);
+    assertEq(await row.locator('.stored-name').textContent(), 'e2e-lab', 'name in the row');
+    await shot(page, artifacts, 'maps-list');
+    await row.locator('a').first().click();
+    await page.waitForFunction((h) => location.hash === h, `#/maps/${uploaded.id}`);
+  });
+
+  page.off('request', onRequest);
 }
 
 async function compareSummary(page, summary) {
