@@ -104,7 +104,8 @@ std::optional<MapRow> get_map(Connection& c, int64_t id, bool with_data) {
 std::vector<MapRow> list_maps(Connection& c, const MapFilter& f) {
   Statement st(c, std::string("SELECT ") + kColumns +
                       " FROM maps m LEFT JOIN ecs e ON e.map_id = m.id"
-                      " WHERE (?1 = '' OR m.kind = ?1) ORDER BY m.id LIMIT ?2 OFFSET ?3");
+                      " WHERE (?1 = '' OR m.kind = ?1) ORDER BY m.id" +
+                      (f.newest_first ? " DESC" : "") + " LIMIT ?2 OFFSET ?3");
   st.bind(1, f.kind).bind(2, f.limit).bind(3, f.offset);
   std::vector<MapRow> out;
   while (st.step()) out.push_back(read_row(st));

@@ -121,6 +121,15 @@ TEST(Maps, GenerateAndUploadThroughTheApi) {
   EXPECT_FALSE(voxels["occupied"].empty());
   auto list = testing_support::body_json(c.Get("/api/maps?kind=real"));
   EXPECT_EQ(list["total"], 1);
+  // Oldest first by default; newest first on request (the upload before the generated maze).
+  auto oldest = testing_support::body_json(c.Get("/api/maps"));
+  auto newest = testing_support::body_json(c.Get("/api/maps?order=newest&limit=1"));
+  ASSERT_EQ(oldest["maps"].size(), 2u);
+  EXPECT_EQ(oldest["maps"][0]["id"], m["id"]);
+  ASSERT_EQ(newest["maps"].size(), 1u);
+  EXPECT_EQ(newest["maps"][0]["id"], u["id"]);
+  EXPECT_EQ(newest["total"], 2);
+  EXPECT_EQ(c.Get("/api/maps?order=random")->status, 400);
   // SIGINT (Ctrl-C) shuts down cleanly: exit status 0.
   EXPECT_EQ(server.stop(SIGINT), 0);
 }

@@ -88,6 +88,10 @@ void list_maps(App& app, const httplib::Request& req, httplib::Response& res) {
   f.kind = query_str(req, "kind");
   f.limit = query_int(req, "limit", 100, 1, 10000);
   f.offset = query_int(req, "offset", 0, 0, INT64_MAX);
+  const std::string order = query_str(req, "order");
+  if (order != "" && order != "oldest" && order != "newest")
+    throw ApiError(ErrorCode::bad_request, "order must be oldest or newest, got '" + order + "'");
+  f.newest_first = order == "newest";
   nlohmann::json maps = nlohmann::json::array();
   int64_t total = 0;
   app.db.read([&](db::Connection& c) {

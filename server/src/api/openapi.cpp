@@ -23,6 +23,7 @@ nlohmann::json query_params(const std::string& method, const std::string& path) 
     out.push_back(q("limit", "integer", "page size, 1-10000 (100)"));
     out.push_back(q("offset", "integer", "rows to skip"));
     out.push_back(q("kind", "string", "maze, obstacle or real"));
+    out.push_back(q("order", "string", "oldest (default) or newest first"));
   } else if (path == "/api/maps/upload") {
     out.push_back(q("format", "string", "pcd, ply or xyz"));
     out.push_back(q("crop", "string", "x0,y0,z0,x1,y1,z1 (m)"));

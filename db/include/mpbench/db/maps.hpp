@@ -41,6 +41,7 @@ struct MapFilter {
   std::string kind;  // empty: any
   int64_t limit = 100;
   int64_t offset = 0;
+  bool newest_first = false;  // order by id descending (the latest upload on the first page)
 };
 
 // Inserts `m` (id and created are filled in) unless a map with its uid exists; returns the id
