@@ -16,6 +16,27 @@ export class ApiError extends Error {
 let base = '';
 export const setBaseUrl = (url) => { base = url.replace(/\/$/, ''); };
 
+// Access token for a server run with --token-file (token.js keeps it, the header's control sets
+// it): every request carries `Authorization: Bearer <token>` while one is set; the event stream
+// carries `?token=` instead, since EventSource cannot send headers (docs/api.md).
+let token = '';
+export function setToken(value) {
+  token = value || '';
+  early.clear(); // an answer fetched with the old token must not be handed to a page
+}
+export const hasToken = () => token !== '';
+export const authHeaders = (value = token) => (value ? { authorization: `Bearer ${value}` } : {});
+export const eventsUrl = (value = token) => url('/api/events', { token: value || undefined });
+
+// 401s, reported to whoever asked (the header's control says a token is needed, the router
+// reloads a page whose reads were refused once a token is set): listener({method, path, error}).
+const unauthorizedListeners = new Set();
+export function onUnauthorized(listener) {
+  unauthorizedListeners.add(listener);
+  return () => unauthorizedListeners.delete(listener);
+}
+export const isUnauthorized = (err) => err instanceof ApiError && err.status === 401;
+
 async function handleResponse(res) {
   if (res.status === 204) return null;
   const type = res.headers.get('content-type') || '';
@@ -81,7 +102,7 @@ function request(method, path, options = {}) {
 // body: sent as JSON; raw: sent as it is (an uploaded file's bytes: no multipart, the server
 // reads the request body as the file).
 async function send(method, path, { query, body, raw, signal } = {}) {
-  const init = { method, signal, headers: {} };
+  const init = { method, signal, headers: authHeaders() };
   if (body !== undefined) {
     init.headers['content-type'] = 'application/json';
     init.body = JSON.stringify(body);
@@ -96,7 +117,12 @@ async function send(method, path, { query, body, raw, signal } = {}) {
     if (err.name === 'AbortError') throw err;
     throw new ApiError(0, 'network', `cannot reach the server: ${err.message}`);
   }
-  return handleResponse(res);
+  try {
+    return await handleResponse(res);
+  } catch (err) {
+    if (isUnauthorized(err)) for (const listener of unauthorizedListeners) listener({ method, path, error: err });
+    throw err;
+  }
 }
 
 // --- wire converters: keep the wire shape, add what the pages need -------------------------
@@ -141,6 +167,9 @@ export const listTrials = (id, { limit = 100, offset = 0, mapId, kind, frontend,
 export const getTrial = (id) => request('GET', `/api/trials/${id}`);
 
 export const resultsCsvUrl = (id) => `${base}/api/experiments/${id}/results.csv`;
+// The same CSV through fetch, for when a token is set: a plain link cannot send the header, and
+// the server takes ?token= on the event stream only.
+export const getResultsCsv = (id) => request('GET', `/api/experiments/${id}/results.csv`);
 
 export const listMaps = (query = {}) => request('GET', '/api/maps', { query });
 export const getMap = (id) => request('GET', `/api/maps/${id}`);
@@ -162,10 +191,12 @@ export const getRecommendation = ({ mapId, density, clutter, structure, k, exper
   });
 
 // Server-sent events (progress and status changes). Not fetch(), but still network, so it
-// lives here. Returns a function that closes the stream.
+// lives here. Returns a function that closes the stream. The token goes in the query; a stream
+// opened before a token was set stays without one (the router remounts a page whose reads
+// were refused, which opens a new stream).
 export function subscribeEvents({ onProgress, onExperiment, onError } = {}) {
   if (typeof EventSource === 'undefined') return () => {};
-  const source = new EventSource(`${base}/api/events`);
+  const source = new EventSource(eventsUrl());
   const parse = (handler) => (ev) => {
     try {
       handler?.(JSON.parse(ev.data));

@@ -116,5 +116,7 @@ export function buildGenerateBody(form, generator) {
 
 // One page of the stored-maps list (the maps page's URL, or a picker's browse state) -> the
 // GET /api/maps query. The router prefetches with it, so it must be what the page asks for.
+// Newest first (the server's default is oldest first): a map just uploaded or generated is on
+// the first page of both lists, however many maps the database holds.
 export const mapsListQuery = ({ kind = '', offset = 0 } = {}) =>
-  ({ kind: kind || undefined, limit: mapsPageSize, offset });
+  ({ kind: kind || undefined, limit: mapsPageSize, offset, order: 'newest' });

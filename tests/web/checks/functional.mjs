@@ -4,8 +4,12 @@
 // picked in the form and from a map's page, "Which pair to fly here?" on a map's page equal to
 // GET /api/recommend (empty database, ranked pairs, k selector, errors), the maps page (a point
 // cloud uploaded through the file input, the server's 422 and 413 messages, a maze generated
-// through its form, the stored list), cancel and delete.
+// through its form, the stored list, newest first), servers with tokens (the 401 message and
+// the header's token control; --private pages and live progress once it is set), cancel and
+// delete.
 import { execFileSync } from 'node:child_process';
+import { randomBytes } from 'node:crypto';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { assert, assertEq } from '../lib/harness.mjs';
 import { writeResultLines } from '../lib/fixture.mjs';
@@ -134,6 +138,7 @@ export async function functionalChecks({ suite, browser, artifacts, base, api, b
 
   await storedMapChecks({ suite, page, base, api, artifacts, fillForm, backends, binary, work, db });
   await mapsPageChecks({ suite, page, base, api, artifacts, binary, work, startServer, servers });
+  await tokenChecks({ suite, page, api, artifacts, fillForm, binary, work, startServer, servers, pageErrors });
 
   await suite.check('cancel and delete from the list', async () => {
     // A bigger experiment so it is still queued or running when cancelled.
@@ -223,6 +228,9 @@ async function storedMapChecks({ suite, page, base, api, artifacts, fillForm, ba
   await suite.check('form: a stored map ticked in the list runs, and its trials link to that map', async () => {
     await storedForm('e2e-stored');
     await set.locator('select[name=stored-kind]').selectOption('maze');
+    // Newest first: the maze generated for this check heads the first page of mazes.
+    await page.waitForFunction((id) => document.querySelector('#submit-form [data-mapset="0"] [data-testid=stored-maps] tbody tr')?.dataset.mapId === String(id),
+      stored.id, { timeout: 10_000 });
     const row = await storedRow(stored.id);
     await row.locator('input[name=stored-map]').check();
     await set.locator('[data-testid=selected-maps] .chip[data-map-id="' + stored.id + '"]').waitFor();
@@ -407,18 +415,21 @@ async function mapsPageChecks({ suite, page, base, api, artifacts, binary, work,
     await page.waitForSelector('[data-testid=viewer][data-ready="1"]');
   });
 
-  await suite.check('maps page: the stored list is GET /api/maps a page at a time, filtered by kind, linking to each map', async () => {
+  await suite.check('maps page: the stored list is GET /api/maps a page at a time, newest first, filtered by kind, linking to each map', async () => {
     await openPage(page, base, '#/maps', 'maps');
     const list = '[data-testid=maps-list]';
     const rowIds = () => page.$$eval(`${list} tbody tr`, (trs) => trs.map((tr) => Number(tr.dataset.mapId)));
-    const all = (await api(base, '/api/maps?limit=25&offset=0')).body;
+    const all = (await api(base, '/api/maps?limit=25&offset=0&order=newest')).body;
     assertEq(await rowIds(), all.maps.map((m) => m.id), 'rows of the first page');
+    // Newest first: the maze generated just above heads the list, whatever the database holds.
+    const newest = Math.max(...(await api(base, '/api/maps?limit=10000')).body.maps.map((m) => m.id));
+    assertEq((await rowIds())[0], newest, 'first row (the newest map)');
     const pager = await page.locator('.panel .pager').textContent();
     assert(pager.includes(`of ${all.total}`), `pager: ${pager}`);
     await page.locator('select[name=maps-kind]').selectOption('real');
     await page.waitForFunction(() => location.hash === '#/maps?kind=real');
     await page.waitForSelector(`${list}[data-kind=real]`);
-    const real = (await api(base, '/api/maps?kind=real&limit=25&offset=0')).body;
+    const real = (await api(base, '/api/maps?kind=real&limit=25&offset=0&order=newest')).body;
     assertEq(await rowIds(), real.maps.map((m) => m.id), 'rows of the real maps');
     assert(uploaded, 'no uploaded map to find (see the upload check)');
     const row = page.locator(`${list} tr[data-map-id="${uploaded.id}"]`);
@@ -429,6 +440,166 @@ async function mapsPageChecks({ suite, page, base, api, artifacts, binary, work,
   });
 
   page.off('request', onRequest);
+}
+
+// Servers run with --token-file (docs/server.md, "Security"): a second server whose writes need
+// the token, then a third with --private whose reads need it too. The token is typed into the
+// header's control; it must reach the server as `Authorization: Bearer` (and `?token=` on the
+// event stream) and never the URL.
+async function tokenChecks({ suite, page, api, artifacts, fillForm, binary, work, startServer, servers, pageErrors }) {
+  const secret = `e2e-${randomBytes(12).toString('hex')}`;
+  const tokenFile = join(work, 'e2e-tokens');
+  writeFileSync(tokenFile, `# e2e tokens\n${secret}\n`);
+  const bearer = { authorization: `Bearer ${secret}` };
+  const control = page.locator('[data-testid=token-control]');
+  const controlState = () => control.evaluate((el) => el.dataset.state);
+  const postOf = (path) => (r) => new URL(r.url()).pathname === path && r.method() === 'POST';
+  async function setTokenInControl(value) {
+    if (await page.locator('[data-testid=token-form]').isHidden()) await page.locator('[data-testid=token-button]').click();
+    await page.locator('[data-testid=token-form] input[name=token]').fill(value);
+    await page.locator('[data-testid=token-form] button[data-action=save-token]').click();
+  }
+  async function noTokenInUrl() {
+    assert(!page.url().includes(secret), `the token is in the URL: ${page.url()}`);
+    assert(!(await page.evaluate(() => location.href)).includes(secret), 'the token is in the page\'s URL');
+  }
+
+  const guarded = await startServer({ binary, db: join(work, 'e2e-token.db'), log: join(artifacts, 'e2e-token-server.log'), extraArgs: ['--token-file', tokenFile] });
+  servers.push(guarded);
+  const notice = page.locator('#submit-form [data-testid=token-needed]');
+  try {
+    await suite.check('token: without a token a submission shows that the server needs one, and the form is kept', async () => {
+      await openPage(page, guarded.url, '#/experiments', 'experiments');
+      await page.waitForSelector('#submit-form');
+      assertEq(await controlState(), 'none', 'token control before any request');
+      await fillForm('e2e-token');
+      const [request] = await Promise.all([
+        page.waitForRequest(postOf('/api/experiments')),
+        page.locator('#submit-form button[type=submit]').click(),
+      ]);
+      assertEq(request.headers().authorization, undefined, 'Authorization header without a token');
+      const shown = await notice.textContent({ timeout: 20_000 });
+      const direct = await api(guarded.url, '/api/experiments', { method: 'POST', body: request.postData() });
+      assertEq(direct.status, 401, 'status of a submission without a token');
+      const message = direct.body?.error?.message;
+      assert(message && shown.includes(message) && /needs an access token/.test(shown), `page shows "${shown}", server says "${message}"`);
+      assertEq(await controlState(), 'needed', 'token control after the 401');
+      assertEq(await page.locator('#submit-form input[name=name]').inputValue(), 'e2e-token', 'name after the 401');
+      await shot(page, artifacts, 'token-needed');
+    });
+
+    await suite.check('token: set through the control the notice offers, the same submission succeeds; the token stays out of the URL', async () => {
+      await notice.locator('button[data-action=open-token]').click();
+      await page.locator('[data-testid=token-form] input[name=token]').waitFor();
+      assert(await page.locator('[data-testid=token-form] input[name=token]').evaluate((el) => el === document.activeElement), 'the token input is not focused');
+      await shot(page, artifacts, 'token-control');
+      await setTokenInControl(secret);
+      assertEq(await controlState(), 'set', 'token control after saving');
+      assertEq(await page.evaluate(() => localStorage.getItem('mpbench.token')), secret, 'stored token');
+      assertEq(await page.locator('#submit-form input[name=name]').inputValue(), 'e2e-token', 'name after setting the token');
+      const [request] = await Promise.all([
+        page.waitForRequest(postOf('/api/experiments')),
+        page.locator('#submit-form button[type=submit]').click(),
+      ]);
+      assertEq(request.headers().authorization, `Bearer ${secret}`, 'Authorization header');
+      await page.waitForFunction(() => /#\d+/.test(document.querySelector('[data-testid=form-status]')?.textContent ?? ''), null, { timeout: 20_000 });
+      const id = Number(/#(\d+)/.exec(await page.locator('[data-testid=form-status]').textContent())[1]);
+      const e = await api(guarded.url, `/api/experiments/${id}`);
+      assertEq([e.status, e.body?.name], [200, 'e2e-token'], 'the submitted experiment');
+      await noTokenInUrl();
+      // A reload keeps the token (localStorage), and writes from the maps page carry it too.
+      await openPage(page, guarded.url, '#/maps', 'maps');
+      assertEq(await controlState(), 'set', 'token control after a reload');
+      const form = page.locator('#generate-form');
+      await form.waitFor();
+      await form.locator('select[name=kind]').selectOption('maze');
+      for (const [key, value] of Object.entries(smallMaze)) await form.locator(`input[name="param-${key}"]`).fill(String(value));
+      const [generate] = await Promise.all([
+        page.waitForRequest(postOf('/api/maps')),
+        form.locator('button[type=submit]').click(),
+      ]);
+      assertEq(generate.headers().authorization, `Bearer ${secret}`, 'Authorization header of POST /api/maps');
+      await page.waitForFunction(() => /^#\/maps\/\d+$/.test(location.hash), null, { timeout: 60_000 });
+      await noTokenInUrl();
+    });
+
+    await suite.check('token: cleared in the control, a generated map is refused with the 401 message', async () => {
+      await openPage(page, guarded.url, '#/maps', 'maps');
+      await page.locator('[data-testid=token-button]').click();
+      await page.locator('[data-testid=token-form] button[data-action=clear-token]').click();
+      assertEq(await controlState(), 'none', 'token control after clearing');
+      assertEq(await page.evaluate(() => localStorage.getItem('mpbench.token')), null, 'stored token after clearing');
+      const form = page.locator('#generate-form');
+      await form.locator('input[name=seed]').fill('77');
+      const [request] = await Promise.all([
+        page.waitForRequest(postOf('/api/maps')),
+        form.locator('button[type=submit]').click(),
+      ]);
+      assertEq(request.headers().authorization, undefined, 'Authorization header after clearing');
+      const shown = await form.locator('[data-testid=token-needed]').textContent({ timeout: 20_000 });
+      assert(/needs an access token/.test(shown) && shown.includes('POST /api/maps'), `generate form shows "${shown}"`);
+      assertEq(await form.locator('input[name=seed]').inputValue(), '77', 'seed after the 401');
+    });
+  } finally {
+    await guarded.stop();
+  }
+
+  const closed = await startServer({ binary, db: join(work, 'e2e-private.db'), log: join(artifacts, 'e2e-private-server.log'), extraArgs: ['--token-file', tokenFile, '--private'] });
+  servers.push(closed);
+  try {
+    await suite.check('token (--private): pages load only once the token is set, and live progress (SSE) still arrives', async () => {
+      const streams = [];
+      const onRequest = (r) => { if (new URL(r.url()).pathname === '/api/events') streams.push(r.url()); };
+      page.on('request', onRequest);
+      const errorsBefore = pageErrors.length;
+      try {
+        await openPage(page, closed.url, '#/experiments', 'experiments');
+        await page.waitForSelector('[data-testid=token-needed]');
+        await page.waitForSelector('[data-testid=planners-token-needed]');
+        assertEq(await page.locator('#submit-form').count(), 0, 'submission forms without a token');
+        assertEq(await page.locator('tr[data-experiment-id]').count(), 0, 'experiment rows without a token');
+        assertEq(await controlState(), 'needed', 'token control on a --private server');
+        await shot(page, artifacts, 'token-private-refused');
+        await page.evaluate(() => { window.__e2eNoReload = true; });
+        await setTokenInControl(secret);
+        // The page mounts again with the token: the list and the form load, a new stream opens.
+        await page.waitForSelector('#submit-form', { timeout: 20_000 });
+        await page.waitForSelector('[data-testid=experiment-list] .empty');
+        assertEq(await page.locator('[data-testid=token-needed]').count(), 0, 'token notices once the token is set');
+        await fillForm('e2e-private');
+        await page.locator('#submit-form button[type=submit]').click();
+        await page.waitForFunction(() => /#\d+/.test(document.querySelector('[data-testid=form-status]')?.textContent ?? ''), null, { timeout: 20_000 });
+        const id = Number(/#(\d+)/.exec(await page.locator('[data-testid=form-status]').textContent())[1]);
+        await page.waitForSelector(`tr[data-experiment-id="${id}"] td.status[data-status=done]`, { timeout: 240_000 });
+        assert(await page.evaluate(() => window.__e2eNoReload === true), 'the page reloaded');
+        const events = Number(await page.locator('[data-testid=experiment-list]').getAttribute('data-events'));
+        assert(events > 0, `no server-sent event reached the list (data-events ${events})`);
+        assert(streams.length >= 2 && !new URL(streams[0]).searchParams.has('token'), `event streams: ${streams.join(' ')}`);
+        assertEq(new URL(streams.at(-1)).searchParams.get('token'), secret, 'token of the last event stream');
+        const e = (await api(closed.url, `/api/experiments/${id}`, { headers: bearer })).body;
+        const { done, total } = await page.$eval(`tr[data-experiment-id="${id}"] td.progress`, (td) => ({ done: Number(td.dataset.done), total: Number(td.dataset.total) }));
+        assertEq({ done, total }, e.progress, 'progress in the row vs the API');
+        assertEq((await api(closed.url, `/api/experiments/${id}`)).status, 401, 'the API without the token');
+        await noTokenInUrl();
+        // Other pages load with the stored token, straight from their URL.
+        await openPage(page, closed.url, `#/experiments/${id}`, 'experiment');
+        await page.waitForSelector('[data-testid=success-table]');
+        await shot(page, artifacts, 'token-private-loaded');
+        // The CSV link (a link sends no header): with the token it is fetched with it and saved.
+        const [download] = await Promise.all([page.waitForEvent('download'), page.locator('[data-testid=csv-link]').click()]);
+        const csv = readFileSync(await download.path(), 'utf8').trim().split('\n');
+        assertEq([download.suggestedFilename(), csv.length - 1], [`experiment-${id}.csv`, total], 'downloaded CSV (name, rows)');
+      } finally {
+        page.off('request', onRequest);
+        // Without the token the event stream is refused with a JSON 401, which Chromium logs
+        // ("EventSource's response has a MIME type …"): expected here, and only here.
+        const expected = (m) => /EventSource's response has a MIME type/.test(m);
+        pageErrors.splice(errorsBefore, pageErrors.length - errorsBefore, ...pageErrors.slice(errorsBefore).filter((m) => !expected(m)));
+      }
+    });
+  } finally {
+    await closed.stop();
+  }
 }
 
 async function compareSummary(page, summary) {

@@ -87,10 +87,10 @@ test('generate mistakes name their fields', () => {
   assert.match(buildGenerateBody(gen({ params: { size_x: '1' } }), maze).errors[0].message, /size_x must be in \[2, 200\], got 1/);
 });
 
-test('the list query: the server\'s kind filter only when set, one page of 25', () => {
-  assert.deepEqual(mapsListQuery({ kind: '', offset: 0 }), { kind: undefined, limit: 25, offset: 0 });
-  assert.deepEqual(mapsListQuery({ kind: 'real', offset: 50 }), { kind: 'real', limit: 25, offset: 50 });
-  assert.deepEqual(mapsListQuery(), { kind: undefined, limit: 25, offset: 0 });
+test('the list query: the server\'s kind filter only when set, one page of 25, newest first', () => {
+  assert.deepEqual(mapsListQuery({ kind: '', offset: 0 }), { kind: undefined, limit: 25, offset: 0, order: 'newest' });
+  assert.deepEqual(mapsListQuery({ kind: 'real', offset: 50 }), { kind: 'real', limit: 25, offset: 50, order: 'newest' });
+  assert.deepEqual(mapsListQuery(), { kind: undefined, limit: 25, offset: 0, order: 'newest' });
 });
 
 function fakeFetch(status, body) {

@@ -4,7 +4,8 @@
 // generators, a map set can be "stored maps" (kind db): maps of the database, picked in
 // stored-maps.js; mapIds (the experiments URL's map=…) opens the form with such a set.
 import { h, replaceChildren } from '../dom.js';
-import { ApiError, submitExperiment } from '../api.js';
+import { ApiError, isUnauthorized, submitExperiment } from '../api.js';
+import { unauthorizedNotice } from '../token-control.js';
 import { buildSpec, defaultForm, defaultMapSet, storedKind, trialCount } from '../spec.js';
 import { displayName } from '../format.js';
 import { storedMapPicker } from './stored-maps.js';
@@ -113,6 +114,8 @@ export function experimentForm(planners, { onSubmitted, mapIds = [] }) {
       statusEl.textContent = `Submitted experiment #${id}.`;
       onSubmitted?.(id);
     } catch (err) {
+      // No (or a wrong) token: say so and offer the header's control; the form stays as typed.
+      if (isUnauthorized(err)) return void replaceChildren(errorsEl, unauthorizedNotice(err, { then: 'submit again' }));
       // The server's own message (it names the offending key), with its code for searching.
       const message = err instanceof ApiError ? `Server refused the experiment (${err.code}): ${err.message}` : String(err);
       replaceChildren(errorsEl, h('p', { class: 'server-error', 'data-testid': 'server-error' }, message));

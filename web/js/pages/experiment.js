@@ -4,7 +4,7 @@
 // one summary request (aggregated by the server), so the page is fast whatever the number of
 // trials; it refreshes while the experiment runs.
 import { h, replaceChildren } from '../dom.js';
-import { getExperiment, getSummary, listTrials, resultsCsvUrl, subscribeEvents } from '../api.js';
+import { getExperiment, getResultsCsv, getSummary, hasToken, listTrials, resultsCsvUrl, subscribeEvents } from '../api.js';
 import { ecsLink, formatHash, mapLink, withParams } from '../state.js';
 import { displayName, formatDate, formatProgress, formatSeconds } from '../format.js';
 import { successTableModel } from '../tables/success-table.js';
@@ -49,11 +49,25 @@ export function mount(root, initialView) {
       h('h2', {}, `#${e.id} ${e.name ?? ''} `, h('span', { class: `badge ${e.status}`, 'data-testid': 'status' }, e.status)),
       h('p', { class: 'meta' },
         `progress ${formatProgress(e.progress)} · created ${formatDate(e.created)} · finished ${formatDate(e.finished)} · `,
-        h('a', { href: resultsCsvUrl(e.id), download: `experiment-${e.id}.csv`, 'data-testid': 'csv-link' }, 'results.csv'),
+        h('a', { href: resultsCsvUrl(e.id), download: `experiment-${e.id}.csv`, 'data-testid': 'csv-link', onclick: (ev) => downloadCsv(ev, e.id) }, 'results.csv'),
         ' · ',
         h('a', { href: ecsLink({ experiment: e.id }) }, 'ECS scatter of its maps')),
       e.error ? h('p', { class: 'error' }, e.error) : null,
       h('details', {}, h('summary', {}, 'Spec'), h('pre', { class: 'spec' }, JSON.stringify(e.spec, null, 2))));
+  }
+
+  // With a token set the link alone would be refused on a --private server (a link sends no
+  // header): fetch the CSV with it and save that instead. Without one the browser follows the link.
+  async function downloadCsv(ev, id) {
+    if (!hasToken()) return;
+    ev.preventDefault();
+    try {
+      const href = URL.createObjectURL(new Blob([await getResultsCsv(id)], { type: 'text/csv' }));
+      h('a', { href, download: `experiment-${id}.csv` }).click();
+      setTimeout(() => URL.revokeObjectURL(href), 60_000);
+    } catch (err) {
+      errorEl.textContent = `Cannot download results.csv: ${err.message}`;
+    }
   }
 
   // Filter choices come from the spec, so they do not shrink when a filter is applied.

@@ -3,8 +3,9 @@
 // (#/experiments?map=7 opens it with stored map 7 chosen: the map page's "run" link).
 import { h, replaceChildren } from '../dom.js';
 import {
-  cancelExperiment, deleteExperiment, getExperiment, getPlanners, listExperiments, subscribeEvents,
+  cancelExperiment, deleteExperiment, getExperiment, getPlanners, isUnauthorized, listExperiments, subscribeEvents,
 } from '../api.js';
+import { unauthorizedNotice } from '../token-control.js';
 import { experimentLink } from '../state.js';
 import { formatDate, formatProgress } from '../format.js';
 import { experimentForm } from './experiment-form.js';
@@ -16,10 +17,11 @@ export function mount(root, view) {
   const mapIds = view?.params?.map ?? [];
   const experiments = new Map(); // id -> Experiment, newest first when rendered
   const listEl = h('div', { class: 'experiment-list', 'data-testid': 'experiment-list' }, h('p', { class: 'loading' }, 'Loading…'));
-  const errorEl = h('p', { class: 'error', role: 'alert' });
+  const errorEl = h('div', { class: 'error', role: 'alert' });
   const formHost = h('div', {}, h('p', { class: 'loading' }, 'Loading planners…'));
   const pendingDelete = new Set();
   let lastEventAt = 0;
+  let events = 0; // received through the stream, as the list's data-events (the browser test)
   let renderQueued = false;
 
   root.append(
@@ -27,7 +29,11 @@ export function mount(root, view) {
     h('section', { class: 'panel' }, h('h2', {}, 'New experiment'), formHost),
   );
 
-  const showError = (err) => { errorEl.textContent = err ? String(err.message ?? err) : ''; };
+  const showError = (err) => {
+    if (err && isUnauthorized(err)) replaceChildren(errorEl, unauthorizedNotice(err, { then: 'the list loads' }));
+    else errorEl.textContent = err ? String(err.message ?? err) : '';
+  };
+  const counted = () => { lastEventAt = Date.now(); listEl.dataset.events = String(++events); };
 
   function row(e) {
     const { done = 0, total = 0 } = e.progress ?? {};
@@ -96,19 +102,21 @@ export function mount(root, view) {
       renderNow();
     } catch (err) {
       showError(err);
+      // Never loaded (e.g. a --private server without the token): no "Loading…" under the error.
+      if (listEl.querySelector('.loading')) replaceChildren(listEl);
     }
   }
 
   const closeEvents = subscribeEvents({
     onProgress(p) {
-      lastEventAt = Date.now();
+      counted();
       const e = experiments.get(p.id);
       if (!e) return void fetchOne(p.id);
       experiments.set(p.id, { ...e, status: p.status ?? e.status, progress: { done: p.done, total: p.total } });
       render();
     },
     onExperiment(e) {
-      lastEventAt = Date.now();
+      counted();
       experiments.set(e.id, e);
       render();
     },
@@ -135,7 +143,9 @@ export function mount(root, view) {
       // Coming from a map's page: the form is what the user came for, below the list.
       if (mapIds.length) formHost.scrollIntoView({ block: 'start' });
     })
-    .catch((err) => replaceChildren(formHost, h('p', { class: 'error' }, `Cannot load planners: ${err.message}`)));
+    .catch((err) => replaceChildren(formHost, isUnauthorized(err)
+      ? unauthorizedNotice(err, { then: 'the form loads', testid: 'planners-token-needed' })
+      : h('p', { class: 'error' }, `Cannot load planners: ${err.message}`)));
 
   return {
     unmount() {

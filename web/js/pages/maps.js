@@ -6,7 +6,8 @@
 // form's picker), each linking to its page. The list's filter and page are the URL; the forms
 // are not, and keep what was typed when the server refuses it.
 import { h, replaceChildren } from '../dom.js';
-import { ApiError, createMap, getPlanners, uploadMap } from '../api.js';
+import { ApiError, createMap, getPlanners, isUnauthorized, uploadMap } from '../api.js';
+import { unauthorizedNotice } from '../token-control.js';
 import { mapLink, mapsLink } from '../state.js';
 import {
   buildGenerateBody, buildUploadQuery, cloudFormats, defaultResolution, formatFromFileName, resolutionRange,
@@ -23,8 +24,9 @@ function showErrors(el, errors) {
 }
 
 // The server's own words (it says what is wrong with the cloud or the parameters), with its
-// code for searching, as the experiment form does.
+// code for searching, as the experiment form does; a 401 says a token is needed instead.
 function serverError(err, what, testid, hint = '') {
+  if (isUnauthorized(err)) return unauthorizedNotice(err, { then: 'send it again' });
   const message = err instanceof ApiError && err.status > 0
     ? `Server refused the ${what} (${err.code}): ${err.message}${hint}`
     : String(err.message ?? err) + hint;
@@ -182,7 +184,9 @@ export function mount(root, view) {
       drawnOnce();
     },
     onError(err) {
-      replaceChildren(listEl, h('p', { class: 'error' }, `Cannot list stored maps: ${err.message}`));
+      replaceChildren(listEl, isUnauthorized(err)
+        ? unauthorizedNotice(err, { then: 'the list loads' })
+        : h('p', { class: 'error' }, `Cannot list stored maps: ${err.message}`));
       drawnOnce();
     },
   });
@@ -194,20 +198,33 @@ export function mount(root, view) {
       h('div', { class: 'row' }, h('label', {}, 'show ', list.kindSelect), list.pagerEl),
       listEl));
 
+  let generatorsShown = false;
+  function loadGenerators() {
+    getPlanners()
+      .then((planners) => {
+        const generators = planners.generators ?? [];
+        list.setKinds(storedKinds(generators));
+        generatorsShown = true;
+        replaceChildren(generateHost, generators.length
+          ? generateForm(generators)
+          : h('p', { class: 'empty' }, 'This server has no map generators.'));
+      })
+      .catch((err) => replaceChildren(generateHost, isUnauthorized(err)
+        ? unauthorizedNotice(err, { then: 'the generators load' })
+        : h('p', { class: 'error' }, `Cannot load generators: ${err.message}`)));
+  }
   list.load();
-  getPlanners()
-    .then((planners) => {
-      const generators = planners.generators ?? [];
-      list.setKinds(storedKinds(generators));
-      replaceChildren(generateHost, generators.length
-        ? generateForm(generators)
-        : h('p', { class: 'empty' }, 'This server has no map generators.'));
-    })
-    .catch((err) => replaceChildren(generateHost, h('p', { class: 'error' }, `Cannot load generators: ${err.message}`)));
+  loadGenerators();
 
   return {
     update(next) {
       list.load({ kind: next.params.kind, offset: next.params.offset });
+    },
+    // A token was set after the server refused this page's reads (--private): load the list and
+    // the generators again, leaving the upload form (and a chosen file) as it is.
+    retry() {
+      list.load();
+      if (!generatorsShown) loadGenerators();
     },
   };
 }
