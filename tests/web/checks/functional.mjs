@@ -546,6 +546,13 @@ async function tokenChecks({ suite, page, api, artifacts, fillForm, binary, work
 
   const closed = await startServer({ binary, db: join(work, 'e2e-private.db'), log: join(artifacts, 'e2e-private-server.log'), extraArgs: ['--token-file', tokenFile, '--private'] });
   servers.push(closed);
+  let privateRun = null; // {id, total}: the experiment run on the --private server
+  // Without the token the event stream is refused with a JSON 401, which Chromium logs
+  // ("EventSource's response has a MIME type …"): expected on this server, and only here.
+  const dropStreamErrors = (from) => {
+    const expected = (m) => /EventSource's response has a MIME type/.test(m);
+    pageErrors.splice(from, pageErrors.length - from, ...pageErrors.slice(from).filter((m) => !expected(m)));
+  };
   try {
     await suite.check('token (--private): pages load only once the token is set, and live progress (SSE) still arrives', async () => {
       const streams = [];
@@ -579,6 +586,7 @@ async function tokenChecks({ suite, page, api, artifacts, fillForm, binary, work
         const e = (await api(closed.url, `/api/experiments/${id}`, { headers: bearer })).body;
         const { done, total } = await page.$eval(`tr[data-experiment-id="${id}"] td.progress`, (td) => ({ done: Number(td.dataset.done), total: Number(td.dataset.total) }));
         assertEq({ done, total }, e.progress, 'progress in the row vs the API');
+        privateRun = { id, total };
         assertEq((await api(closed.url, `/api/experiments/${id}`)).status, 401, 'the API without the token');
         await noTokenInUrl();
         // Other pages load with the stored token, straight from their URL.
@@ -591,12 +599,105 @@ async function tokenChecks({ suite, page, api, artifacts, fillForm, binary, work
         assertEq([download.suggestedFilename(), csv.length - 1], [`experiment-${id}.csv`, total], 'downloaded CSV (name, rows)');
       } finally {
         page.off('request', onRequest);
-        // Without the token the event stream is refused with a JSON 401, which Chromium logs
-        // ("EventSource's response has a MIME type …"): expected here, and only here.
-        const expected = (m) => /EventSource's response has a MIME type/.test(m);
-        pageErrors.splice(errorsBefore, pageErrors.length - errorsBefore, ...pageErrors.slice(errorsBefore).filter((m) => !expected(m)));
+        dropStreamErrors(errorsBefore);
       }
     });
+
+    // Opened straight from their URL without the token, the ECS, experiment and map pages say a
+    // token is needed where their data would be (the server's message and the button, never its
+    // raw text); saved through that button, each loads in place, without a reload.
+    if (!privateRun) {
+      suite.skip('token (--private): the ECS, experiment and map pages', 'no experiment ran on the --private server');
+    } else {
+      await suite.check('token (--private): the ECS, experiment and map pages show the notice until the token is set, then load in place', async () => {
+        const errorsBefore = pageErrors.length;
+        const { id, total } = privateRun;
+        const authed = async (path) => {
+          const r = await api(closed.url, path, { headers: bearer });
+          assertEq(r.status, 200, `GET ${path} with the token`);
+          return r.body;
+        };
+        const ecs = (await authed('/api/ecs')).maps;
+        const { trials } = await authed(`/api/experiments/${id}/trials?limit=100`);
+        const mapId = trials[0].map_id;
+        const onMap = trials.filter((t) => t.map_id === mapId).length;
+        // What the server says to a read without the token (the notice must show exactly it).
+        const refusal = async (path) => {
+          const r = await api(closed.url, path);
+          assertEq(r.status, 401, `GET ${path} without the token`);
+          return r.body?.error?.message;
+        };
+        const cases = [
+          {
+            name: 'ecs', hash: '#/ecs', drawn: 'ecs',
+            notices: { 'token-needed': '/api/ecs' },
+            async loaded() {
+              await page.waitForFunction((n) => document.querySelector('[data-testid=ecs-plot]')?.dataset.points === n, String(ecs.length), { timeout: 30_000 });
+              assertEq(await page.locator('[data-testid=ecs-plot] .main-svg').count() > 0, true, 'the scatter is drawn');
+            },
+          },
+          {
+            name: 'experiment', hash: `#/experiments/${id}`, drawn: 'experiment',
+            notices: { 'token-needed': `/api/experiments/${id}` },
+            async loaded() {
+              await page.waitForSelector('[data-testid=success-table] table [data-key]', { timeout: 30_000 });
+              await page.waitForSelector('[data-testid=performance-table] table');
+              assertEq(await page.locator('[data-testid=success-table]').getAttribute('data-trials'), String(total), 'trials in Table I');
+              await page.waitForFunction((n) => document.querySelectorAll('[data-testid=trials] tr[data-trial-id]').length === n, total, { timeout: 30_000 });
+              assertEq(await page.locator('[data-testid=status]').textContent(), 'done', 'status');
+            },
+          },
+          {
+            name: 'map', hash: `#/maps/${mapId}?experiment=${id}`, drawn: 'map',
+            notices: { 'token-needed': `/api/maps/${mapId}`, 'recommendation-token-needed': `/api/recommend?map_id=${mapId}&k=20` },
+            async loaded() {
+              await page.waitForFunction(() => /occupied voxels/.test(document.querySelector('[data-testid=voxel-count]')?.textContent ?? ''), null, { timeout: 30_000 });
+              await page.waitForSelector('[data-testid=viewer][data-ready="1"] canvas');
+              await page.waitForFunction((n) => document.querySelectorAll('[data-testid=trial-list] tr[data-trial-id]').length === n, onMap, { timeout: 30_000 });
+              await settledRecommendation(page, 20);
+              assert(await page.locator('[data-testid=recommendation-table] table tbody tr').count() > 0, 'no ranked pairs');
+            },
+          },
+        ];
+        try {
+          for (const c of cases) {
+            await page.evaluate(() => localStorage.removeItem('mpbench.token'));
+            await openPage(page, closed.url, c.hash, c.drawn);
+            for (const [testid, path] of Object.entries(c.notices)) {
+              const notice = page.locator(`[data-testid=${testid}]`);
+              const shown = await notice.textContent({ timeout: 20_000 });
+              const message = await refusal(path);
+              assert(message && shown.includes(message) && /needs an access token/.test(shown), `${c.name} page, ${testid}: shows "${shown}", server says "${message}"`);
+              assertEq(await notice.locator('button[data-action=open-token]').textContent(), 'Set a token', `${c.name} page, ${testid}: button`);
+            }
+            assertEq(await page.locator('.token-needed').count(), Object.keys(c.notices).length, `${c.name} page: notices`);
+            // The server's words appear only inside a notice, never as raw error text.
+            const raw = await page.evaluate(() => {
+              const out = [];
+              const walk = document.createTreeWalker(document.getElementById('app'), NodeFilter.SHOW_TEXT);
+              for (let n = walk.nextNode(); n; n = walk.nextNode()) {
+                if (/needs 'Authorization/.test(n.textContent) && !n.parentElement.closest('.token-needed')) out.push(n.textContent);
+              }
+              return out;
+            });
+            assertEq(raw, [], `${c.name} page: the server's 401 text outside a notice`);
+            assertEq(await controlState(), 'needed', `${c.name} page: token control`);
+            await shot(page, artifacts, `token-private-${c.name}-refused`);
+            await page.evaluate(() => { window.__e2eNoReload = true; });
+            await page.locator('[data-testid=token-needed] button[data-action=open-token]').click();
+            await setTokenInControl(secret);
+            await c.loaded();
+            assertEq(await page.locator('.token-needed').count(), 0, `${c.name} page: notices once the token is set`);
+            assert(await page.evaluate(() => window.__e2eNoReload === true), `${c.name} page: the page reloaded`);
+            assertEq(await controlState(), 'set', `${c.name} page: token control once set`);
+            await noTokenInUrl();
+            await shot(page, artifacts, `token-private-${c.name}-loaded`);
+          }
+        } finally {
+          dropStreamErrors(errorsBefore);
+        }
+      });
+    }
   } finally {
     await closed.stop();
   }

@@ -1,9 +1,11 @@
 // ECS page: every map's Environment Complexity Signature as a scatter (density vs clutter; or
 // 3-D with structure), coloured by map kind, by pairs succeeded or by structure; hover names
 // the map, a click opens it in the viewer. One request (GET /api/ecs) draws the page; the
-// experiment choices load after the plot is up.
+// experiment choices load after the plot is up. A read refused with 401 (a --private server)
+// shows the token notice; the router mounts the page again once a token is saved.
 import { h, replaceChildren } from '../dom.js';
-import { getEcs, listExperiments } from '../api.js';
+import { getEcs, isUnauthorized, listExperiments } from '../api.js';
+import { unauthorizedNotice } from '../token-control.js';
 import { formatHash, mapLink, withParams } from '../state.js';
 import { clickedMapId, colourOptions, ecsScatterFigure, pointCount } from '../plots/ecs-scatter.js';
 import { purge, react } from '../plotly.js';
@@ -20,7 +22,7 @@ export function mount(root, initialView) {
   const plotEl = h('div', { class: 'plot ecs-plot', 'data-testid': 'ecs-plot' });
   const countEl = h('span', { class: 'count', 'data-testid': 'map-count' });
   const controlsEl = h('div', { class: 'controls' });
-  const errorEl = h('p', { class: 'error', role: 'alert' });
+  const errorEl = h('div', { class: 'error', role: 'alert' });
   const experimentSelect = h('select', { name: 'experiment', onchange: (e) => go({ experiment: e.target.value ? Number(e.target.value) : null }) },
     h('option', { value: '' }, 'all maps'));
 
@@ -59,7 +61,8 @@ export function mount(root, initialView) {
       }
       errorEl.textContent = '';
     } catch (err) {
-      errorEl.textContent = err.message;
+      if (isUnauthorized(err)) replaceChildren(errorEl, unauthorizedNotice(err, { then: 'the scatter loads' }));
+      else errorEl.textContent = err.message;
     }
   }
 

@@ -2,9 +2,13 @@
 // experiment, filters by map kind and planner pair (kept in the URL), failure reasons, the CSV
 // download and a paged list of trials that open in the viewer. Tables and failures come from
 // one summary request (aggregated by the server), so the page is fast whatever the number of
-// trials; it refreshes while the experiment runs.
+// trials; it refreshes while the experiment runs. A read refused with 401 (a --private server)
+// shows the token notice; the router mounts the page again once a token is saved.
 import { h, replaceChildren } from '../dom.js';
-import { getExperiment, getResultsCsv, getSummary, hasToken, listTrials, resultsCsvUrl, subscribeEvents } from '../api.js';
+import {
+  getExperiment, getResultsCsv, getSummary, hasToken, isUnauthorized, listTrials, resultsCsvUrl, subscribeEvents,
+} from '../api.js';
+import { unauthorizedNotice } from '../token-control.js';
 import { ecsLink, formatHash, mapLink, withParams } from '../state.js';
 import { displayName, formatDate, formatProgress, formatSeconds } from '../format.js';
 import { successTableModel } from '../tables/success-table.js';
@@ -22,6 +26,7 @@ export function mount(root, initialView) {
   const id = view.id;
   let experiment = null;
   let trialsOffset = 0;
+  let refused = false; // the last load was refused with 401
 
   const headEl = h('div', { class: 'experiment-head' }, h('p', { class: 'loading' }, 'Loading…'));
   const filtersEl = h('div', { class: 'filters', 'data-testid': 'filters' });
@@ -30,7 +35,7 @@ export function mount(root, initialView) {
   const failTableEl = h('div', { 'data-testid': 'failures-table' });
   const failPlotEl = h('div', { class: 'plot failures-plot' });
   const trialsEl = h('div', { 'data-testid': 'trials' });
-  const errorEl = h('p', { class: 'error', role: 'alert' });
+  const errorEl = h('div', { class: 'error', role: 'alert' });
 
   root.append(
     h('section', { class: 'panel' }, headEl, errorEl, filtersEl),
@@ -66,7 +71,8 @@ export function mount(root, initialView) {
       h('a', { href, download: `experiment-${id}.csv` }).click();
       setTimeout(() => URL.revokeObjectURL(href), 60_000);
     } catch (err) {
-      errorEl.textContent = `Cannot download results.csv: ${err.message}`;
+      if (isUnauthorized(err)) replaceChildren(errorEl, unauthorizedNotice(err, { then: 'download it again' }));
+      else errorEl.textContent = `Cannot download results.csv: ${err.message}`;
     }
   }
 
@@ -116,7 +122,9 @@ export function mount(root, initialView) {
           h('td', {}, formatSeconds(t.duration_s)),
           h('td', {}, h('a', { href: mapLink(t.map_id, { experiment: id, trials: [t.id], selected: t.id }), 'data-action': 'view-trial' }, 'view')))))));
     } catch (err) {
-      replaceChildren(trialsEl, h('p', { class: 'error' }, err.message));
+      replaceChildren(trialsEl, isUnauthorized(err)
+        ? unauthorizedNotice(err, { then: 'the trials load', testid: 'trials-token-needed' })
+        : h('p', { class: 'error' }, err.message));
     }
   }
 
@@ -131,16 +139,22 @@ export function mount(root, initialView) {
       renderFilters();
       renderSummary(summary);
       errorEl.textContent = '';
+      refused = false;
       return true;
     } catch (err) {
-      errorEl.textContent = err.message;
+      refused = isUnauthorized(err);
+      if (refused) replaceChildren(errorEl, unauthorizedNotice(err, { then: 'the page loads' }));
+      else errorEl.textContent = err.message;
+      // Never loaded: the experiment's number rather than "Loading…" above the error.
+      if (!experiment) replaceChildren(headEl, h('h2', {}, `#${id}`));
       return false;
     }
   }
 
+  // Refused (no token on a --private server), the trials would be refused too: one notice.
   load({ withExperiment: true }).then(() => {
     markDrawn('experiment');
-    loadTrials();
+    if (!refused) loadTrials();
   });
 
   // While it runs, refresh at most every 2 s on progress, and once more when it finishes.

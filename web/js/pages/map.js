@@ -5,10 +5,13 @@
 // URL (#/maps/7?experiment=3&trials=12,15&selected=12&corridors=1). "Run an experiment on this
 // map" opens the experiments form with this map as a stored map set (#/experiments?map=7).
 // Below the plot, "Which pair to fly here?" ranks the planner pairs that did best on the maps
-// nearest to this one in ECS space (pages/recommendation.js; k in the URL, &k=50).
+// nearest to this one in ECS space (pages/recommendation.js; k in the URL, &k=50). A read
+// refused with 401 (a --private server) shows the token notice; the router mounts the page
+// again once a token is saved.
 import * as THREE from 'three';
 import { h, replaceChildren } from '../dom.js';
-import { getExperiment, getMap, getTrial, getVoxels, listExperiments, listTrials } from '../api.js';
+import { getExperiment, getMap, getTrial, getVoxels, isUnauthorized, listExperiments, listTrials } from '../api.js';
+import { unauthorizedNotice } from '../token-control.js';
 import { experimentsLink, formatHash, withParams } from '../state.js';
 import { displayName, formatFixed, formatSeconds } from '../format.js';
 import { pairColour } from '../plots/palette.js';
@@ -32,6 +35,7 @@ export function mount(root, initialView) {
   let mapTrials = []; // trials of this map in that experiment (scalars only)
   const trialCache = new Map(); // id -> Trial with artifacts
   let voxelNote = ''; // why there are no voxels, when there are none
+  let mapRefused = false; // GET /api/maps/{id} was refused with 401
 
   const infoEl = h('div', { class: 'map-info' }, h('p', { class: 'loading' }, 'Loading map…'));
   const experimentSelect = h('select', { name: 'experiment', onchange: (e) => go({ experiment: Number(e.target.value) || null, trials: [], selected: null }) });
@@ -40,7 +44,7 @@ export function mount(root, initialView) {
   const legendEl = h('div', { class: 'legend', 'data-testid': 'legend' });
   const plotEl = h('div', { class: 'plot speed-plot', 'data-testid': 'speed-plot' });
   const viewerEl = h('div', { class: 'viewer', 'data-testid': 'viewer' });
-  const errorEl = h('p', { class: 'error', role: 'alert' });
+  const errorEl = h('div', { class: 'error', role: 'alert' });
   const go = (changes) => { location.hash = formatHash(withParams(view, changes)); };
   // Starts its request now, beside the map and voxels, and draws when it arrives.
   const recommendation = recommendationSection({ mapId, k: view.params.k, onK: (k) => go({ k }) });
@@ -218,7 +222,10 @@ export function mount(root, initialView) {
       viewerEl.dataset.renders = String(Number(viewerEl.dataset.renders ?? 0) + 1);
       errorEl.textContent = '';
     } catch (err) {
-      errorEl.textContent = err.message;
+      // Refused with 401: one notice in the sidebar (the map's header has it when the map was refused too).
+      if (!isUnauthorized(err)) errorEl.textContent = err.message;
+      else if (mapRefused) errorEl.textContent = '';
+      else replaceChildren(errorEl, unauthorizedNotice(err, { then: 'the trials load', testid: 'trials-token-needed' }));
     }
   }
 
@@ -231,7 +238,11 @@ export function mount(root, initialView) {
       const o = new THREE.Vector3(...map.origin);
       viewer.frameBox(o, o.clone().add(new THREE.Vector3(...map.size)));
     } else {
-      errorEl.textContent = `Cannot load map ${mapId}: ${m.reason.message}`;
+      // In the map's header, which refresh() below does not clear.
+      mapRefused = isUnauthorized(m.reason);
+      replaceChildren(infoEl, h('h2', {}, `Map ${mapId}`), mapRefused
+        ? unauthorizedNotice(m.reason, { then: 'the map loads' })
+        : h('p', { class: 'error', role: 'alert' }, `Cannot load map ${mapId}: ${m.reason.message}`));
     }
     if (voxels.status === 'fulfilled') {
       voxelMesh = buildVoxelMesh(voxels.value, { opacity: 0.35 });

@@ -4,7 +4,8 @@
 // on and a k selector. It loads on its own, so the viewer never waits for it, and its errors
 // are shown in the section rather than thrown (a map without ECS is a 422, not a broken page).
 import { h, replaceChildren } from '../dom.js';
-import { getRecommendation } from '../api.js';
+import { getRecommendation, isUnauthorized } from '../api.js';
+import { unauthorizedNotice } from '../token-control.js';
 import {
   isEmptyRecommendation, recommendationCaption, recommendationTableModel,
 } from '../tables/recommendation-table.js';
@@ -67,8 +68,10 @@ export function recommendationSection({ mapId, k, onK }) {
       show('ready', kNow);
     } catch (err) {
       if (token !== loading) return;
-      replaceChildren(bodyEl, h('p', { class: 'error', 'data-testid': 'recommendation-error' },
-        `Cannot rank pairs for this map: ${err.message}`));
+      // Refused with 401 (a --private server): the token notice; the page mounts again once set.
+      replaceChildren(bodyEl, isUnauthorized(err)
+        ? unauthorizedNotice(err, { then: 'the ranking loads', testid: 'recommendation-token-needed' })
+        : h('p', { class: 'error', 'data-testid': 'recommendation-error' }, `Cannot rank pairs for this map: ${err.message}`));
       show('error', kNow);
     }
   }
