@@ -130,6 +130,25 @@ std::optional<std::string> check_generator_params(const json& params, const Para
   return std::nullopt;
 }
 
+// Map sets that list their maps ("file": paths, "db": ids): the list is required and non-empty,
+// each entry passes `take` (nothing, or what is wrong with it), generator parameters do not
+// apply, and a given count must equal the list's length.
+template <typename Take>
+std::optional<std::string> parse_listed_set(const json& j, const std::string& where,
+                                            const std::string& key, const std::string& list_is,
+                                            const std::string& params_apply_to, Take take,
+                                            int& count) {
+  if (!j.contains(key) || !j[key].is_array() || j[key].empty())
+    return where + "'" + key + "' must be a non-empty array of " + list_is;
+  for (const auto& entry : j[key])
+    if (auto bad = take(entry)) return where + "'" + key + "' entries must be " + *bad;
+  if (j.contains("params")) return where + "'params' does not apply to " + params_apply_to;
+  count = static_cast<int>(j[key].size());
+  if (j.contains("count") && (!j["count"].is_number_integer() || j["count"] != count))
+    return where + "'count' must equal the number of " + key;
+  return std::nullopt;
+}
+
 std::optional<std::string> parse_map_set(const json& j, size_t index, MapSetSpec& out) {
   const std::string where = "maps[" + std::to_string(index) + "]: ";
   if (!j.is_object()) return where + "must be an object";
@@ -138,35 +157,27 @@ std::optional<std::string> parse_map_set(const json& j, size_t index, MapSetSpec
   if (!j.contains("kind")) return where + "'kind' is required";
   if (auto e = r.string("kind", out.kind)) return e;
   if (j.contains("ids") && out.kind != "db") return where + "'ids' only applies to kind 'db'";
-  if (out.kind == "db") {
-    if (!j.contains("ids") || !j["ids"].is_array() || j["ids"].empty())
-      return where + "'ids' must be a non-empty array of map ids";
-    for (const auto& id : j["ids"]) {
-      if (!id.is_number_integer() || id.get<int64_t>() < 1)
-        return where + "'ids' entries must be positive integers, got " + id.dump();
-      out.ids.push_back(id.get<int64_t>());
-    }
-    if (j.contains("params")) return where + "'params' does not apply to stored maps";
-    if (j.contains("files")) return where + "'files' only applies to kind 'file'";
-    out.count = static_cast<int>(out.ids.size());
-    if (j.contains("count") && (!j["count"].is_number_integer() || j["count"] != out.count))
-      return where + "'count' must equal the number of ids";
-    return std::nullopt;
-  }
-  if (out.kind == "file") {
-    if (!j.contains("files") || !j["files"].is_array() || j["files"].empty())
-      return where + "'files' must be a non-empty array of .mpmap paths";
-    for (const auto& f : j["files"]) {
-      if (!f.is_string()) return where + "'files' entries must be strings";
-      out.files.push_back(f.get<std::string>());
-    }
-    if (j.contains("params")) return where + "'params' does not apply to stored map files";
-    out.count = static_cast<int>(out.files.size());
-    if (j.contains("count") && (!j["count"].is_number_integer() || j["count"] != out.count))
-      return where + "'count' must equal the number of files";
-    return std::nullopt;
-  }
-  if (j.contains("files")) return where + "'files' only applies to kind 'file'";
+  if (j.contains("files") && out.kind != "file")
+    return where + "'files' only applies to kind 'file'";
+  if (out.kind == "db")
+    return parse_listed_set(
+        j, where, "ids", "map ids", "stored maps",
+        [&](const json& id) -> std::optional<std::string> {
+          if (!id.is_number_integer() || id.get<int64_t>() < 1)
+            return "positive integers, got " + id.dump();
+          out.ids.push_back(id.get<int64_t>());
+          return std::nullopt;
+        },
+        out.count);
+  if (out.kind == "file")
+    return parse_listed_set(
+        j, where, "files", ".mpmap paths", "stored map files",
+        [&](const json& f) -> std::optional<std::string> {
+          if (!f.is_string()) return std::string("strings");
+          out.files.push_back(f.get<std::string>());
+          return std::nullopt;
+        },
+        out.count);
   auto specs = generator_params(out.kind);
   if (!specs) return where + specs.error().message;
   out.count = 1;
