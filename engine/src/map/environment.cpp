@@ -108,4 +108,10 @@ Result<Environment> environment_for_map(const VoxelMap& map) {
   return env;
 }
 
+Result<Ecs> ecs_of_map(const VoxelMap& map, double robot_radius) {
+  auto env = environment_for_map(map);
+  if (!env) return env.error();
+  return compute_ecs(env->rasterize(robot_radius));
+}
+
 }  // namespace mpb

@@ -96,9 +96,9 @@ int run_ecs(Args& args) {
   args.finish();
   if (!map) return fail(map.error());
   // Generated maps are regenerated so that the ECS grid comes from the scene itself.
-  auto env = environment_for_map(*map);
-  if (!env) return fail(env.error());
-  const Ecs ecs = compute_ecs(env->rasterize(radius));
+  auto computed = ecs_of_map(*map, radius);
+  if (!computed) return fail(computed.error());
+  const Ecs& ecs = *computed;
   if (json) {
     // In the documented key order (nlohmann::json would sort them).
     const nlohmann::ordered_json j{{"density", ecs.density},     {"clutter", ecs.clutter},

@@ -11,7 +11,6 @@
 #include "mpbench/db/maps.hpp"
 #include "mpbench/db/recommend.hpp"
 #include "mpbench/experiment/recommend.hpp"
-#include "mpbench/map/ecs.hpp"
 #include "mpbench/map/environment.hpp"
 #include "mpbench/map/mpmap_io.hpp"
 
@@ -85,15 +84,13 @@ MPB_COMMAND(recommend,
     if (v.size() != 3) throw mpb::cli::UsageError("--ecs takes density,clutter,structure");
     target = {v[0], v[1], v[2]};
   } else if (map_file) {
-    // The ECS as the runner computes it: the map's scene rasterised at the robot radius.
     auto map = mpb::load_mpmap(*map_file);
-    auto env = map ? mpb::environment_for_map(*map) : mpb::Result<mpb::Environment>(map.error());
-    if (!env) {
-      std::cerr << "mpbench recommend: " << *map_file << ": " << env.error().message << "\n";
+    auto ecs = map ? mpb::ecs_of_map(*map, radius) : mpb::Result<mpb::Ecs>(map.error());
+    if (!ecs) {
+      std::cerr << "mpbench recommend: " << *map_file << ": " << ecs.error().message << "\n";
       return 1;
     }
-    const mpb::Ecs ecs = mpb::compute_ecs(env->rasterize(radius));
-    target = {ecs.density, ecs.clutter, ecs.structure};
+    target = {ecs->density, ecs->clutter, ecs->structure};
   } else {
     const long long id = std::atoll(map_id->c_str());
     auto row = id > 0

@@ -12,6 +12,7 @@
 
 #include "mpbench/core/params.hpp"
 #include "mpbench/core/result.hpp"
+#include "mpbench/map/ecs.hpp"
 #include "mpbench/map/map_record.hpp"
 #include "mpbench/map/scene.hpp"
 #include "mpbench/map/voxel_map.hpp"
@@ -57,5 +58,9 @@ Environment environment_from_voxels(VoxelMap map);
 // falls back to environment_from_voxels. An error if regeneration fails or disagrees with the
 // map's box.
 Result<Environment> environment_for_map(const VoxelMap& map);
+
+// The ECS of a stored map as the runner computes it: the environment_for_map scene rasterised at
+// the robot radius (`mpbench map ecs`, `mpbench recommend --map`).
+Result<Ecs> ecs_of_map(const VoxelMap& map, double robot_radius);
 
 }  // namespace mpb
