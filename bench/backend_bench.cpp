@@ -17,6 +17,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench_support.hpp"
+
 #include "mpbench/backend/registry.hpp"
 #include "mpbench/core/stopwatch.hpp"
 #include "mpbench/corridor/corridor.hpp"
@@ -27,10 +29,8 @@
 namespace mpb {
 namespace {
 
-int env_int(const char* name, int fallback) {
-  const char* v = std::getenv(name);
-  return v ? std::max(1, std::atoi(v)) : fallback;
-}
+using bench::env_int;
+using bench::percentile;
 
 double cpu_ms() {
   timespec ts{};
@@ -75,12 +75,6 @@ const std::vector<Case>& cases(const std::string& kind) {
   return cache.emplace(kind, std::move(out)).first->second;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
-}
-
 void report(benchmark::State& state, const std::vector<double>& wall,
             const std::vector<double>& cpu) {
   state.counters["median_ms"] = percentile(wall, 0.5);
@@ -111,10 +105,7 @@ void BM_Corridor(benchmark::State& state, std::string kind) {
 void BM_Backend(benchmark::State& state, std::string name, std::string kind) {
   const auto& all = cases(kind);
   // MPB_BENCH_PARAMS_<NAME> (e.g. MPB_BENCH_PARAMS_GCOPTER='{"rho":32}') overrides defaults.
-  std::string var = "MPB_BENCH_PARAMS_";
-  for (char ch : name) var += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  const char* given = std::getenv(var.c_str());
-  auto made = make_backend(name, given ? nlohmann::json::parse(given) : nlohmann::json());
+  auto made = make_backend(name, bench::planner_params(name));
   if (!made) {
     state.SkipWithError(made.error().message.c_str());
     return;
@@ -145,17 +136,10 @@ void BM_Backend(benchmark::State& state, std::string name, std::string kind) {
 
 const bool kRegistered = [] {
   for (const char* kind : {"maze", "obstacle"}) {
-    benchmark::RegisterBenchmark((std::string("BM_Corridor/") + kind).c_str(), BM_Corridor,
-                                 std::string(kind))
-        ->Iterations(1)
-        ->UseManualTime()
-        ->Unit(benchmark::kMillisecond);
+    bench::register_problem_set(std::string("BM_Corridor/") + kind, BM_Corridor, std::string(kind));
     for (const std::string& name : backend_names())
-      benchmark::RegisterBenchmark(("BM_Backend/" + name + "/" + kind).c_str(), BM_Backend, name,
-                                   std::string(kind))
-          ->Iterations(1)
-          ->UseManualTime()
-          ->Unit(benchmark::kMillisecond);
+      bench::register_problem_set("BM_Backend/" + name + "/" + kind, BM_Backend, name,
+                                  std::string(kind));
   }
   return true;
 }();

@@ -5,7 +5,8 @@
 // (default 10) with MPB_BENCH_PROBLEMS problems each (default 10), and reports the median and
 // 90th percentile planning time, the success rate and mean expansions as counters. The budget is
 // the paper's 0.2 s unless MPB_BENCH_BUDGET_MS says otherwise (e.g. 5000 for unclipped medians).
-// MPB_BENCH_PARAMS is a JSON object of planner parameters, e.g. '{"heuristic":"octile"}'.
+// MPB_BENCH_PARAMS_<PLANNER> is a JSON object of its parameters, e.g.
+// MPB_BENCH_PARAMS_JPS='{"heuristic":"octile"}'.
 //   ./build/bench/mpbench_frontend_bench --benchmark_filter='jps|astar'
 #include <algorithm>
 #include <cstdlib>
@@ -15,6 +16,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench_support.hpp"
+
 #include "mpbench/frontend/registry.hpp"
 #include "mpbench/map/environment.hpp"
 #include "mpbench/map/problems.hpp"
@@ -22,10 +25,8 @@
 namespace mpb {
 namespace {
 
-int env_int(const char* name, int fallback) {
-  const char* v = std::getenv(name);
-  return v ? std::max(1, std::atoi(v)) : fallback;
-}
+using bench::env_int;
+using bench::percentile;
 
 struct Case {
   VoxelMap map;  // inflated planning map
@@ -50,16 +51,9 @@ const std::vector<Case>& cases(const std::string& kind) {
   return cache.emplace(kind, std::move(out)).first->second;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
-}
-
 void BM_Plan(benchmark::State& state, std::string planner, std::string kind) {
   const auto& all = cases(kind);
-  const char* params = std::getenv("MPB_BENCH_PARAMS");
-  auto made = make_frontend(planner, params ? nlohmann::json::parse(params) : nlohmann::json());
+  auto made = make_frontend(planner, bench::planner_params(planner));
   if (!made) {
     state.SkipWithError(made.error().message.c_str());
     return;
@@ -68,6 +62,7 @@ void BM_Plan(benchmark::State& state, std::string planner, std::string kind) {
   std::vector<double> times;
   int solved = 0, total = 0;
   double expansions = 0;
+  const int budget_ms = env_int("MPB_BENCH_BUDGET_MS", 200);
   for (auto _ : state) {
     for (const Case& c : all)
       for (const Problem& p : c.problems) {
@@ -75,7 +70,7 @@ void BM_Plan(benchmark::State& state, std::string planner, std::string kind) {
         req.map = &c.map;
         req.problem = p;
         req.seed = static_cast<uint64_t>(total) + 1;
-        req.budget.time_ms = env_int("MPB_BENCH_BUDGET_MS", 200);
+        req.budget.time_ms = budget_ms;
         const FrontEndResult r = frontend->plan(req);
         times.push_back(r.time_ms);
         solved += r.success() ? 1 : 0;
@@ -94,11 +89,8 @@ void BM_Plan(benchmark::State& state, std::string planner, std::string kind) {
 const bool kRegistered = [] {
   for (const std::string& planner : frontend_names())
     for (const char* kind : {"maze", "obstacle"})
-      benchmark::RegisterBenchmark(("BM_Plan/" + planner + "/" + kind).c_str(), BM_Plan, planner,
-                                   std::string(kind))
-          ->Iterations(1)
-          ->UseManualTime()
-          ->Unit(benchmark::kMillisecond);
+      bench::register_problem_set("BM_Plan/" + planner + "/" + kind, BM_Plan, planner,
+                                  std::string(kind));
   return true;
 }();
 
