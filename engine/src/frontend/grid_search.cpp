@@ -102,14 +102,14 @@ Eigen::Vector3i sign(const Eigen::Vector3i& v) {
 
 }  // namespace
 
-void GridSearch::prepare(const VoxelMap& map) {
+void GridSearch::prepare(const VoxelMap& map, bool project_columns) {
   const Eigen::Vector3i dims = map.dims();
   pdims_ = dims + Eigen::Vector3i::Constant(2);
   resolution_ = map.resolution();
   const size_t n = static_cast<size_t>(pdims_.x()) * pdims_.y() * pdims_.z();
   blocked_.assign(n, 1);
   const size_t columns = static_cast<size_t>(pdims_.x()) * pdims_.y();
-  col_free_.assign(columns, 0);
+  col_free_.assign(project_columns ? columns : 0, 0);
   const auto& occ = map.occupancy();
   for (int z = 0; z < dims.z(); ++z)
     for (int y = 0; y < dims.y(); ++y) {
@@ -117,8 +117,9 @@ void GridSearch::prepare(const VoxelMap& map) {
       const size_t col = 1 + static_cast<size_t>(pdims_.x()) * (y + 1);
       const uint8_t* in = occ.data() + src;
       uint8_t* out = blocked_.data() + col + columns * (z + 1);
-      uint8_t* free_column = col_free_.data() + col;
       for (int x = 0; x < dims.x(); ++x) out[x] = in[x] != 0;  // plain loops: they vectorise
+      if (!project_columns) continue;
+      uint8_t* free_column = col_free_.data() + col;
       for (int x = 0; x < dims.x(); ++x) free_column[x] |= out[x] ^ 1;
     }
   if (g_.size() != n) {
@@ -294,7 +295,8 @@ GridSearchResult GridSearch::search(const VoxelMap& map, const Eigen::Vector3i& 
                                     const Eigen::Vector3i& goal, GridExpansion mode, double time_ms,
                                     int64_t max_expansions, GridHeuristic heuristic) {
   GridSearchResult result;
-  prepare(map);
+  use_columns_ = heuristic == GridHeuristic::column;
+  prepare(map, use_columns_);
   const auto& t = tables();
   auto pad = [&](const Eigen::Vector3i& c) {
     return static_cast<int32_t>((c.x() + 1) +
@@ -304,7 +306,6 @@ GridSearchResult GridSearch::search(const VoxelMap& map, const Eigen::Vector3i& 
   goal_ = pad(goal);
   goal_xyz_ = goal + Eigen::Vector3i::Ones();
   if (blocked_[s] || blocked_[goal_]) return result;  // callers check first; keep the core safe
-  use_columns_ = heuristic == GridHeuristic::column;
   if (use_columns_) column_distances();
 
   const Stopwatch clock;

@@ -56,7 +56,7 @@ class GridSearch {
     double f, g;
     int32_t cell;
   };
-  void prepare(const VoxelMap& map);
+  void prepare(const VoxelMap& map, bool project_columns);  // columns: the column heuristic
   void column_distances();  // fills col_dist_ from the goal's column (Dijkstra in 2-D)
   bool legal(int32_t n, int dir) const;
   bool has_forced(int32_t n, int dir) const;
