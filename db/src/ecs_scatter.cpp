@@ -37,4 +37,8 @@ std::string maps_version(Connection& c) {
          std::to_string(st.int64(2));
 }
 
+std::string results_and_maps_version(Connection& c) {
+  return results_version(c) + "/" + maps_version(c);
+}
+
 }  // namespace mpb::db

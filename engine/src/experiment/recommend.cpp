@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <tuple>
 
 namespace mpb {
@@ -46,8 +47,8 @@ Recommendation recommend_pairs(const Eigen::Vector3d& target,
   out.neighbours = all;
   out.radius = all.back().distance;
 
-  std::map<int64_t, bool> chosen;
-  for (const auto& n : out.neighbours) chosen[n.map_id] = true;
+  std::set<int64_t> chosen;
+  for (const auto& n : out.neighbours) chosen.insert(n.map_id);
   struct Sum {
     MapPairOutcome total;
     int64_t maps = 0;

@@ -48,9 +48,8 @@ std::shared_ptr<const std::vector<MapPairOutcome>> outcomes_of(App& app, int64_t
   };
   static std::mutex mutex;
   static std::map<std::string, Entry> entries;  // key: database path + experiment
-  std::string version;
-  app.db.read(
-      [&](db::Connection& c) { version = db::results_version(c) + "/" + db::maps_version(c); });
+  const std::string version =
+      app.db.read([](db::Connection& c) { return db::results_and_maps_version(c); });
   const std::string key = app.db.path() + "#" + std::to_string(experiment);
   {
     std::lock_guard<std::mutex> lock(mutex);

@@ -138,9 +138,8 @@ void get_trial(App& app, const httplib::Request& req, httplib::Response& res) {
 void get_ecs(App& app, const httplib::Request& req, httplib::Response& res) {
   const int64_t id = query_int(req, "experiment_id", 0, 0, INT64_MAX);
   if (id != 0) require_experiment(app, id);
-  std::string version;
-  app.db.read(
-      [&](db::Connection& c) { version = db::results_version(c) + "/" + db::maps_version(c); });
+  const std::string version =
+      app.db.read([](db::Connection& c) { return db::results_and_maps_version(c); });
   const std::string body = app.cache.get("ecs:" + std::to_string(id), version, [&] {
     return app.db.read([&](db::Connection& c) { return db::ecs_scatter(c, id); }).dump();
   });

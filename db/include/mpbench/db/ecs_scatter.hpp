@@ -17,5 +17,8 @@ nlohmann::json ecs_scatter(Connection& c, int64_t experiment_id);
 
 // Changes whenever a map or an ECS row is added or removed (for response caches).
 std::string maps_version(Connection& c);
+// results_version and maps_version together: for answers built from both (ECS scatter,
+// recommendations).
+std::string results_and_maps_version(Connection& c);
 
 }  // namespace mpb::db
