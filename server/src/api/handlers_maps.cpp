@@ -4,6 +4,7 @@
 #include <set>
 
 #include "app.hpp"
+#include "mpbench/core/number_list.hpp"
 #include "mpbench/db/maps.hpp"
 #include "mpbench/map/ecs.hpp"
 #include "mpbench/map/environment.hpp"
@@ -150,22 +151,11 @@ void upload_map(App& app, const httplib::Request& req, httplib::Response& res) {
     throw ApiError(ErrorCode::bad_request, "format must be pcd, ply or xyz, got '" + format + "'");
   std::optional<Eigen::AlignedBox3d> crop;
   if (req.has_param("crop")) {
-    std::vector<double> v;
-    std::string text = req.get_param_value("crop");
-    size_t pos = 0;
-    while (pos <= text.size()) {
-      size_t comma = text.find(',', pos);
-      std::string part =
-          text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-      char* end = nullptr;
-      double x = std::strtod(part.c_str(), &end);
-      if (part.empty() || *end != '\0' || !std::isfinite(x))
-        throw ApiError(ErrorCode::bad_request,
-                       "crop must be x0,y0,z0,x1,y1,z1, got '" + text + "'");
-      v.push_back(x);
-      if (comma == std::string::npos) break;
-      pos = comma + 1;
-    }
+    const std::string text = req.get_param_value("crop");
+    const auto parsed = parse_number_list(text);
+    if (!parsed)
+      throw ApiError(ErrorCode::bad_request, "crop must be x0,y0,z0,x1,y1,z1, got '" + text + "'");
+    const std::vector<double>& v = *parsed;
     if (v.size() != 6)
       throw ApiError(ErrorCode::bad_request, "crop must be six numbers x0,y0,z0,x1,y1,z1");
     crop =

@@ -1,8 +1,8 @@
 #include <cerrno>
-#include <cmath>
 #include <cstdlib>
 
 #include "app.hpp"
+#include "mpbench/core/number_list.hpp"
 
 namespace mpb::server {
 
@@ -50,12 +50,11 @@ int64_t query_int(const httplib::Request& req, const std::string& name, int64_t 
 double query_number(const httplib::Request& req, const std::string& name, double fallback) {
   if (!req.has_param(name)) return fallback;
   const std::string s = req.get_param_value(name);
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !std::isfinite(v))
+  const auto v = parse_number_list(s);
+  if (!v || v->size() != 1)
     throw ApiError(ErrorCode::bad_request,
                    "query parameter '" + name + "' must be a finite number, got '" + s + "'");
-  return v;
+  return v->front();
 }
 
 std::string query_str(const httplib::Request& req, const std::string& name) {

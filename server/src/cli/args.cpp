@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "mpbench/core/number_list.hpp"
+
 namespace mpb::cli {
 
 std::optional<std::string> Args::option(const std::string& name) {
@@ -51,22 +53,10 @@ bool Args::flag(const std::string& name) {
 }
 
 std::vector<double> parse_numbers(const std::string& text, const std::string& what) {
-  std::vector<double> out;
-  size_t pos = 0;
-  while (pos <= text.size()) {
-    size_t comma = text.find(',', pos);
-    std::string part =
-        text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    char* end = nullptr;
-    errno = 0;
-    double v = std::strtod(part.c_str(), &end);
-    if (part.empty() || *end != '\0' || errno != 0 || !std::isfinite(v))
-      throw UsageError(what + ": '" + text + "' is not a comma-separated list of numbers");
-    out.push_back(v);
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
-  }
-  return out;
+  auto numbers = parse_number_list(text);
+  if (!numbers)
+    throw UsageError(what + ": '" + text + "' is not a comma-separated list of numbers");
+  return *numbers;
 }
 
 std::optional<double> Args::number(const std::string& name) {
