@@ -1,20 +1,17 @@
 #include "mpbench/db/import.hpp"
 
-#include <map>
-
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/maps.hpp"
-#include "mpbench/db/trials.hpp"
 
 namespace mpb::db {
 
-namespace {
+ResultImporter::ResultImporter(Connection& c, std::string default_name)
+    : c_(c), default_name_(std::move(default_name)), inserter_(c) {}
 
-int64_t experiment_for(Connection& c, const std::string& name,
-                       std::map<std::string, int64_t>& cache, ImportCounts& counts) {
-  if (auto it = cache.find(name); it != cache.end()) return it->second;
+int64_t ResultImporter::experiment_for(const std::string& name) {
+  if (auto it = experiments_.find(name); it != experiments_.end()) return it->second;
   int64_t id = 0;
-  if (auto found = find_experiment_id(c, name)) {
+  if (auto found = find_experiment_id(c_, name)) {
     id = *found;
   } else {
     ExperimentRow e;
@@ -22,70 +19,68 @@ int64_t experiment_for(Connection& c, const std::string& name,
     e.spec = {{"name", name}, {"imported", true}};
     e.status = "done";
     e.started = e.finished = now_iso();
-    id = insert_experiment(c, e);
-    ++counts.experiments_created;
+    id = insert_experiment(c_, e);
+    ++counts_.experiments_created;
   }
-  cache[name] = id;
+  experiments_[name] = id;
   return id;
 }
 
-std::optional<int64_t> map_for(Connection& c, const nlohmann::json& line,
-                               std::map<std::string, int64_t>& cache, ImportCounts& counts) {
-  const std::string uid = map_uid_of(line);
-  if (uid.empty()) return std::nullopt;
-  if (auto it = cache.find(uid); it != cache.end()) return it->second;
+std::optional<int64_t> ResultImporter::map_for(const TrialRecord& r) {
+  if (r.map_uid.empty()) return std::nullopt;
+  if (auto it = maps_.find(r.map_uid); it != maps_.end()) return it->second;
   MapRow m;
-  m.uid = uid;
-  m.kind = line.value("map_kind", "");
-  if (auto p = line.find("map_params"); p != line.end() && p->is_object()) m.params = *p;
-  if (auto s = line.find("map_seed"); s != line.end() && s->is_number_integer())
-    m.seed = s->get<int64_t>();
-  if (auto e = line.find("ecs"); e != line.end() && e->is_object()) {
-    auto num = [&](const char* k) {
-      auto v = e->find(k);
-      return v != e->end() && v->is_number() ? v->get<double>() : 0.0;
-    };
-    m.ecs = EcsRow{num("density"),
-                   num("clutter"),
-                   num("structure"),
-                   e->contains("radius") ? num("radius") : 0.2,
-                   0,
-                   0};
+  m.uid = r.map_uid;
+  m.kind = r.map_kind;
+  if (r.map_params.is_object()) m.params = r.map_params;
+  m.seed = r.map_seed;
+  if (r.ecs) {
+    m.ecs = EcsRow{r.ecs->density, r.ecs->clutter, r.ecs->structure, 0.2, 0, 0};
+    if (r.robot.is_object())  // the ECS grid is the robot radius
+      if (auto it = r.robot.find("radius"); it != r.robot.end() && it->is_number())
+        m.ecs->radius = it->get<double>();
   }
-  const bool existed = find_map_id(c, uid).has_value();
-  const int64_t id = upsert_map(c, m);
-  if (!existed) ++counts.maps_created;
-  cache[uid] = id;
+  const bool existed = find_map_id(c_, r.map_uid).has_value();
+  const int64_t id = upsert_map(c_, m);
+  if (!existed) ++counts_.maps_created;
+  maps_[r.map_uid] = id;
   return id;
 }
 
-}  // namespace
+std::optional<int64_t> ResultImporter::add(const TrialRecord& r) {
+  ++counts_.lines;
+  const int64_t experiment_id = experiment_for(r.experiment.empty() ? default_name_ : r.experiment);
+  const auto map_id = map_for(r);
+  auto id = inserter_.insert(experiment_id, std::nullopt, map_id, r);
+  if (id) {
+    ++counts_.added;
+    ++added_per_experiment_[experiment_id];
+  } else {
+    ++counts_.duplicates;
+  }
+  return id;
+}
 
-ImportCounts import_lines(Connection& c, const std::vector<nlohmann::json>& lines,
-                          const std::string& default_name) {
-  ImportCounts counts;
-  std::map<std::string, int64_t> experiments, maps;
-  std::map<int64_t, int64_t> added_per_experiment;
-  for (const auto& line : lines) {
-    ++counts.lines;
-    std::string name = default_name;
-    if (auto it = line.find("experiment"); it != line.end() && it->is_string())
-      name = it->get<std::string>();
-    const int64_t experiment_id = experiment_for(c, name, experiments, counts);
-    const auto map_id = map_for(c, line, maps, counts);
-    if (insert_trial(c, experiment_id, std::nullopt, map_id, line)) {
-      ++counts.added;
-      ++added_per_experiment[experiment_id];
-    } else {
-      ++counts.duplicates;
-    }
+ImportCounts ResultImporter::finish() {
+  for (const auto& [id, n] : added_per_experiment_) {
+    auto e = get_experiment(c_, id);
+    if (e && e->total_trials < e->done_trials) set_total_trials(c_, id, e->done_trials);
   }
-  // An imported experiment's total is what it holds (the spec of a shard run is not known).
-  for (const auto& [id, n] : added_per_experiment) {
-    auto e = get_experiment(c, id);
-    if (e && e->total_trials < e->done_trials) set_total_trials(c, id, e->done_trials);
+  added_per_experiment_.clear();
+  return counts_;
+}
+
+Result<ImportCounts> import_lines(Connection& c, const std::vector<nlohmann::json>& lines,
+                                  const std::string& default_name) {
+  ResultImporter importer(c, default_name);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    auto record = trial_record_from_json(lines[i]);
+    if (!record)
+      return Error{record.error().code,
+                   "line " + std::to_string(i + 1) + ": " + record.error().message};
+    importer.add(*record);
   }
-  return counts;
+  return importer.finish();
 }
 
 }  // namespace mpb::db

@@ -1,19 +1,28 @@
 #include "mpbench/db/migrations.hpp"
 
+#include <functional>
 #include <string>
 #include <vector>
+
+#include "mpbench/db/trial_schema.hpp"
 
 namespace mpb::db {
 
 namespace {
 
+// One migration: SQL text, or a function for a step that is generated (the trials table).
+struct Migration {
+  std::string sql;
+  std::function<void(Connection&)> run = nullptr;
+};
+
 // Each entry is one migration; index i holds the step to version i + 1.
-const std::vector<std::string> kMigrations = {
+const std::vector<Migration> kMigrations = {
     // 1: the initial schema. Maps are shared by experiments (a map is identified by its content
     // id `uid`, the runner's map_id, so the same generated map is stored once). Trials repeat the
     // scalar metrics of the result line as columns (for filters and aggregates) and keep the line
     // itself as JSON (so fields added by the runner later survive a round trip).
-    R"sql(
+    {R"sql(
 CREATE TABLE maps (
   id          INTEGER PRIMARY KEY AUTOINCREMENT,
   uid         TEXT NOT NULL UNIQUE,
@@ -143,7 +152,12 @@ CREATE TABLE api_tokens (
   sha256  TEXT NOT NULL UNIQUE,
   created TEXT NOT NULL
 );
-)sql",
+)sql"},
+    // 2: the trial record's typed columns (trial_schema.hpp): every field of the record is a
+    // column, generated from its field table, and the line's JSON copy is gone; objects
+    // (resolved parameters) are interned in json_values. Version-1 rows are rebuilt from their
+    // stored lines.
+    {"", rebuild_trials_from_lines},
 };
 
 bool has_table(Connection& c, const char* name) {
@@ -166,6 +180,23 @@ int schema_version(Connection& c) {
 }
 
 int migrate(Connection& c) {
+  return migrate_to(c, latest_schema_version());
+}
+
+int migrate_to(Connection& c, int target) {
+  // A migration may rebuild a table that others reference: with foreign keys on, dropping it
+  // would cascade. SQLite ignores this pragma inside a transaction, so it is set around them.
+  c.exec("PRAGMA foreign_keys=OFF");
+  struct KeysBackOn {
+    Connection& c;
+    ~KeysBackOn() {
+      try {
+        c.exec("PRAGMA foreign_keys=ON");
+      } catch (const DbError&) {
+        // The connection is unusable anyway; the error that got us here is the one to report.
+      }
+    }
+  } keys_back_on{c};
   {
     Transaction tx(c);
     c.exec(
@@ -181,12 +212,21 @@ int migrate(Connection& c) {
     if (current > latest_schema_version())
       throw DbError("database schema version " + std::to_string(current) +
                     " is newer than this build's " + std::to_string(latest_schema_version()));
-    if (current == latest_schema_version()) break;
-    c.exec(kMigrations[static_cast<size_t>(current)]);
+    if (current >= target) break;
+    const Migration& m = kMigrations[static_cast<size_t>(current)];
+    if (m.run)
+      m.run(c);
+    else
+      c.exec(m.sql);
     Statement st(c, "INSERT INTO schema_version (version, applied) VALUES (?, ?)");
     st.bind_all(current + 1, now_iso()).run();
     tx.commit();
     ++ran;
+  }
+  if (target == latest_schema_version()) {
+    Transaction tx(c);
+    ensure_trial_schema(c);
+    tx.commit();
   }
   return ran;
 }

@@ -3,6 +3,7 @@
 #include "db/temp_dir.hpp"
 #include "mpbench/db/database.hpp"
 #include "mpbench/db/migrations.hpp"
+#include "mpbench/db/trials.hpp"
 
 namespace mpb::db {
 namespace {
@@ -24,9 +25,9 @@ TEST(Migrations, FromEmptyReachLatestVersionWithEveryTable) {
   EXPECT_EQ(schema_version(c), 0);
   EXPECT_EQ(migrate(c), latest_schema_version());
   EXPECT_EQ(schema_version(c), latest_schema_version());
-  const std::vector<std::string> expected = {"api_tokens",   "ecs",         "experiments",
-                                             "maps",         "problems",    "schema_version",
-                                             "trajectories", "trial_tasks", "trials"};
+  const std::vector<std::string> expected = {
+      "api_tokens",     "ecs",          "experiments", "json_values", "maps", "problems",
+      "schema_version", "trajectories", "trial_tasks", "trials"};
   EXPECT_EQ(tables(c), expected);
 }
 
@@ -41,6 +42,69 @@ TEST(Migrations, ReopenIsIdempotent) {
   EXPECT_EQ(st.int64(0), latest_schema_version());
   Database again(dir.file("a.db"));  // and through Database, twice
   EXPECT_EQ(again.read([](Connection& k) { return schema_version(k); }), latest_schema_version());
+}
+
+// A version-1 database (34 columns and the line as JSON) keeps its trials, now typed: every
+// field read from the stored line, the trajectory still attached to its trial.
+TEST(Migrations, Version1TrialsAreRebuiltFromTheirLines) {
+  TempDir dir;
+  {
+    Connection c(dir.file("a.db"));
+    ASSERT_EQ(migrate_to(c, 1), 1);
+    c.exec(
+        "INSERT INTO experiments (id, name, spec, status, created) VALUES "
+        "(3, 'old', '{}', 'done', 'now')");
+    const nlohmann::json line = {
+        {"experiment", "old"},        {"map_uid", "maze-1"}, {"map_kind", "maze"},
+        {"map_params", {{"p", 0.5}}}, {"problem_index", 2},  {"frontend", "jps"},
+        {"backend", "gcopter"},       {"seed", 99},          {"success", true},
+        {"frontend_ms", 1.25},        {"start", {1, 2, 3}},  {"ecs", {{"density", 0.1}}},
+        {"sim_diverged", false}};
+    Statement st(c,
+                 "INSERT INTO trials (id, experiment_id, map_uid, problem_index, frontend, "
+                 "backend, seed, success, frontend_ms, line) VALUES (7, 3, 'maze-1', 2, 'jps', "
+                 "'gcopter', 99, 1, 1.25, ?)");
+    st.bind(1, line.dump()).run();
+    c.exec("INSERT INTO trajectories VALUES (7, 2, x'00')");
+  }
+  Database db(dir.file("a.db"));
+  auto t = db.read([](Connection& c) { return get_trial(c, 7); });
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->experiment_id, 3);
+  EXPECT_EQ(t->record.experiment, "old");
+  EXPECT_EQ(t->record.map_params, nlohmann::json({{"p", 0.5}}));
+  EXPECT_EQ(t->record.problem_index, 2);
+  EXPECT_EQ(t->record.seed, 99);
+  EXPECT_TRUE(t->record.success);
+  EXPECT_EQ(t->record.frontend_ms, 1.25);
+  EXPECT_EQ(t->record.start, (std::array<double, 3>{1, 2, 3}));
+  ASSERT_TRUE(t->record.ecs);
+  EXPECT_DOUBLE_EQ(t->record.ecs->density, 0.1);
+  EXPECT_EQ(t->record.sim_diverged, false);  // written before, never stored: now a column
+  EXPECT_FALSE(t->record.goal);
+  db.read([](Connection& c) {
+    Statement st(c, "SELECT COUNT(*) FROM trajectories WHERE trial_id = 7");
+    st.step();
+    EXPECT_EQ(st.int64(0), 1);
+    Statement fk(c, "PRAGMA foreign_key_check");
+    EXPECT_FALSE(fk.step());
+  });
+}
+
+// A field added to the record later becomes a column of an existing database when it opens.
+TEST(Migrations, MissingRecordColumnsAreAddedOnOpen) {
+  TempDir dir;
+  { Database db(dir.file("a.db")); }
+  {
+    Connection c(dir.file("a.db"));
+    c.exec("ALTER TABLE trials DROP COLUMN sim_diverged");
+  }
+  Database db(dir.file("a.db"));
+  db.read([](Connection& c) {
+    Statement st(c, "SELECT COUNT(*) FROM pragma_table_info('trials') WHERE name = 'sim_diverged'");
+    st.step();
+    EXPECT_EQ(st.int64(0), 1);
+  });
 }
 
 TEST(Migrations, RefusesANewerSchema) {

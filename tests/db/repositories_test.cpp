@@ -31,29 +31,32 @@ MapRow sample_map(const std::string& uid) {
   return m;
 }
 
-json sample_line(const std::string& map_uid, int problem, const std::string& fe,
-                 const std::string& be, bool success) {
-  return {{"map_uid", map_uid},
-          {"map_index", 0},
-          {"map_kind", "maze"},
-          {"map_seed", 42},
-          {"problem_index", problem},
-          {"frontend", fe},
-          {"backend", be},
-          {"seed", 7},
-          {"frontend_success", true},
-          {"frontend_ms", 1.5},
-          {"corridor_ms", 0.5},
-          {"backend_ms", 10.0},
-          {"success", success},
-          {"collision", false},
-          {"failure_stage", success ? "" : "backend"},
-          {"failure_reason", success ? "" : "infeasible"},
-          {"duration_s", 4.0},
-          {"jerk_integral", success ? json(2.0) : json(nullptr)},
-          {"start", {1, 1, 1}},
-          {"goal", {9, 5, 1}},
-          {"extra_field", "kept"}};
+TrialRecord sample_record(const std::string& map_uid, int problem, const std::string& fe,
+                          const std::string& be, bool success) {
+  TrialRecord r;
+  r.experiment = "t";
+  r.map_uid = map_uid;
+  r.map_kind = "maze";
+  r.map_params = {{"p", 0.25}};
+  r.map_seed = 42;
+  r.ecs = EcsValue{0.1, 0.3, 0.5};
+  r.problem_index = problem;
+  r.start = std::array<double, 3>{1, 1, 1};
+  r.goal = std::array<double, 3>{9, 5, 1};
+  r.frontend = fe;
+  r.backend = be;
+  r.seed = 7;
+  r.frontend_params = {{"heuristic", "octile"}};
+  r.frontend_success = true;
+  r.frontend_ms = 1.5;
+  r.corridor_ms = 0.5;
+  r.backend_ms = 10.0;
+  r.success = success;
+  r.failure_stage = success ? "" : "backend";
+  r.failure_reason = success ? "" : "infeasible";
+  r.duration_s = 4.0;
+  if (success) r.jerk_integral = 2.0;
+  return r;
 }
 
 TEST(MapRepository, RoundTripWithEcsAndBlob) {
@@ -183,7 +186,7 @@ TEST(TaskQueue, LeaseCompleteCancelAndRequeue) {
   EXPECT_FALSE(db.write([](Connection& c) { return lease_task(c, "w1", 60); }));
 }
 
-TEST(TrialRepository, RoundTripKeepsTheLineAndRefusesDuplicates) {
+TEST(TrialRepository, RoundTripKeepsTheRecordAndRefusesDuplicates) {
   TempDir dir;
   Database db(dir.file("a.db"));
   ExperimentRow e;
@@ -193,20 +196,21 @@ TEST(TrialRepository, RoundTripKeepsTheLineAndRefusesDuplicates) {
     insert_experiment(c, e);
     upsert_map(c, m);
   });
-  const json line = sample_line("maze-1", 0, "jps", "gcopter", true);
+  const TrialRecord record = sample_record("maze-1", 0, "jps", "gcopter", true);
   auto id =
-      db.write([&](Connection& c) { return insert_trial(c, e.id, std::nullopt, m.id, line); });
+      db.write([&](Connection& c) { return insert_trial(c, e.id, std::nullopt, m.id, record); });
   ASSERT_TRUE(id);
   auto dup =
-      db.write([&](Connection& c) { return insert_trial(c, e.id, std::nullopt, m.id, line); });
+      db.write([&](Connection& c) { return insert_trial(c, e.id, std::nullopt, m.id, record); });
   EXPECT_FALSE(dup);
   auto got = db.read([&](Connection& c) { return get_trial(c, *id); });
   ASSERT_TRUE(got);
-  EXPECT_EQ((*got)["map_id"], m.id);
-  EXPECT_EQ((*got)["map_uid"], "maze-1");
-  EXPECT_EQ((*got)["experiment_id"], e.id);
-  EXPECT_EQ((*got)["extra_field"], "kept");
-  EXPECT_EQ((*got)["frontend_ms"], 1.5);
+  EXPECT_EQ(got->map_id, m.id);
+  EXPECT_EQ(got->experiment_id, e.id);
+  EXPECT_EQ(to_json(got->record), to_json(record));  // every field, objects and points too
+  const json api = to_api_json(*got);
+  EXPECT_EQ(api["map_uid"], "maze-1");
+  EXPECT_EQ(api["frontend_ms"], 1.5);
   // Scalars landed in their columns.
   db.read([&](Connection& c) {
     Statement st(c, "SELECT frontend, backend, success, jerk_integral, map_kind FROM trials");
@@ -230,7 +234,7 @@ TEST(TrialRepository, FiltersPagesAndVersions) {
     for (const char* fe : {"jps", "rrtstar"})
       for (const char* be : {"gcopter", "altro"})
         insert_trial(c, e.id, std::nullopt, std::nullopt,
-                     sample_line("m", p++, fe, be, std::string(be) == "gcopter"));
+                     sample_record("m", p++, fe, be, std::string(be) == "gcopter"));
   });
   db.read([&](Connection& c) {
     TrialFilter all;
@@ -247,14 +251,25 @@ TEST(TrialRepository, FiltersPagesAndVersions) {
     auto one = list_trials(c, e.id, page);
     ASSERT_EQ(one.size(), 1u);
     TrialFilter after;
-    after.after = one[0]["id"].get<int64_t>();
+    after.after = one[0].id;
     EXPECT_EQ(list_trials(c, e.id, after).size(), 2u);
   });
   auto before = db.read([&](Connection& c) { return results_version(c); });
+  auto mine = db.read([&](Connection& c) { return experiment_results_version(c, e.id); });
+  ExperimentRow other;
+  other.name = "other";
   db.write([&](Connection& c) {
-    insert_trial(c, e.id, std::nullopt, std::nullopt, sample_line("m", 9, "jps", "altro", false));
+    insert_experiment(c, other);
+    insert_trial(c, other.id, std::nullopt, std::nullopt,
+                 sample_record("m", 0, "jps", "altro", true));
+  });
+  // A trial of another experiment leaves this experiment's version alone.
+  EXPECT_EQ(db.read([&](Connection& c) { return experiment_results_version(c, e.id); }), mine);
+  db.write([&](Connection& c) {
+    insert_trial(c, e.id, std::nullopt, std::nullopt, sample_record("m", 9, "jps", "altro", false));
   });
   EXPECT_NE(db.read([&](Connection& c) { return results_version(c); }), before);
+  EXPECT_NE(db.read([&](Connection& c) { return experiment_results_version(c, e.id); }), mine);
 }
 
 TEST(TrajectoryRepository, CompressedRoundTrip) {
@@ -269,7 +284,7 @@ TEST(TrajectoryRepository, CompressedRoundTrip) {
   auto id = db.write([&](Connection& c) {
     insert_experiment(c, e);
     auto t =
-        insert_trial(c, e.id, std::nullopt, std::nullopt, sample_line("m", 0, "jps", "g", true));
+        insert_trial(c, e.id, std::nullopt, std::nullopt, sample_record("m", 0, "jps", "g", true));
     put_trajectory(c, *t, artifacts);
     return *t;
   });

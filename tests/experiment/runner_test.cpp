@@ -10,6 +10,7 @@
 
 #include "mpbench/backend/registry.hpp"
 #include "mpbench/experiment/summary.hpp"
+#include "mpbench/experiment/trial_record.hpp"
 
 namespace mpb {
 namespace {
@@ -41,7 +42,7 @@ std::vector<json> run_lines(const ExperimentSpec& spec, int threads, Shard shard
   RunOptions options;
   options.threads = threads;
   options.shard = shard;
-  run_experiment(spec, options, [&](const TrialResult& r) { lines.push_back(r.line); });
+  run_experiment(spec, options, [&](const TrialResult& r) { lines.push_back(to_json(r.record)); });
   return lines;
 }
 
@@ -105,6 +106,75 @@ TEST_F(RunnerTest, SummaryCountsEveryTrialOnce) {
   size_t runs = 0;
   for (const auto& row : summary["success"]) runs += row["runs"].get<size_t>();
   EXPECT_EQ(runs * spec_.backends.size(), lines.size());
+}
+
+// The pipeline fills the whole record: on a successful trial only the budget kind not given is
+// null. A field added to the table but never set by run_trial fails here.
+TEST_F(RunnerTest, ASuccessfulTrialFillsEveryField) {
+  size_t successes = 0;
+  for (const auto& line : run_lines(spec_, 2)) {
+    if (line["success"] != true) continue;
+    ++successes;
+    for (const auto& f : trial_fields()) {
+      if (f.name == "budget_ms") continue;
+      EXPECT_FALSE(line[std::string(f.name)].is_null()) << f.name << " is null";
+    }
+    EXPECT_TRUE(line["frontend_params"].is_object());
+    EXPECT_FALSE(line["frontend_params"].empty()) << "resolved parameters include the defaults";
+    EXPECT_EQ(line["budget_iters"], 400);
+  }
+  EXPECT_GT(successes, 0u);
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// `mpbench plan` and the runner run the same pipeline: the runner's line for a problem of a
+// stored map, replayed with plan's --start, --goal and --seed, is the same record (apart from
+// wall-clock timings), success test included.
+TEST(PlanCli, GivesTheRunnersRecordForTheSameProblem) {
+  const auto dir = std::filesystem::temp_directory_path() / "mpbench_plan_vs_run";
+  std::filesystem::create_directories(dir);
+  const auto map_path = dir / "obstacle.mpmap";
+  const std::string bin = MPBENCH_BINARY;
+  ASSERT_EQ(std::system((bin +
+                         " map gen --kind obstacle --seed 5 --param size_x=12 "
+                         "--param size_y=8 --param size_z=3 --out " +
+                         map_path.string() + " > /dev/null")
+                            .c_str()),
+            0);
+  for (const char* frontend : {"jps", "rrtstar"}) {
+    auto spec =
+        parse_experiment_spec({{"name", "plan"},
+                               {"seed", 3},
+                               {"maps", {{{"kind", "file"}, {"files", {map_path.string()}}}}},
+                               {"min_problem_distance", 4.0},
+                               {"frontends", {frontend}},
+                               {"backends", {"gcopter"}},
+                               {"budget_iters", 3000}});
+    ASSERT_TRUE(spec.ok()) << spec.error().message;
+    const auto lines = run_lines(*spec, 1);
+    ASSERT_EQ(lines.size(), 1u);
+    const json& line = lines[0];
+    ASSERT_TRUE(line["start"].is_array()) << line["failure_reason"];
+    // The start and goal exactly (17 significant digits read back as the same doubles).
+    char start[128], goal[128];
+    std::snprintf(start, sizeof start, "%.17g,%.17g,%.17g", line["start"][0].get<double>(),
+                  line["start"][1].get<double>(), line["start"][2].get<double>());
+    std::snprintf(goal, sizeof goal, "%.17g,%.17g,%.17g", line["goal"][0].get<double>(),
+                  line["goal"][1].get<double>(), line["goal"][2].get<double>());
+    const auto out = dir / "plan.json";
+    const std::string cmd = bin + " plan --map " + map_path.string() + " --frontend " + frontend +
+                            " --backend gcopter --start " + start + " --goal " + goal + " --seed " +
+                            std::to_string(line["seed"].get<int64_t>()) +
+                            " --budget-iters 3000 --json > " + out.string();
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    json planned = json::parse(slurp(out));
+    planned.erase("artifacts");
+    EXPECT_EQ(without_timing(planned).dump(2), without_timing(line).dump(2)) << frontend;
+  }
 }
 
 // The CLI: a bad spec exits non-zero with a message naming the key and writes nothing.

@@ -2,6 +2,7 @@
 // every read endpoint checked against what the trials say.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -9,6 +10,7 @@
 
 #include "db/temp_dir.hpp"
 #include "mpbench/db/sqlite.hpp"
+#include "mpbench/experiment/trial_record.hpp"
 #include "server/server_process.hpp"
 
 namespace mpb {
@@ -153,6 +155,52 @@ TEST_F(ApiTest, CsvHasOneRowPerTrial) {
   for (char ch : r->body) lines += ch == '\n';
   EXPECT_EQ(lines, trials_.size() + 1);  // header + one row each
   EXPECT_EQ(r->body.rfind("id,experiment_id,", 0), 0u);
+}
+
+// The trial record's field table is the one description: the API's trials, the CSV header and
+// the OpenAPI schema all list exactly its fields (and the CSV's cells read back as the trial's).
+TEST_F(ApiTest, TrialsCsvAndOpenApiAgreeWithTheFieldTable) {
+  auto c = server_->client();
+  std::set<std::string> expected = {"id", "experiment_id", "map_id"};
+  for (const auto& f : trial_fields()) expected.insert(std::string(f.name));
+  for (const auto& t : trials_) {
+    std::set<std::string> keys;
+    for (const auto& [k, v] : t.items()) keys.insert(k);
+    EXPECT_EQ(keys, expected);
+  }
+  const json openapi = testing_support::body_json(c.Get("/api/openapi.json"));
+  std::set<std::string> schema;
+  for (const auto& [k, v] : openapi["components"]["schemas"]["Trial"]["properties"].items())
+    schema.insert(k);
+  EXPECT_EQ(schema, expected);
+
+  auto r = c.Get(("/api/experiments/" + std::to_string(id_) + "/results.csv").c_str());
+  ASSERT_TRUE(r);
+  std::vector<std::string> header = {"id", "experiment_id", "map_id"};
+  for (const auto& col : flat_columns()) header.push_back(col.name);
+  const std::string first_line = r->body.substr(0, r->body.find('\n'));
+  std::string joined;
+  for (const auto& h : header) joined += (joined.empty() ? "" : ",") + h;
+  EXPECT_EQ(first_line, joined);
+  // The first data row: its seed and success cells are the first trial's.
+  const std::string row = r->body.substr(
+      first_line.size() + 1, r->body.find('\n', first_line.size() + 1) - first_line.size() - 1);
+  std::vector<std::string> cells;
+  size_t start = 0;
+  for (size_t i = 0; i <= row.size(); ++i)
+    if (i == row.size() ||
+        (row[i] == ',' && std::count(row.begin() + start, row.begin() + i, '"') % 2 == 0)) {
+      cells.push_back(row.substr(start, i - start));
+      start = i + 1;
+    }
+  ASSERT_EQ(cells.size(), header.size()) << row;
+  std::map<std::string, std::string> by_name;
+  for (size_t i = 0; i < header.size(); ++i) by_name[header[i]] = cells[i];
+  const json& t = trials_.front();
+  EXPECT_EQ(by_name["id"], std::to_string(t["id"].get<int64_t>()));
+  EXPECT_EQ(by_name["seed"], std::to_string(t["seed"].get<int64_t>()));
+  EXPECT_EQ(by_name["success"], t["success"].get<bool>() ? "true" : "false");
+  EXPECT_EQ(by_name["frontend"], t["frontend"].get<std::string>());
 }
 
 TEST_F(ApiTest, OmplExportOpensWithSqliteAndHasTheSchemaAndRows) {

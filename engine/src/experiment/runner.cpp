@@ -105,7 +105,7 @@ size_t run_experiment(const ExperimentSpec& spec, const RunOptions& options,
       std::vector<TrialResult> results;
       {
         auto map = maps.acquire(key.map_index);
-        results = run_task(spec, *map, key);
+        results = run_trial(spec, *map, key);
       }
       maps.release(key.map_index);
       std::lock_guard lock(mutex);

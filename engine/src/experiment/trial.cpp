@@ -1,5 +1,7 @@
 #include "mpbench/experiment/trial.hpp"
 
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 
@@ -24,51 +26,90 @@ json vec_json(const Eigen::Vector3d& v) {
   return json::array({v.x(), v.y(), v.z()});
 }
 
-// Everything a trial line says about where it ran, before any stage.
-json line_header(const ExperimentSpec& spec, const MapInstance& map, const TaskKey& key,
-                 size_t task_index, size_t backend_index) {
-  json line{{"experiment", spec.name},
-            {"task_index", task_index},
-            {"backend_index", backend_index},
-            {"map_index", map.index},
-            {"map_uid", map.id},
-            {"map_kind", map.record.kind},
-            {"map_params", map.record.params},
-            {"map_seed", map.record.seed},
-            {"ecs",
-             {{"density", map.ecs.density},
-              {"clutter", map.ecs.clutter},
-              {"structure", map.ecs.structure}}},
-            {"problem_index", key.problem_index},
-            {"frontend", spec.frontends.at(key.frontend_index)},
-            {"backend", spec.backends.at(backend_index)},
-            {"seed", trial_seed(spec, key)}};
-  const bool has_problem = key.problem_index < static_cast<int>(map.problems.size());
-  line["start"] = has_problem ? vec_json(map.problems[key.problem_index].start) : json(nullptr);
-  line["goal"] = has_problem ? vec_json(map.problems[key.problem_index].goal) : json(nullptr);
-  for (const char* k :
-       {"frontend_success",    "frontend_reason",     "frontend_ms", "frontend_length_m",
-        "frontend_expansions", "frontend_duration_s", "corridor_ms", "polytopes",
-        "backend_success",     "backend_reason",      "backend_ms",  "backend_iterations",
-        "backend_cost",        "backend_violation",   "duration_s",  "jerk_integral",
-        "tracking_error_m",    "rpm3_mean",           "max_speed",   "max_thrust",
-        "min_clearance_m",     "sim_diverged"})
-    line[k] = nullptr;
-  line["success"] = false;
-  line["collision"] = false;
-  line["failure_stage"] = "";
-  line["failure_reason"] = "";
-  return line;
+std::array<double, 3> point(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
 }
 
-void fail(json& line, const char* stage, const std::string& reason) {
-  line["success"] = false;
-  line["failure_stage"] = stage;
-  line["failure_reason"] = reason;
+// Parameters as the planner sees them: every declared one, defaults filled in.
+json resolved_params(const Result<ParamSpecs>& specs, const json& given, const std::string& name) {
+  if (!specs) return nullptr;
+  auto values = resolve_params(*specs, given, name);
+  return values ? values->to_json() : json(nullptr);
+}
+
+// The simulator's settings and vehicle as trials fly them.
+json sim_settings(const SimOptions& o, const QuadrotorParams& q) {
+  auto vec = [](const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); };
+  return {{"rate_hz", o.rate_hz},
+          {"settle_s", o.settle_s},
+          {"divergence_error_m", o.divergence_error_m},
+          {"motor_time_constant_s", o.motor_time_constant_s},
+          {"gains",
+           {{"k_position", o.gains.k_position},
+            {"k_velocity", o.gains.k_velocity},
+            {"k_attitude", vec(o.gains.k_attitude)},
+            {"k_rate", vec(o.gains.k_rate)}}},
+          {"vehicle",
+           {{"mass", q.mass},
+            {"gravity", q.gravity},
+            {"inertia", vec(q.inertia)},
+            {"arm_length", q.arm_length},
+            {"torque_coefficient", q.torque_coefficient},
+            {"max_thrust", q.max_thrust},
+            {"min_rotor_speed", q.min_rotor_speed},
+            {"max_rotor_speed", q.max_rotor_speed}}}};
+}
+
+SimOptions trial_sim_options() {
+  SimOptions options;
+  options.sample_stride = 10;  // 50 Hz is plenty for the viewer; metrics use every step
+  return options;
+}
+
+// Everything a record says about where and with what it ran, before any stage.
+TrialRecord record_header(const ExperimentSpec& spec, const MapInstance& map, const TaskKey& key,
+                          size_t task_index, size_t backend_index, uint64_t seed) {
+  TrialRecord r;
+  r.experiment = spec.name;
+  r.task_index = static_cast<int64_t>(task_index);
+  r.backend_index = static_cast<int64_t>(backend_index);
+  r.map_index = map.index;
+  r.map_uid = map.id;
+  r.map_kind = map.record.kind;
+  r.map_params = map.record.params;
+  r.map_seed = static_cast<int64_t>(map.record.seed);
+  if (map.error.empty()) r.ecs = EcsValue{map.ecs.density, map.ecs.clutter, map.ecs.structure};
+  r.problem_index = key.problem_index;
+  if (key.problem_index < static_cast<int>(map.problems.size())) {
+    r.start = point(map.problems[key.problem_index].start);
+    r.goal = point(map.problems[key.problem_index].goal);
+  }
+  r.frontend = spec.frontends.at(key.frontend_index);
+  r.backend = spec.backends.at(backend_index);
+  r.seed = static_cast<int64_t>(seed);
+  r.frontend_params =
+      resolved_params(frontend_params(r.frontend),
+                      spec.frontend_params.value(r.frontend, json(nullptr)), r.frontend);
+  r.backend_params = resolved_params(
+      backend_params(r.backend), spec.backend_params.value(r.backend, json(nullptr)), r.backend);
+  if (spec.simulate)
+    r.sim_params = sim_settings(trial_sim_options(), QuadrotorParams::from_limits(spec.robot));
+  r.robot = to_json(spec.robot);
+  if (spec.budget.iterations)
+    r.budget_iters = *spec.budget.iterations;
+  else
+    r.budget_ms = spec.budget.time_ms;
+  return r;
+}
+
+void fail(TrialRecord& r, const char* stage, const std::string& reason) {
+  r.success = false;
+  r.failure_stage = stage;
+  r.failure_reason = reason;
 }
 
 FrontEndResult run_frontend(const ExperimentSpec& spec, const MapInstance& map,
-                            const Problem& problem, const TaskKey& key) {
+                            const Problem& problem, const TaskKey& key, uint64_t seed) {
   const std::string& name = spec.frontends.at(key.frontend_index);
   FrontEndResult result;
   Stopwatch clock;
@@ -85,7 +126,7 @@ FrontEndResult run_frontend(const ExperimentSpec& spec, const MapInstance& map,
     request.limits = spec.robot;
     request.goal_threshold = spec.goal_threshold;
     request.budget = spec.budget;
-    request.seed = trial_seed(spec, key);
+    request.seed = seed;
     result = (*planner)->plan(request);
   } catch (const std::exception& e) {
     result = FrontEndResult{};
@@ -151,36 +192,39 @@ json flown_samples(const SimResult& sim) {
 
 // Metrics of a trajectory the back-end reported as solved; decides total success.
 void evaluate(const ExperimentSpec& spec, const MapInstance& map, const Trajectory& trajectory,
-              json& line, TrialArtifacts& artifacts) {
-  line["duration_s"] = trajectory.duration();
-  line["jerk_integral"] = jerk_squared_integral(trajectory);
+              TrialRecord& r, TrialArtifacts& artifacts) {
+  r.duration_s = trajectory.duration();
+  r.jerk_integral = jerk_squared_integral(trajectory);
   const LimitReport limits = check_limits(trajectory, spec.robot);
-  line["max_speed"] = limits.max_speed;
-  line["max_thrust"] = limits.max_thrust;
+  r.max_speed = limits.max_speed;
+  r.max_thrust = limits.max_thrust;
   const CollisionReport collision = map.clearance->check(trajectory, spec.robot.radius);
-  line["min_clearance_m"] = collision.min_clearance_m;
-  line["collision"] = collision.collision;
+  r.min_clearance_m = collision.min_clearance_m;
+  r.collision = collision.collision;
   if (spec.simulate) {
-    SimOptions options;
-    options.sample_stride = 10;  // 50 Hz is plenty for the viewer; metrics use every step
-    const SimResult sim = simulate(trajectory, QuadrotorParams::from_limits(spec.robot), options);
-    line["tracking_error_m"] = sim.mean_tracking_error_m;
-    line["rpm3_mean"] = sim.mean_rotor_speed_cubed;
-    line["sim_diverged"] = sim.diverged;
+    const SimResult sim =
+        simulate(trajectory, QuadrotorParams::from_limits(spec.robot), trial_sim_options());
+    r.tracking_error_m = sim.mean_tracking_error_m;
+    r.rpm3_mean = sim.mean_rotor_speed_cubed;
+    r.sim_diverged = sim.diverged;
     artifacts.flown = flown_samples(sim);
   }
   if (collision.collision) {
     char where[64];
     std::snprintf(where, sizeof where, "collision: first contact at t = %.2f s", collision.t_first);
-    fail(line, "collision", where);
+    fail(r, "collision", where);
   } else if (!limits.within(spec.robot)) {
     char what[128];
     std::snprintf(what, sizeof what, "limits: max speed %.2f m/s, thrust [%.1f, %.1f] N",
                   limits.max_speed, limits.min_thrust, limits.max_thrust);
-    fail(line, "limits", what);
+    fail(r, "limits", what);
   } else {
-    line["success"] = true;
+    r.success = true;
   }
+}
+
+std::string reason_of(std::string_view status, const std::string& detail) {
+  return std::string(status) + (detail.empty() ? "" : ": " + detail);
 }
 
 }  // namespace
@@ -206,47 +250,42 @@ uint64_t trial_seed(const ExperimentSpec& spec, const TaskKey& key) {
          11;  // 53 bits: exact in JSON numbers
 }
 
-const std::vector<std::string>& timing_fields() {
-  static const std::vector<std::string> kFields = {"frontend_ms", "corridor_ms", "backend_ms"};
-  return kFields;
-}
-
-std::vector<TrialResult> run_task(const ExperimentSpec& spec, const MapInstance& map,
-                                  const TaskKey& key) {
+std::vector<TrialResult> run_trial(const ExperimentSpec& spec, const MapInstance& map,
+                                   const TaskKey& key, std::optional<uint64_t> seed) {
+  const uint64_t trial = seed ? *seed : trial_seed(spec, key);
   const auto tasks_per_map = static_cast<size_t>(spec.problems_per_map) * spec.frontends.size();
   const size_t task_index = static_cast<size_t>(key.map_index) * tasks_per_map +
                             static_cast<size_t>(key.problem_index) * spec.frontends.size() +
                             static_cast<size_t>(key.frontend_index);
   std::vector<TrialResult> results(spec.backends.size());
   for (size_t b = 0; b < results.size(); ++b)
-    results[b].line = line_header(spec, map, key, task_index, b);
+    results[b].record = record_header(spec, map, key, task_index, b, trial);
 
   if (!map.error.empty()) {
-    for (auto& r : results) fail(r.line, "map", map.error);
+    for (auto& r : results) fail(r.record, "map", map.error);
     return results;
   }
   if (key.problem_index >= static_cast<int>(map.problems.size())) {
     for (auto& r : results)
-      fail(r.line, "problem", "no feasible start/goal pair was found on this map");
+      fail(r.record, "problem", "no feasible start/goal pair was found on this map");
     return results;
   }
   const Problem& problem = map.problems[key.problem_index];
 
-  const FrontEndResult front = run_frontend(spec, map, problem, key);
+  const FrontEndResult front = run_frontend(spec, map, problem, key, trial);
+  const std::string front_reason =
+      front.success() ? "" : reason_of(to_string(front.status), front.reason);
   for (auto& r : results) {
-    r.line["frontend_success"] = front.success();
-    r.line["frontend_reason"] = front.success()
-                                    ? ""
-                                    : std::string(to_string(front.status)) +
-                                          (front.reason.empty() ? "" : ": " + front.reason);
-    r.line["frontend_ms"] = front.time_ms;
-    r.line["frontend_length_m"] = front.length_m;
-    r.line["frontend_expansions"] = front.expansions;
-    r.line["frontend_duration_s"] = front.duration_s;
+    r.record.frontend_success = front.success();
+    r.record.frontend_reason = front_reason;
+    r.record.frontend_ms = front.time_ms;
+    r.record.frontend_length_m = front.length_m;
+    r.record.frontend_expansions = front.expansions;
+    r.record.frontend_duration_s = front.duration_s;
     r.artifacts.frontend_path = front.path;
   }
   if (!front.success()) {
-    for (auto& r : results) fail(r.line, "frontend", r.line["frontend_reason"]);
+    for (auto& r : results) fail(r.record, "frontend", front_reason);
     return results;
   }
 
@@ -259,39 +298,38 @@ std::vector<TrialResult> run_task(const ExperimentSpec& spec, const MapInstance&
     }
   }();
   const double corridor_ms = corridor_clock.elapsed_ms();
-  for (auto& r : results) r.line["corridor_ms"] = corridor_ms;
+  for (auto& r : results) r.record.corridor_ms = corridor_ms;
   if (!corridor) {
-    for (auto& r : results) fail(r.line, "corridor", corridor.error().message);
+    for (auto& r : results) fail(r.record, "corridor", corridor.error().message);
     return results;
   }
   for (auto& r : results) {
-    r.line["polytopes"] = corridor->polytopes.size();
+    r.record.polytopes = static_cast<int64_t>(corridor->polytopes.size());
     for (const auto& poly : corridor->polytopes) r.artifacts.polytopes.emplace_back(poly.A, poly.b);
   }
 
   for (size_t b = 0; b < results.size(); ++b) {
-    json& line = results[b].line;
+    TrialRecord& r = results[b].record;
     const BackEndResult back =
-        run_backend(spec, map, *corridor, front, problem, spec.backends[b], trial_seed(spec, key));
-    line["backend_success"] = back.success();
-    line["backend_reason"] = back.success() ? ""
-                                            : std::string(to_string(back.status)) +
-                                                  (back.reason.empty() ? "" : ": " + back.reason);
-    line["backend_ms"] = back.time_ms;
-    line["backend_iterations"] = back.iterations;
-    line["backend_cost"] = std::isfinite(back.cost) ? json(back.cost) : json(nullptr);
-    line["backend_violation"] =
-        std::isfinite(back.max_violation) ? json(back.max_violation) : json(nullptr);
+        run_backend(spec, map, *corridor, front, problem, spec.backends[b], trial);
+    const std::string back_reason =
+        back.success() ? "" : reason_of(to_string(back.status), back.reason);
+    r.backend_success = back.success();
+    r.backend_reason = back_reason;
+    r.backend_ms = back.time_ms;
+    r.backend_iterations = back.iterations;
+    if (std::isfinite(back.cost)) r.backend_cost = back.cost;
+    if (std::isfinite(back.max_violation)) r.backend_violation = back.max_violation;
     if (!back.trajectory.empty())
       results[b].artifacts.trajectory = trajectory_samples(back.trajectory, spec.robot);
     if (!back.success()) {
-      fail(line, "backend", line["backend_reason"]);
+      fail(r, "backend", back_reason);
       continue;
     }
     try {
-      evaluate(spec, map, back.trajectory, line, results[b].artifacts);
+      evaluate(spec, map, back.trajectory, r, results[b].artifacts);
     } catch (const std::exception& e) {
-      fail(line, "backend", std::string("evaluation failed: ") + e.what());
+      fail(r, "backend", std::string("evaluation failed: ") + e.what());
     }
   }
   return results;

@@ -1,8 +1,9 @@
 #include "mpbench/server/csv.hpp"
 
 #include <cmath>
+#include <cstdio>
 
-#include "mpbench/db/trials.hpp"
+#include "mpbench/experiment/trial_record.hpp"
 
 namespace mpb::server {
 
@@ -18,30 +19,24 @@ std::string quote(const std::string& s) {
   return out + '"';
 }
 
-std::string cell(const nlohmann::json& v) {
-  if (v.is_null()) return "";
-  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
-  if (v.is_string()) return quote(v.get<std::string>());
-  if (v.is_number_float()) {
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) return "";
-    return v.dump();  // shortest text that reads back as the same double
+std::string cell(const FlatValue& v) {
+  if (std::holds_alternative<std::monostate>(v)) return "";
+  if (auto b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  if (auto i = std::get_if<int64_t>(&v)) return std::to_string(*i);
+  if (auto d = std::get_if<double>(&v)) {
+    if (!std::isfinite(*d)) return "";
+    return nlohmann::json(*d).dump();  // shortest text that reads back as the same double
   }
-  return quote(v.dump());
+  return quote(std::get<std::string>(v));
 }
 
-// Nested values flattened into their own columns.
-const char* const kVectors[] = {"start", "goal"};
-const char* const kEcs[] = {"density", "clutter", "structure"};
+constexpr const char* kLead[] = {"id", "experiment_id", "map_id"};
 
 }  // namespace
 
 std::vector<std::string> csv_columns() {
-  std::vector<std::string> cols = {"id", "experiment_id", "experiment", "map_id", "map_uid"};
-  for (const auto& c : db::trial_columns()) cols.emplace_back(c.name);
-  for (const char* e : kEcs) cols.push_back(std::string("ecs_") + e);
-  for (const char* v : kVectors)
-    for (const char* axis : {"_x", "_y", "_z"}) cols.push_back(std::string(v) + axis);
+  std::vector<std::string> cols(std::begin(kLead), std::end(kLead));
+  for (const auto& c : flat_columns()) cols.push_back(c.name);
   return cols;
 }
 
@@ -51,25 +46,12 @@ std::string csv_header() {
   return out + "\n";
 }
 
-std::string csv_row(const nlohmann::json& trial) {
-  std::string out;
-  auto add = [&](const std::string& s) {
-    if (!out.empty()) out += ',';
-    out += s;
-  };
-  // The first five columns, then the scalar columns: straight from the object.
-  const auto cols = csv_columns();
-  const size_t scalar_end = 5 + db::trial_columns().size();
-  for (size_t i = 0; i < scalar_end; ++i) {
-    auto it = trial.find(cols[i]);
-    out += i == 0 ? "" : ",";
-    out += it == trial.end() ? "" : cell(*it);
-  }
-  const auto ecs = trial.value("ecs", nlohmann::json::object());
-  for (const char* e : kEcs) add(ecs.is_object() && ecs.contains(e) ? cell(ecs[e]) : "");
-  for (const char* v : kVectors) {
-    const auto vec = trial.value(v, nlohmann::json::array());
-    for (size_t k = 0; k < 3; ++k) add(vec.is_array() && vec.size() == 3 ? cell(vec[k]) : "");
+std::string csv_row(const db::StoredTrial& t) {
+  std::string out = std::to_string(t.id) + "," + std::to_string(t.experiment_id) + "," +
+                    (t.map_id ? std::to_string(*t.map_id) : "");
+  for (const auto& c : flat_columns()) {
+    out += ',';
+    out += cell(flat_value(t.record, c));
   }
   return out + "\n";
 }

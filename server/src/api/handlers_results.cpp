@@ -54,7 +54,7 @@ void list_trials(App& app, const httplib::Request& req, httplib::Response& res) 
   nlohmann::json trials = nlohmann::json::array();
   int64_t total = 0;
   app.db.read([&](db::Connection& c) {
-    for (auto& t : db::list_trials(c, id, f)) trials.push_back(std::move(t));
+    for (const auto& t : db::list_trials(c, id, f)) trials.push_back(db::to_api_json(t));
     total = db::count_trials_matching(c, id, f);
   });
   send_json(res, {{"trials", std::move(trials)}, {"total", total}});
@@ -68,9 +68,19 @@ void get_summary(App& app, const httplib::Request& req, httplib::Response& res) 
   const std::string key = "summary:" + std::to_string(id) + ":" + f.map_kind + ":" + f.frontend +
                           ":" + f.backend + ":" +
                           (f.map_id ? std::to_string(*f.map_id) : std::string());
-  const auto version = app.db.read([&](db::Connection& c) { return db::results_version(c); });
+  const auto version =
+      app.db.read([&](db::Connection& c) { return db::experiment_results_version(c, id); });
   const std::string body = app.cache.get(key, version, [&] {
-    const auto lines = app.db.read([&](db::Connection& c) { return db::trial_lines(c, id, f); });
+    std::vector<nlohmann::json> lines;
+    db::TrialFilter page = f;
+    page.limit = 10000;
+    page.offset = 0;
+    for (;;) {
+      auto trials = app.db.read([&](db::Connection& c) { return db::list_trials(c, id, page); });
+      for (const auto& t : trials) lines.push_back(to_json(t.record));
+      if (trials.size() < static_cast<size_t>(page.limit)) break;
+      page.after = trials.back().id;
+    }
     auto summary = summarize_lines(lines);
     summary["experiment_id"] = id;
     return summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
@@ -90,7 +100,7 @@ void get_results_csv(App& app, const httplib::Request& req, httplib::Response& r
     auto page = app.db.read([&](db::Connection& c) { return db::list_trials(c, id, f); });
     for (const auto& t : page) out += csv_row(t);
     if (page.size() < static_cast<size_t>(f.limit)) break;
-    f.after = page.back()["id"].get<int64_t>();
+    f.after = page.back().id;
   }
   res.set_header("Content-Disposition",
                  "attachment; filename=\"experiment-" + std::to_string(id) + ".csv\"");
@@ -125,14 +135,16 @@ void get_ompl_export(App& app, const httplib::Request& req, httplib::Response& r
 
 void get_trial(App& app, const httplib::Request& req, httplib::Response& res) {
   const int64_t id = path_id(req);
-  std::optional<nlohmann::json> trial, artifacts;
+  std::optional<db::StoredTrial> trial;
+  std::optional<nlohmann::json> artifacts;
   app.db.read([&](db::Connection& c) {
     trial = db::get_trial(c, id);
     if (trial) artifacts = db::get_trajectory(c, id);
   });
   if (!trial) throw ApiError(ErrorCode::not_found, "no trial " + std::to_string(id));
-  (*trial)["artifacts"] = artifacts ? *artifacts : nlohmann::json(nullptr);
-  send_json(res, *trial);
+  nlohmann::json body = db::to_api_json(*trial);
+  body["artifacts"] = artifacts ? *artifacts : nlohmann::json(nullptr);
+  send_json(res, body);
 }
 
 void get_ecs(App& app, const httplib::Request& req, httplib::Response& res) {

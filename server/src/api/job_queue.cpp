@@ -173,11 +173,11 @@ bool JobQueue::run_one(const std::string& owner) {
     auto slot = map_for(exp, *spec, task->map_index);
     const std::optional<int64_t> map_row = slot->row_id;
     const TaskKey key{task->map_index, task->problem_index, task->frontend_index};
-    auto results = run_task(*spec, *slot->map, key);
+    auto results = run_trial(*spec, *slot->map, key);
     db_.write([&](db::Connection& c) {
       if (!db::complete_task(c, task->id, owner)) return;  // cancelled or deleted: drop it
       for (const auto& r : results) {
-        auto id = db::insert_trial(c, exp, task->id, map_row, r.line);
+        auto id = db::insert_trial(c, exp, task->id, map_row, r.record);
         if (id) db::put_trajectory(c, *id, artifacts_to_json(r.artifacts));
       }
       const auto n = db::count_tasks(c, exp);

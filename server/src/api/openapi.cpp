@@ -1,8 +1,10 @@
 // /api/openapi.json, generated from the route table, so the document lists exactly the routes
-// the server registers. Schemas stay prose (docs/api.md); this is the index of operations.
+// the server registers, and the Trial schema generated from the trial record's field table.
+// Other schemas stay prose (docs/api.md).
 #include <regex>
 
 #include "app.hpp"
+#include "mpbench/experiment/trial_record.hpp"
 
 namespace mpb::server {
 
@@ -56,6 +58,17 @@ nlohmann::json query_params(const std::string& method, const std::string& path) 
   return out;
 }
 
+// The API's Trial: the trial record (its field table generates the schema) plus where it is
+// stored.
+nlohmann::json trial_schema() {
+  nlohmann::json s = trial_json_schema();
+  s["properties"]["id"] = {{"type", "integer"}, {"description", "trial id"}};
+  s["properties"]["experiment_id"] = {{"type", "integer"}};
+  s["properties"]["map_id"] = {
+      {"type", "integer"}, {"nullable", true}, {"description", "the maps row of its map"}};
+  return s;
+}
+
 std::string content_type(const std::string& path) {
   if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0) return "text/csv";
   if (path.find("/export/ompl") != std::string::npos) return "application/x-sqlite3";
@@ -83,6 +96,14 @@ void get_openapi(App& app, const httplib::Request&, httplib::Response& res) {
     if (!params.empty()) op["parameters"] = params;
     nlohmann::json ok = {{"description", "success"}};
     if (r.success_status != 204) ok["content"] = {{content_type(r.path), nlohmann::json::object()}};
+    if (std::string(r.path) == "/api/trials/{id}")
+      ok["content"]["application/json"]["schema"] = {{"$ref", "#/components/schemas/Trial"}};
+    if (std::string(r.path) == "/api/experiments/{id}/trials")
+      ok["content"]["application/json"]["schema"] = {
+          {"type", "object"},
+          {"properties",
+           {{"trials", {{"type", "array"}, {"items", {{"$ref", "#/components/schemas/Trial"}}}}},
+            {"total", {{"type", "integer"}}}}}};
     op["responses"][std::to_string(r.success_status)] = ok;
     op["responses"]["default"] = error;
     const bool write = std::string(r.method) != "GET";
@@ -107,7 +128,8 @@ void get_openapi(App& app, const httplib::Request&, httplib::Response& res) {
       {"components",
        {{"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}},
         {"schemas",
-         {{"Error",
+         {{"Trial", trial_schema()},
+          {"Error",
            {{"type", "object"},
             {"properties",
              {{"error",

@@ -70,20 +70,15 @@ MPB_COMMAND(bench,
   mpb::RunOptions options;
   options.threads = threads;
   const mpb::Stopwatch clock;
-  mpb::run_experiment(*spec, options, [&](const mpb::TrialResult& r) {
-    const json& l = r.line;
+  mpb::run_experiment(*spec, options, [&](const mpb::TrialResult& result) {
+    const mpb::TrialRecord& r = result.record;
     ++trials;
-    successes += l.value("success", false);
-    if (l["backend_index"] == 0 && l["frontend_ms"].is_number())
-      samples["frontend_ms"]
-             [l["frontend"].get<std::string>() + "/" + l["map_kind"].get<std::string>()]
-                 .push_back(l["frontend_ms"].get<double>());
-    if (l["backend_index"] == 0 && l["corridor_ms"].is_number())
-      samples["corridor_ms"]["corridor"].push_back(l["corridor_ms"].get<double>());
-    if (l["backend_ms"].is_number())
-      samples["backend_ms"]
-             [l["backend"].get<std::string>() + "/" + l["map_kind"].get<std::string>()]
-                 .push_back(l["backend_ms"].get<double>());
+    successes += r.success;
+    if (r.backend_index == 0 && r.frontend_ms)
+      samples["frontend_ms"][r.frontend + "/" + r.map_kind].push_back(*r.frontend_ms);
+    if (r.backend_index == 0 && r.corridor_ms)
+      samples["corridor_ms"]["corridor"].push_back(*r.corridor_ms);
+    if (r.backend_ms) samples["backend_ms"][r.backend + "/" + r.map_kind].push_back(*r.backend_ms);
   });
   const double seconds = clock.elapsed_ms() / 1000.0;
 

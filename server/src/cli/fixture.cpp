@@ -1,15 +1,18 @@
 // mpbench fixture: fills a database with synthetic maps and trials (benchmarks, dashboard
-// development). Not planning: values are drawn from a seeded RNG with plausible ranges, so the
-// same arguments give the same database.
+// development). Not planning: every field of the trial record gets a value drawn from a seeded
+// RNG by its type and unit, so the same arguments give the same database.
 #include <cmath>
 #include <iostream>
 #include <random>
 
 #include "cli/command.hpp"
+#include "mpbench/backend/registry.hpp"
 #include "mpbench/db/database.hpp"
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/maps.hpp"
 #include "mpbench/db/trials.hpp"
+#include "mpbench/experiment/trial_record.hpp"
+#include "mpbench/frontend/registry.hpp"
 #include "mpbench/map/mpmap_io.hpp"
 #include "mpbench/map/voxel_map.hpp"
 
@@ -34,6 +37,82 @@ mpb::VoxelMap fixture_voxels(std::mt19937_64& rng, const std::string& kind) {
   }
   g.record.kind = kind;
   return g;
+}
+
+json resolved(const mpb::Result<mpb::ParamSpecs>& specs, const std::string& name) {
+  if (!specs) return nullptr;
+  auto values = mpb::resolve_params(*specs, nullptr, name);
+  return values ? values->to_json() : json(nullptr);
+}
+
+// A plausible value for every field of the record, by its type and unit, so the fixture fills
+// every column, including fields added to the table after this was written.
+void fill_every_field(mpb::TrialRecord& r, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const auto& f : mpb::trial_fields())
+    std::visit(
+        [&](auto member) {
+          auto& v = r.*member;
+          using T = std::remove_reference_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, mpb::OptReal>) {
+            const double scale = f.unit == "ms" ? 100 : f.unit == "(rad/s)^3" ? 3e10 : 10;
+            v = scale * (0.05 + u(rng));
+          } else if constexpr (std::is_same_v<T, mpb::OptInt>) {
+            v = static_cast<int64_t>(1000 * u(rng));
+          } else if constexpr (std::is_same_v<T, mpb::OptBool>) {
+            v = false;
+          } else if constexpr (std::is_same_v<T, mpb::OptText>) {
+            v = "";
+          }
+        },
+        f.member);
+}
+
+// The pipeline's invariants: a failed stage ends the trial, later stages did not run.
+void apply_outcome(mpb::TrialRecord& r, bool frontend_ok, bool backend_ok) {
+  r.budget_ms = 200.0;  // the paper's
+  r.budget_iters.reset();
+  r.frontend_success = frontend_ok;
+  r.frontend_reason = frontend_ok ? "" : "timeout";
+  const bool ok = frontend_ok && backend_ok;
+  r.backend_success = frontend_ok ? std::optional<bool>(backend_ok) : std::nullopt;
+  r.backend_reason =
+      frontend_ok ? std::optional<std::string>(backend_ok ? "" : "infeasible") : std::nullopt;
+  r.success = ok;
+  r.collision = false;
+  r.sim_diverged = ok ? std::optional<bool>(false) : std::nullopt;
+  r.failure_stage = ok ? "" : (frontend_ok ? "backend" : "frontend");
+  r.failure_reason = ok ? "" : (frontend_ok ? "infeasible" : "timeout");
+  if (!frontend_ok) {
+    r.corridor_ms.reset();
+    r.polytopes.reset();
+    r.backend_ms.reset();
+    r.backend_iterations.reset();
+    r.backend_cost.reset();
+    r.backend_violation.reset();
+  }
+  if (!ok) {
+    for (const auto& f : mpb::trial_fields())
+      if (f.role == mpb::FieldRole::mean)
+        if (auto m = std::get_if<mpb::OptReal mpb::TrialRecord::*>(&f.member)) (r.*(*m)).reset();
+    r.max_speed.reset();
+    r.max_thrust.reset();
+    r.min_clearance_m.reset();
+  }
+}
+
+json fixture_artifacts() {
+  json path = {{1.0, 1.0, 1.5}, {10.0, 5.0, 1.5}, {19.0, 9.0, 1.5}};
+  json traj = json::array(), flown = json::array();
+  for (int k = 0; k <= 20; ++k) {
+    const double s = k / 20.0;
+    traj.push_back({s * 10, 1 + 18 * s, 1 + 8 * s, 1.5, 1.8, 0.8, 0.0, 14.7});
+    flown.push_back({s * 10, 1 + 18 * s, 1 + 8 * s + 0.01, 1.5});
+  }
+  return {{"frontend_path", path},
+          {"polytopes", json::array()},
+          {"trajectory", traj},
+          {"flown", flown}};
 }
 
 }  // namespace
@@ -77,7 +156,8 @@ MPB_COMMAND(fixture,
 
     std::vector<int64_t> map_ids;
     std::vector<std::string> uids, kinds;
-    std::vector<json> ecs_of;
+    std::vector<mpb::EcsValue> ecs_of;
+    std::vector<json> map_params;
     for (long long m = 0; m < maps; ++m) {
       mpb::db::MapRow row;
       row.kind = m % 2 == 0 ? "maze" : "obstacle";
@@ -101,9 +181,22 @@ MPB_COMMAND(fixture,
       map_ids.push_back(mpb::db::upsert_map(c, row));
       uids.push_back(row.uid);
       kinds.push_back(row.kind);
-      ecs_of.push_back({{"density", row.ecs->density},
-                        {"clutter", row.ecs->clutter},
-                        {"structure", row.ecs->structure}});
+      ecs_of.push_back({row.ecs->density, row.ecs->clutter, row.ecs->structure});
+      map_params.push_back(row.params);
+    }
+    mpb::db::TrialInserter inserter(c);
+    std::vector<mpb::TrialRecord> templates;  // per pair: identity and resolved parameters
+    for (size_t pair = 0; pair < pairs; ++pair) {
+      mpb::TrialRecord r;
+      r.experiment = name;
+      r.frontend = frontends[pair / backends.size()];
+      r.backend = backends[pair % backends.size()];
+      r.backend_index = static_cast<int64_t>(pair % backends.size());
+      r.frontend_params = resolved(mpb::frontend_params(r.frontend), r.frontend);
+      r.backend_params = resolved(mpb::backend_params(r.backend), r.backend);
+      r.robot = mpb::to_json(mpb::RobotLimits{});
+      r.sim_params = {{"rate_hz", 500}, {"fixture", true}};
+      templates.push_back(std::move(r));
     }
     for (long long t = 0; t < trials; ++t) {
       // Trials walk maps x problems x pairs; with 2,000 maps and 20,000 trials each map has one
@@ -111,59 +204,22 @@ MPB_COMMAND(fixture,
       const size_t pair = static_cast<size_t>(t) % pairs;
       const long long task = t / static_cast<long long>(pairs);
       const size_t m = static_cast<size_t>(task % maps);
-      const long long problem = task / maps;
-      const std::string& fe = frontends[pair / backends.size()];
-      const std::string& be = backends[pair % backends.size()];
-      const bool fe_ok = u(rng) < 0.9;
-      const bool ok = fe_ok && u(rng) < 0.8;
-      json line = {{"experiment", name},
-                   {"task_index", task},
-                   {"backend_index", pair % backends.size()},
-                   {"map_index", m},
-                   {"map_uid", uids[m]},
-                   {"map_kind", kinds[m]},
-                   {"map_seed", m},
-                   {"ecs", ecs_of[m]},
-                   {"problem_index", problem},
-                   {"start", {1.0, 1.0, 1.5}},
-                   {"goal", {19.0, 9.0, 1.5}},
-                   {"frontend", fe},
-                   {"backend", be},
-                   {"seed", 1000 + task},
-                   {"frontend_success", fe_ok},
-                   {"frontend_reason", fe_ok ? "" : "timeout"},
-                   {"frontend_ms", 1 + 50 * u(rng)},
-                   {"frontend_length_m", 20 + 10 * u(rng)},
-                   {"frontend_expansions", static_cast<int64_t>(1000 * u(rng))},
-                   {"corridor_ms", fe_ok ? json(2 * u(rng)) : json(nullptr)},
-                   {"polytopes", fe_ok ? json(5 + static_cast<int>(10 * u(rng))) : json(nullptr)},
-                   {"backend_success", ok},
-                   {"backend_ms", fe_ok ? json(10 + 100 * u(rng)) : json(nullptr)},
-                   {"success", ok},
-                   {"collision", false},
-                   {"failure_stage", ok ? "" : (fe_ok ? "backend" : "frontend")},
-                   {"failure_reason", ok ? "" : (fe_ok ? "infeasible" : "timeout")},
-                   {"duration_s", ok ? json(8 + 4 * u(rng)) : json(nullptr)},
-                   {"jerk_integral", ok ? json(1 + 5 * u(rng)) : json(nullptr)},
-                   {"tracking_error_m", ok ? json(0.01 + 0.05 * u(rng)) : json(nullptr)},
-                   {"rpm3_mean", ok ? json(2e10 + 1e10 * u(rng)) : json(nullptr)},
-                   {"max_speed", ok ? json(2 + u(rng)) : json(nullptr)},
-                   {"max_thrust", ok ? json(15 + 10 * u(rng)) : json(nullptr)}};
-      auto id = mpb::db::insert_trial(c, e.id, std::nullopt, map_ids[m], line);
-      if (id && ok) {
-        json path = {{1.0, 1.0, 1.5}, {10.0, 5.0, 1.5}, {19.0, 9.0, 1.5}};
-        json traj = json::array(), flown = json::array();
-        for (int k = 0; k <= 20; ++k) {
-          const double s = k / 20.0;
-          traj.push_back({s * 10, 1 + 18 * s, 1 + 8 * s, 1.5, 1.8, 0.8, 0.0, 14.7});
-          flown.push_back({s * 10, 1 + 18 * s, 1 + 8 * s + 0.01, 1.5});
-        }
-        mpb::db::put_trajectory(c, *id,
-                                {{"frontend_path", path},
-                                 {"polytopes", json::array()},
-                                 {"trajectory", traj},
-                                 {"flown", flown}});
-      }
+      mpb::TrialRecord r = templates[pair];
+      fill_every_field(r, rng);
+      r.task_index = task;
+      r.map_index = static_cast<int64_t>(m);
+      r.map_uid = uids[m];
+      r.map_kind = kinds[m];
+      r.map_params = map_params[m];
+      r.map_seed = static_cast<int64_t>(m);
+      r.ecs = ecs_of[m];
+      r.problem_index = task / maps;
+      r.start = std::array<double, 3>{1.0, 1.0, 1.5};
+      r.goal = std::array<double, 3>{19.0, 9.0, 1.5};
+      r.seed = 1000 + task;
+      apply_outcome(r, u(rng) < 0.9, u(rng) < 0.8);
+      auto id = inserter.insert(e.id, std::nullopt, map_ids[m], r);
+      if (id && r.success) mpb::db::put_trajectory(c, *id, fixture_artifacts());
     }
   });
   std::cout << "fixture: " << maps << " maps and " << trials << " trials in " << db_path << "\n";

@@ -7,6 +7,12 @@
 #include "mpbench/db/import.hpp"
 #include "mpbench/experiment/jsonl.hpp"
 
+namespace {
+struct BadLine {
+  std::string message;
+};
+}  // namespace
+
 MPB_COMMAND(import, "load results.jsonl into a database: FILE... --db DB [--name EXPERIMENT]") {
   std::vector<std::string> files;
   while (auto f = args.positional()) files.push_back(*f);
@@ -23,8 +29,17 @@ MPB_COMMAND(import, "load results.jsonl into a database: FILE... --db DB [--name
     }
     const std::string fallback = name ? *name : std::filesystem::path(file).stem().string();
     // One transaction per file: a file is imported whole or not at all.
-    const auto n = db.write(
-        [&](mpb::db::Connection& c) { return mpb::db::import_lines(c, *lines, fallback); });
+    mpb::db::ImportCounts n;
+    try {
+      n = db.write([&](mpb::db::Connection& c) {
+        auto counts = mpb::db::import_lines(c, *lines, fallback);
+        if (!counts) throw BadLine{counts.error().message};  // rolls the file back
+        return *counts;
+      });
+    } catch (const BadLine& bad) {
+      std::cerr << "mpbench import: " << file << ": " << bad.message << " (nothing imported)\n";
+      return 1;
+    }
     std::cout << file << ": " << n.lines << " lines, " << n.added << " trials added, "
               << n.duplicates << " already present, " << n.experiments_created
               << " experiments and " << n.maps_created << " maps created\n";

@@ -1,22 +1,19 @@
-// `mpbench plan`: the whole two-stage pipeline on one stored map: front-end on the inflated
-// map, safe flight corridor, back-end (docs/backends.md). Bad input exits non-zero with a
-// message on stderr; a planning failure at any stage is a result, printed with exit 0.
-#include <algorithm>
-#include <cerrno>
+// `mpbench plan`: one trial on one stored map, through the same run_trial as `mpbench run` and
+// the server (front-end on the inflated map, safe flight corridor, back-end, collision and limit
+// checks, simulator), so it reports the same record with the same success test. Bad input
+// exits non-zero with a message on stderr; a planning failure at any stage is a result, printed
+// with exit 0.
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
-#include <limits>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
 #include "cli/planning_args.hpp"
-#include "mpbench/backend/registry.hpp"
-#include "mpbench/core/stopwatch.hpp"
-#include "mpbench/corridor/corridor.hpp"
-#include "mpbench/frontend/registry.hpp"
+#include "mpbench/experiment/map_instance.hpp"
+#include "mpbench/experiment/trial.hpp"
+#include "mpbench/frontend/frontend.hpp"
 #include "mpbench/map/mpmap_io.hpp"
 
 namespace mpb::cli {
@@ -26,147 +23,104 @@ constexpr const char* kUsage =
     "usage: mpbench plan --map FILE.mpmap --frontend NAME --backend NAME --start x,y,z\n"
     "         --goal x,y,z [--seed S] [--budget-ms B] [--budget-iters N] [--inflate R (0.3)]\n"
     "         [--frontend-param key=value ...] [--backend-param key=value ...]\n"
-    "         [--sample-dt DT (0.1 s)] [--json]";
+    "         [--no-simulate] [--json]";
 
-nlohmann::json vec(const Eigen::Vector3d& p) {
-  return {p.x(), p.y(), p.z()};
+// Statuses that mean the request itself was unusable, not that planning failed.
+bool bad_input(const TrialRecord& r) {
+  if (r.failure_stage != "frontend" || !r.frontend_reason) return false;
+  for (FrontEndStatus s : {FrontEndStatus::start_in_collision, FrontEndStatus::goal_in_collision,
+                           FrontEndStatus::invalid_input})
+    if (r.frontend_reason->rfind(to_string(s), 0) == 0) return true;
+  return false;
 }
 
-struct Outcome {
-  nlohmann::json j;
-  bool bad_input = false;  // start/goal unusable, not a planning outcome
-  std::string message;
-};
-
-void fail(Outcome& out, const std::string& stage, const std::string& reason) {
-  out.j["success"] = false;
-  out.j["failure_stage"] = stage;
-  out.j["failure_reason"] = reason;
+std::string number(const OptReal& v, const char* format) {
+  if (!v) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, format, *v);
+  return buf;
 }
 
-Outcome run_plan(const VoxelMap& inflated, FrontEnd& frontend, BackEnd& backend,
-                 const FrontEndRequest& req, double sample_dt) {
-  Outcome out;
-  out.j = {{"success", false},    {"frontend_ms", 0.0},  {"corridor_ms", 0.0},
-           {"backend_ms", 0.0},   {"duration_s", 0.0},   {"max_speed", 0.0},
-           {"max_thrust", 0.0},   {"polytopes", 0},      {"trajectory", nlohmann::json::array()},
-           {"failure_stage", ""}, {"failure_reason", ""}};
-  const FrontEndResult front = frontend.plan(req);
-  out.j["frontend_ms"] = front.time_ms;
-  out.j["frontend_status"] = std::string(to_string(front.status));
-  out.j["frontend_length_m"] = front.length_m;
-  if (!front.success()) {
-    fail(out, "frontend", std::string(to_string(front.status)) + ": " + front.reason);
-    out.bad_input = front.status == FrontEndStatus::start_in_collision ||
-                    front.status == FrontEndStatus::goal_in_collision ||
-                    front.status == FrontEndStatus::invalid_input;
-    out.message = front.reason;
-    return out;
-  }
-
-  Stopwatch corridor_clock;
-  const Result<Corridor> corridor = build_corridor(inflated, front.path);
-  out.j["corridor_ms"] = corridor_clock.elapsed_ms();
-  if (!corridor) {
-    fail(out, "corridor", corridor.error().message);
-    return out;
-  }
-  out.j["polytopes"] = corridor->polytopes.size();
-
-  BackEndRequest breq;
-  breq.map = &inflated;
-  breq.corridor = &*corridor;
-  breq.frontend = &front;
-  breq.problem = req.problem;
-  breq.limits = req.limits;
-  breq.seed = req.seed;
-  const BackEndResult back = backend.optimize(breq);
-  out.j["backend_ms"] = back.time_ms;
-  out.j["backend_status"] = std::string(to_string(back.status));
-  out.j["backend_reason"] = back.reason;
-  out.j["iterations"] = back.iterations;
-  out.j["cost"] = back.cost;
-  out.j["max_violation"] = back.max_violation;
-  if (!back.trajectory.empty()) {
-    const Trajectory& t = back.trajectory;
-    double max_speed = 0, max_thrust = 0;
-    nlohmann::json samples = nlohmann::json::array();
-    for (const TrajectorySample& s : t.sample(sample_dt)) {
-      max_speed = std::max(max_speed, s.v.norm());
-      max_thrust = std::max(
-          max_thrust, req.limits.mass * (s.a + Eigen::Vector3d(0, 0, req.limits.gravity)).norm());
-      samples.push_back({{"t", s.t}, {"p", vec(s.p)}, {"v", vec(s.v)}});
-    }
-    out.j["duration_s"] = t.duration();
-    out.j["max_speed"] = max_speed;
-    out.j["max_thrust"] = max_thrust;
-    out.j["trajectory"] = samples;
-  }
-  if (!back.success()) {
-    fail(out, "backend", std::string(to_string(back.status)) + ": " + back.reason);
-    return out;
-  }
-  out.j["success"] = true;
-  return out;
-}
-
-void print_text(const nlohmann::json& j) {
-  std::printf("%s + %s: %s\n", j["frontend"].get<std::string>().c_str(),
-              j["backend"].get<std::string>().c_str(),
-              j["success"].get<bool>() ? "success" : "failed");
-  if (!j["success"].get<bool>())
-    std::printf("  failed at %s: %s\n", j["failure_stage"].get<std::string>().c_str(),
-                j["failure_reason"].get<std::string>().c_str());
-  std::printf("  front-end %.2f ms, corridor %.2f ms (%d polytopes), back-end %.2f ms\n",
-              j["frontend_ms"].get<double>(), j["corridor_ms"].get<double>(),
-              j["polytopes"].get<int>(), j["backend_ms"].get<double>());
-  std::printf("  duration %.3f s, max speed %.3f m/s, max thrust %.3f N, %zu samples\n",
-              j["duration_s"].get<double>(), j["max_speed"].get<double>(),
-              j["max_thrust"].get<double>(), j["trajectory"].size());
+void print_text(const TrialRecord& r, size_t samples) {
+  std::printf("%s + %s: %s\n", r.frontend.c_str(), r.backend.c_str(),
+              r.success ? "success" : "failed");
+  if (!r.success)
+    std::printf("  failed at %s: %s\n", r.failure_stage.c_str(), r.failure_reason.c_str());
+  std::printf("  front-end %s ms, corridor %s ms (%lld polytopes), back-end %s ms\n",
+              number(r.frontend_ms, "%.2f").c_str(), number(r.corridor_ms, "%.2f").c_str(),
+              static_cast<long long>(r.polytopes.value_or(0)),
+              number(r.backend_ms, "%.2f").c_str());
+  std::printf("  duration %s s, max speed %s m/s, max thrust %s N, clearance %s m, %zu samples\n",
+              number(r.duration_s, "%.3f").c_str(), number(r.max_speed, "%.3f").c_str(),
+              number(r.max_thrust, "%.3f").c_str(), number(r.min_clearance_m, "%.3f").c_str(),
+              samples);
+  if (r.tracking_error_m)
+    std::printf("  simulator: tracking error %s m, RPM^3 %s\n",
+                number(r.tracking_error_m, "%.4f").c_str(), number(r.rpm3_mean, "%.3e").c_str());
 }
 
 }  // namespace
 
-MPB_COMMAND(plan, "run front-end, corridor and back-end on a stored map") {
+MPB_COMMAND(plan, "one trial (front-end, corridor, back-end, checks, simulator) on a stored map") {
   const std::string map_path = args.required("map");
-  const std::string frontend_name = args.required("frontend");
-  const std::string backend_name = args.required("backend");
-  FrontEndRequest req = read_planning_request(args);
-  const double inflate = args.number("inflate", 0.3);
-  if (!(inflate >= 0)) throw UsageError("--inflate must be non-negative");
-  const double sample_dt = args.number("sample-dt", 0.1);
-  if (!(sample_dt > 0)) throw UsageError("--sample-dt must be positive");
-  const nlohmann::json frontend_params = args.key_values("frontend-param");
-  const nlohmann::json backend_params = args.key_values("backend-param");
+  ExperimentSpec spec;
+  spec.name = "plan";
+  spec.frontends = {args.required("frontend")};
+  spec.backends = {args.required("backend")};
+  const FrontEndRequest req = read_planning_request(args);
+  spec.budget = req.budget;
+  spec.inflation = args.number("inflate", spec.inflation);
+  if (!(spec.inflation >= 0 && spec.inflation <= 2))
+    throw UsageError("--inflate must be in [0, 2]");
+  spec.frontend_params = {{spec.frontends[0], args.key_values("frontend-param")}};
+  spec.backend_params = {{spec.backends[0], args.key_values("backend-param")}};
+  spec.simulate = !args.flag("no-simulate");
   const bool json = args.flag("json");
   args.finish();
 
-  auto frontend = make_frontend(frontend_name, frontend_params);
-  if (!frontend) {
-    std::cerr << "mpbench plan: error: " << frontend.error().message << "\n";
+  auto loaded = load_mpmap(map_path);
+  if (!loaded) {
+    std::cerr << "mpbench plan: error: " << loaded.error().message << "\n";
+    return 1;
+  }
+  // The map as the runner prepares a stored map file, at the file's own resolution and with
+  // the given problem instead of sampled ones.
+  MapSetSpec set;
+  set.kind = "file";
+  set.count = 1;
+  set.files = {map_path};
+  spec.maps = {set};
+  spec.resolution = loaded->resolution();
+  spec.problems_per_map = 1;
+  // Planner names and parameters checked as for an experiment.
+  auto parsed = parse_experiment_spec(spec.to_json());
+  if (!parsed) {
+    std::cerr << "mpbench plan: error: " << parsed.error().message << "\n";
     return 2;
   }
-  auto backend = make_backend(backend_name, backend_params);
-  if (!backend) {
-    std::cerr << "mpbench plan: error: " << backend.error().message << "\n";
-    return 2;
-  }
-  auto map = load_mpmap(map_path);
+  spec = std::move(*parsed);
+  spec.problems_per_map = 0;  // nothing to sample: the problem is given
+  auto map = prepare_map(spec, 0);
   if (!map) {
     std::cerr << "mpbench plan: error: " << map.error().message << "\n";
     return 1;
   }
-  const VoxelMap inflated = map->inflated(inflate);
-  req.map = &inflated;
-  Outcome out = run_plan(inflated, **frontend, **backend, req, sample_dt);
-  out.j["frontend"] = frontend_name;
-  out.j["backend"] = backend_name;
-  if (json)
-    std::cout << out.j.dump() << "\n";
-  else
-    print_text(out.j);
-  if (out.bad_input) std::cerr << "mpbench plan: error: " << out.message << "\n";
-  return out.bad_input ? 1 : 0;
+  map->problems = {req.problem};
+  spec.problems_per_map = 1;
+
+  const TrialResult result = run_trial(spec, *map, TaskKey{0, 0, 0}, req.seed).at(0);
+  if (json) {
+    nlohmann::json out = to_json(result.record);
+    out["artifacts"] = artifacts_to_json(result.artifacts);
+    std::cout << out.dump() << "\n";
+  } else {
+    print_text(result.record, result.artifacts.trajectory.size());
+  }
+  if (bad_input(result.record)) {
+    std::cerr << "mpbench plan: error: " << result.record.failure_reason << "\n";
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace mpb::cli

@@ -68,7 +68,7 @@ int run_to_file(const ExperimentSpec& spec, const RunToFileOptions& options) {
               << " -> " << options.out << "\n";
   bool write_failed = false;
   const size_t done = run_experiment(spec, run, [&](const TrialResult& r) {
-    out << r.line.dump() << '\n';
+    out << to_json(r.record).dump() << '\n';
     out.flush();  // every finished line is on disk, whatever happens next
     write_failed = write_failed || !out;
   });

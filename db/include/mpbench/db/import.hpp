@@ -3,12 +3,16 @@
 // Idempotent: a trial's identity is (experiment name, map uid, problem index, front-end,
 // back-end, seed), so importing a file twice adds nothing.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "mpbench/core/result.hpp"
 #include "mpbench/db/sqlite.hpp"
+#include "mpbench/db/trials.hpp"
+#include "mpbench/experiment/trial_record.hpp"
 
 namespace mpb::db {
 
@@ -16,10 +20,31 @@ struct ImportCounts {
   int64_t lines = 0, added = 0, duplicates = 0, experiments_created = 0, maps_created = 0;
 };
 
-// Each line goes to the experiment named by its "experiment" key (or `default_name`), created
-// with status done when absent; its map (by map_uid) is created from the line's map fields and
-// ECS when absent (without voxels: a line does not carry them). Run inside one transaction.
-ImportCounts import_lines(Connection& c, const std::vector<nlohmann::json>& lines,
-                          const std::string& default_name);
+// Adds records one at a time inside one transaction (Database::write). Each goes to the
+// experiment its `experiment` names (or the default name), created with status done when
+// absent; its map (by map_uid) is created from the record's map fields and ECS when absent.
+class ResultImporter {
+ public:
+  ResultImporter(Connection& c, std::string default_name);
+  // The new trial's id, or nullopt for a trial already present.
+  std::optional<int64_t> add(const TrialRecord& r);
+  // Sets each touched experiment's total to what it holds (a shard's spec is not known).
+  ImportCounts finish();
+
+ private:
+  int64_t experiment_for(const std::string& name);
+  std::optional<int64_t> map_for(const TrialRecord& r);
+  Connection& c_;
+  std::string default_name_;
+  TrialInserter inserter_;
+  ImportCounts counts_;
+  std::map<std::string, int64_t> experiments_, maps_;
+  std::map<int64_t, int64_t> added_per_experiment_;
+};
+
+// Every line through a ResultImporter; a line that is not a trial record is an error naming its
+// number (and nothing of the batch should be committed: run inside one transaction).
+Result<ImportCounts> import_lines(Connection& c, const std::vector<nlohmann::json>& lines,
+                                  const std::string& default_name);
 
 }  // namespace mpb::db

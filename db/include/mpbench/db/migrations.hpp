@@ -12,6 +12,9 @@ int schema_version(Connection& c);
 int latest_schema_version();
 // Applies the pending migrations, each in its own transaction; returns how many ran. Refuses a
 // database newer than this build (an older binary must not write a newer schema).
+// Then brings the trials table up to the trial record (ensure_trial_schema).
 int migrate(Connection& c);
+// Up to `version` only (tests of a migration start from the version before it).
+int migrate_to(Connection& c, int version);
 
 }  // namespace mpb::db

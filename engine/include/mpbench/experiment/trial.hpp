@@ -2,6 +2,7 @@
 // One trial = (map, problem, front-end, back-end) through the whole pipeline: front-end,
 // corridor, back-end, simulator, metrics. A task = (map, problem, front-end) runs the front-end
 // once and every back-end on its result, so pairs compare on the same path.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "mpbench/core/result.hpp"
 #include "mpbench/experiment/map_instance.hpp"
 #include "mpbench/experiment/spec.hpp"
+#include "mpbench/experiment/trial_record.hpp"
 #include "mpbench/map/ecs.hpp"
 #include "mpbench/map/problem.hpp"
 #include "mpbench/map/voxel_map.hpp"
@@ -27,7 +29,7 @@ std::vector<TaskKey> expand_tasks(const ExperimentSpec& spec);
 // Trial seed: depends on (spec.seed, map, problem, front-end) only.
 uint64_t trial_seed(const ExperimentSpec& spec, const TaskKey& key);
 
-// Compact samples for the viewers (stored in the DB, not in the JSONL lines).
+// Compact samples for the viewers (stored in the DB beside the trial).
 struct TrialArtifacts {
   std::vector<Eigen::Vector3d> frontend_path;
   std::vector<std::pair<Eigen::MatrixX3d, Eigen::VectorXd>> polytopes;
@@ -35,29 +37,22 @@ struct TrialArtifacts {
   nlohmann::json flown = nlohmann::json::array();       // [[t, px,py,pz], ...]
 };
 
-// The result line (one JSON object per trial; docs/experiments.md lists every key):
-//   experiment, task_index, backend_index, map_index, map_uid (string content id of the map,
-//   identical in every shard and run), map_kind, map_params, map_seed, ecs{density, clutter,
-//   structure}, problem_index, start, goal, frontend, backend, seed, frontend_success,
-//   frontend_reason, frontend_ms, frontend_length_m, frontend_expansions, frontend_duration_s,
-//   corridor_ms, polytopes, backend_success, backend_reason, backend_ms, backend_iterations,
-//   backend_cost, backend_violation, success, collision, failure_stage ("" | map | problem |
-//   frontend | corridor | backend | collision | limits), failure_reason, duration_s, jerk_integral,
-//   tracking_error_m, rpm3_mean, max_speed, max_thrust, min_clearance_m.
-// Metrics of a stage that did not run are null.
+// One trial's outcome: the typed record (trial_record.hpp; to_json gives the result line) and the
+// samples the viewers draw.
 struct TrialResult {
-  nlohmann::json line;  // the result line
+  TrialRecord record;
   TrialArtifacts artifacts;
 };
 
-// Runs one task: the front-end once, then every back-end of the spec. Never throws: failures of
-// any stage are recorded in the lines.
-std::vector<TrialResult> run_task(const ExperimentSpec& spec, const MapInstance& map,
-                                  const TaskKey& key);
+// The trial pipeline, the one function `mpbench plan`, `mpbench run` and the server's job
+// queue all call: the front-end once on problem `key.problem_index` of `map`, then every
+// back-end of the spec on its path (a trial per back-end, so pairs compare on the same path),
+// each trajectory checked for collisions and limits and flown in the simulator. `seed` is
+// given to both planners; by default trial_seed(spec, key). Never throws: a failure of any
+// stage is recorded in the records.
+std::vector<TrialResult> run_trial(const ExperimentSpec& spec, const MapInstance& map,
+                                   const TaskKey& key, std::optional<uint64_t> seed = {});
 
 nlohmann::json artifacts_to_json(const TrialArtifacts& artifacts);
-
-// Fields whose values depend on wall-clock timing; determinism checks ignore them.
-const std::vector<std::string>& timing_fields();
 
 }  // namespace mpb

@@ -1,6 +1,6 @@
 #pragma once
 // The persistent job queue: experiments are stored with their tasks in the database; worker
-// threads lease tasks, run them through the engine (prepare_map, run_task) and commit each
+// threads lease tasks, run them through the engine (prepare_map, run_trial) and commit each
 // task's trials, artifacts and done state in one transaction. See docs/server.md, "Queue".
 #include <atomic>
 #include <condition_variable>
