@@ -1,0 +1,327 @@
+#!/usr/bin/python3
+"""Bayesian tuning of one planner's parameters, as the paper tuned each method (Optuna's TPE).
+
+The study drives `mpbench run` on the map sets of a tuning spec, and reports the best parameters'
+success on a held-out spec beside the defaults'. Example (docs/frontends-sampling.md, "Tuning"):
+
+    scripts/tune.py --mpbench build/mpbench --spec docs/tuning/tune-obstacle.json \
+        --held-out docs/tuning/heldout-obstacle.json --planner sst \
+        --param selection_radius=2:40:log --param pruning_radius=1:20:log --param goal_bias \
+        --trials 40 --seed 1 --threads 2 --out /tmp/sst-study.json
+
+The core (everything above `main`) is meant to be reused by `mpbench tune` (issue 15):
+  - `search_space(specs, requests)`: tunable parameters from the planner's ParamSpecs (the JSON of
+    `mpbench frontend --params NAME` / `GET /api/planners`), ranges narrowed by the request;
+  - `suggest(trial, space)`: one parameter set from an Optuna trial;
+  - `score_lines(lines, planner, stage)` and `objective(score, budget_ms)`: success rate first,
+    then compute time, folded into one number that no time saving can lift above one more success;
+  - `trial_spec(base, planner, params, stage)`: the experiment a parameter set is judged on;
+  - `run_study(evaluate, space, defaults, trials, seed)`: TPE with a fixed seed, the defaults
+    enqueued as trial 0 so the study starts from them and can only report an improvement.
+Runs are deterministic for a seed when the spec budgets iterations (`budget_iters`); with the
+paper's wall-clock budget the objective carries the machine's load as noise.
+"""
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass, field
+
+# ---------------------------------------------------------------------------------------------
+# Core
+
+
+@dataclass
+class Param:
+    """One tunable parameter: a float or integer range, or a set of choices."""
+
+    name: str
+    low: float = 0.0
+    high: float = 0.0
+    integer: bool = False
+    log: bool = False
+    choices: list = field(default_factory=list)
+    default: object = None
+
+
+def parse_request(text):
+    """'name', 'name=lo:hi', 'name=lo:hi:log' or 'name=a|b|c' -> (name, overrides dict)."""
+    name, _, rest = text.partition("=")
+    name = name.strip()
+    if not name:
+        raise ValueError(f"parameter request '{text}' has no name")
+    if not rest:
+        return name, {}
+    if "|" in rest:
+        return name, {"choices": rest.split("|")}
+    parts = rest.split(":")
+    if len(parts) not in (2, 3) or (len(parts) == 3 and parts[2] != "log"):
+        raise ValueError(f"parameter request '{text}': expected name=lo:hi or name=lo:hi:log")
+    low, high = float(parts[0]), float(parts[1])
+    if not low < high:
+        raise ValueError(f"parameter request '{text}': low must be below high")
+    return name, {"low": low, "high": high, "log": len(parts) == 3}
+
+
+def search_space(specs, requests):
+    """The requested parameters, checked against the planner's ParamSpecs; a range may only
+    narrow the declared one, so every suggestion is a value the planner accepts."""
+    by_name = {s["name"]: s for s in specs}
+    space = []
+    for text in requests:
+        name, over = parse_request(text)
+        if name not in by_name:
+            known = ", ".join(sorted(by_name))
+            raise ValueError(f"unknown parameter '{name}' (known: {known})")
+        s = by_name[name]
+        if "choices" in s:
+            choices = over.get("choices", s["choices"])
+            bad = [c for c in choices if c not in s["choices"]]
+            if bad:
+                raise ValueError(f"'{name}': unknown choice(s) {bad} (known: {s['choices']})")
+            space.append(Param(name, choices=choices, default=s["default"]))
+            continue
+        if "choices" in over:
+            raise ValueError(f"'{name}' is numeric; give a range lo:hi")
+        low, high = over.get("low", s["min"]), over.get("high", s["max"])
+        if low < s["min"] or high > s["max"]:
+            raise ValueError(f"'{name}': range [{low}, {high}] leaves [{s['min']}, {s['max']}]")
+        log = over.get("log", False)
+        if log and low <= 0:
+            raise ValueError(f"'{name}': a log range needs low > 0")
+        space.append(Param(name, low, high, bool(s["integer"]), log, default=s["default"]))
+    return space
+
+
+def suggest(trial, space):
+    """One parameter set for an Optuna trial (integers as int, choices as strings)."""
+    params = {}
+    for p in space:
+        if p.choices:
+            params[p.name] = trial.suggest_categorical(p.name, p.choices)
+        elif p.integer:
+            params[p.name] = trial.suggest_int(p.name, int(math.ceil(p.low)),
+                                               int(math.floor(p.high)), log=p.log)
+        else:
+            params[p.name] = trial.suggest_float(p.name, p.low, p.high, log=p.log)
+    return params
+
+
+def defaults_of(space):
+    """The planner's defaults for the tuned parameters, clipped into the tuned ranges."""
+    out = {}
+    for p in space:
+        if p.choices:
+            out[p.name] = p.default if p.default in p.choices else p.choices[0]
+        else:
+            v = min(max(p.default, p.low), p.high)
+            out[p.name] = int(round(v)) if p.integer else float(v)
+    return out
+
+
+@dataclass
+class Score:
+    trials: int = 0
+    successes: int = 0
+    mean_ms: float = 0.0  # mean compute time of the judged stage(s) over all trials
+
+    @property
+    def rate(self):
+        return self.successes / self.trials if self.trials else 0.0
+
+
+def score_lines(lines, planner, stage):
+    """Success and time of `planner`'s trials. stage 'frontend': front-end success and time
+    (one line per task: the first back-end's); otherwise the back-end named `stage`: total
+    success (collision-free, within limits) and front-end + corridor + back-end time."""
+    s = Score()
+    total_ms = 0.0
+    for line in lines:
+        if line.get("frontend") != planner:
+            continue
+        if stage == "frontend":
+            if line.get("backend_index", 0) != 0:
+                continue
+            ok = bool(line.get("frontend_success"))
+            ms = line.get("frontend_ms") or 0.0
+        else:
+            if line.get("backend") != stage:
+                continue
+            ok = bool(line.get("success"))
+            ms = sum(line.get(k) or 0.0 for k in ("frontend_ms", "corridor_ms", "backend_ms"))
+        s.trials += 1
+        s.successes += ok
+        total_ms += ms
+    s.mean_ms = total_ms / s.trials if s.trials else 0.0
+    return s
+
+
+def objective(score, budget_ms):
+    """Success rate, then time: rate + (1 - t / t_ref) / (n + 1). The time term lies in [0, 1/(n+1)),
+    below the 1/n one more success adds, so the order is lexicographic."""
+    if score.trials == 0:
+        return 0.0
+    t = min(max(score.mean_ms, 0.0), budget_ms)
+    return score.rate + (1.0 - t / budget_ms) / (score.trials + 1)
+
+
+def trial_spec(base, planner, params, stage):
+    """The base spec with only `planner` as front-end, its parameters set, and the back-end
+    judged (stage 'frontend': GCOPTER, the cheapest; the simulator off: it decides nothing)."""
+    spec = json.loads(json.dumps(base))
+    spec["frontends"] = [planner]
+    spec["backends"] = ["gcopter" if stage == "frontend" else stage]
+    fp = dict(spec.get("frontend_params", {}))
+    fp[planner] = {**fp.get(planner, {}), **params}
+    spec["frontend_params"] = fp
+    spec.pop("backend_params", None) if stage == "frontend" else None
+    spec["simulate"] = False
+    return spec
+
+
+def run_study(evaluate, space, defaults, trials, seed, storage=None, name=None):
+    """TPE with a fixed seed; trial 0 evaluates the defaults. `evaluate(params) -> (value, info)`
+    (info is stored as user attributes). Returns the Optuna study."""
+    import optuna  # Debian: python3-optuna
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=min(10, max(1, trials // 4)))
+    study = optuna.create_study(direction="maximize", sampler=sampler, storage=storage,
+                                study_name=name, load_if_exists=bool(storage))
+    study.enqueue_trial(defaults)
+
+    def wrapped(trial):
+        params = suggest(trial, space)
+        value, info = evaluate(params)
+        for k, v in info.items():
+            trial.set_user_attr(k, v)
+        return value
+
+    study.optimize(wrapped, n_trials=trials)
+    return study
+
+
+# ---------------------------------------------------------------------------------------------
+# Driving mpbench
+
+
+def planner_specs(mpbench, planner):
+    out = subprocess.run([mpbench, "frontend", "--params", planner], check=True,
+                         capture_output=True, text=True)
+    return json.loads(out.stdout)
+
+
+def run_mpbench(mpbench, spec, threads, keep=None):
+    """Runs the spec; returns its result lines. `keep`: a path to copy the lines to."""
+    with tempfile.TemporaryDirectory(prefix="mpbench-tune-") as tmp:
+        spec_path = os.path.join(tmp, "spec.json")
+        out_path = keep or os.path.join(tmp, "results.jsonl")
+        with open(spec_path, "w") as f:
+            json.dump(spec, f)
+        subprocess.run([mpbench, "run", spec_path, "--out", out_path, "--threads", str(threads),
+                        "--quiet"], check=True)
+        with open(out_path) as f:
+            return [json.loads(line) for line in f if line.strip()]
+
+
+def budget_of(spec):
+    return float(spec.get("budget_ms", 200.0))
+
+
+def evaluate_on(mpbench, base, planner, stage, threads):
+    budget = budget_of(base)
+
+    def evaluate(params):
+        lines = run_mpbench(mpbench, trial_spec(base, planner, params, stage), threads)
+        s = score_lines(lines, planner, stage)
+        return objective(s, budget), {"trials": s.trials, "successes": s.successes,
+                                      "mean_ms": round(s.mean_ms, 3)}
+
+    return evaluate
+
+
+def wilson(successes, n, z=1.96):
+    if n == 0:
+        return (0.0, 0.0)
+    p = successes / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
+def load_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--mpbench", default="build/mpbench")
+    ap.add_argument("--spec", required=True, help="tuning experiment spec (its map sets)")
+    ap.add_argument("--held-out", help="spec of held-out maps: tuned vs default success")
+    ap.add_argument("--planner", required=True, help="front-end to tune")
+    ap.add_argument("--param", action="append", required=True,
+                    help="name | name=lo:hi | name=lo:hi:log | name=a|b (repeatable)")
+    ap.add_argument("--stage", default="frontend",
+                    help="'frontend' (front-end success) or a back-end name (total success)")
+    ap.add_argument("--fixed", default="{}", help="JSON object of parameters held fixed")
+    ap.add_argument("--trials", type=int, default=30)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--storage", help="Optuna storage URL, e.g. sqlite:///study.db")
+    ap.add_argument("--out", help="write the study (trials, best, held-out) as JSON here")
+    args = ap.parse_args(argv)
+
+    space = search_space(planner_specs(args.mpbench, args.planner), args.param)
+    fixed = json.loads(args.fixed)
+    base = load_json(args.spec)
+    base.setdefault("frontend_params", {})[args.planner] = {
+        **base.get("frontend_params", {}).get(args.planner, {}), **fixed}
+    evaluate = evaluate_on(args.mpbench, base, args.planner, args.stage, args.threads)
+
+    def logged(params):
+        value, info = evaluate(params)
+        print(f"  {json.dumps(params)} -> {info['successes']}/{info['trials']}, "
+              f"{info['mean_ms']} ms, objective {value:.4f}", flush=True)
+        return value, info
+
+    defaults = defaults_of(space)
+    study = run_study(logged, space, defaults, args.trials, args.seed, args.storage,
+                      f"{args.planner}-{args.stage}-{args.seed}")
+    best = study.best_trial
+    report = {
+        "planner": args.planner, "stage": args.stage, "seed": args.seed, "spec": args.spec,
+        "params": args.param, "fixed": fixed, "defaults": defaults,
+        "best": {"params": best.params, "value": best.value, **best.user_attrs},
+        "trials": [{"number": t.number, "params": t.params, "value": t.value, **t.user_attrs}
+                   for t in study.trials],
+    }
+    print(f"best: {json.dumps(best.params)} ({best.user_attrs})")
+    if args.held_out:
+        held = load_json(args.held_out)
+        held.setdefault("frontend_params", {})[args.planner] = {
+            **held.get("frontend_params", {}).get(args.planner, {}), **fixed}
+        report["held_out"] = {"spec": args.held_out}
+        for label, params in (("defaults", defaults), ("tuned", best.params)):
+            lines = run_mpbench(args.mpbench, trial_spec(held, args.planner, params, args.stage),
+                                args.threads)
+            s = score_lines(lines, args.planner, args.stage)
+            lo, hi = wilson(s.successes, s.trials)
+            report["held_out"][label] = {"params": params, "trials": s.trials,
+                                         "successes": s.successes, "mean_ms": s.mean_ms,
+                                         "wilson95": [lo, hi]}
+            print(f"held-out {label}: {s.successes}/{s.trials} = {100 * s.rate:.1f}% "
+                  f"[{100 * lo:.1f}, {100 * hi:.1f}], {s.mean_ms:.1f} ms")
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump(report, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
