@@ -16,8 +16,10 @@ struct GeneratedCase {
   Problem problem;
 };
 
-inline GeneratedCase generated_case(const std::string& kind, uint64_t seed) {
-  auto env = generate_environment(kind, nullptr, seed);
+// `params`: generator parameters (null = the generator's defaults).
+inline GeneratedCase generated_case(const std::string& kind, uint64_t seed,
+                                    const nlohmann::json& params = nullptr) {
+  auto env = generate_environment(kind, params, seed);
   EXPECT_TRUE(env.ok()) << env.error().message;
   GeneratedCase c{env->rasterize(0.1).inflated(0.3), {}};
   const auto problems = sample_problems(c.map, env->record, 1, seed);

@@ -1,9 +1,11 @@
 // MPL: plans follow the double-integrator dynamics exactly, respect the limits, and fail with
 // the documented statuses.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
 
+#include "frontend/generated_case.hpp"
 #include "frontend/test_maps.hpp"
 #include "mpbench/frontend/motion_primitive.hpp"
 #include "mpbench/frontend/mpl.hpp"
@@ -16,6 +18,13 @@ std::unique_ptr<FrontEnd> mpl(const nlohmann::json& params = nlohmann::json::obj
   auto made = make_frontend("mpl", params);
   EXPECT_TRUE(made.ok());
   return std::move(*made);
+}
+
+// Plain A* with the admissible free-space bound: the plan is optimal on its lattice.
+nlohmann::json optimal(nlohmann::json params = nlohmann::json::object()) {
+  params["heuristic_weight"] = 1.0;
+  params["heuristic"] = "free_space";
+  return params;
 }
 
 TEST(MotionPrimitive, SamplesFollowTheClosedFormAndEndExactly) {
@@ -44,9 +53,9 @@ TEST(Mpl, FreeSpacePlanFollowsDynamicsAndLimits) {
   req.map = &map;
   req.problem = {{0.5, 2.0, 1.5}, {9.0, 2.5, 1.5}};
   req.budget.iterations = 100000;
-  const FrontEndResult r = mpl()->plan(req);
-  ASSERT_TRUE(r.success()) << r.reason;
   const double dt = 0.5;
+  const FrontEndResult r = mpl(optimal({{"dt", dt}}))->plan(req);
+  ASSERT_TRUE(r.success()) << r.reason;
   ASSERT_GE(r.states.size(), 2u);
   EXPECT_NEAR(r.duration_s, dt * (r.states.size() - 1), 1e-12);
   for (size_t k = 0; k + 1 < r.states.size(); ++k) {
@@ -95,7 +104,8 @@ TEST(Mpl, JerkInputPlanFollowsTheTripleIntegratorAndLimits) {
   req.problem = {{0.5, 2.0, 1.5}, {8.0, 2.5, 1.0}};
   req.budget.iterations = 200000;
   const double dt = 0.5, j_max = 4.0;
-  const FrontEndResult r = mpl({{"input", "jerk"}, {"jerk_max", j_max}})->plan(req);
+  const FrontEndResult r =
+      mpl(optimal({{"input", "jerk"}, {"jerk_max", j_max}, {"dt", dt}}))->plan(req);
   ASSERT_TRUE(r.success()) << r.reason;
   ASSERT_GE(r.states.size(), 2u);
   EXPECT_TRUE(r.states.front().v.isZero() && r.states.front().a.isZero());
@@ -116,7 +126,7 @@ TEST(Mpl, JerkInputPlanFollowsTheTripleIntegratorAndLimits) {
   EXPECT_NEAR(r.duration_s, dt * (r.states.size() - 1), 1e-12);
   // Smoother inputs cannot be faster: the acceleration-input optimum is a lower bound (same rho;
   // both searches are admissible A* on their lattices, so each plan is optimal for its own).
-  const FrontEndResult a = mpl()->plan(req);
+  const FrontEndResult a = mpl(optimal({{"dt", dt}}))->plan(req);
   ASSERT_TRUE(a.success());
   EXPECT_GE(r.duration_s, a.duration_s - 1e-9);
 }
@@ -128,8 +138,8 @@ TEST(Mpl, HigherRhoNeverGivesALongerPlan) {
   req.map = &map;
   req.problem = {{0.5, 0.5, 1.0}, {7.5, 0.5, 1.0}};
   req.budget.iterations = 200000;
-  const FrontEndResult slow = mpl({{"rho", 1.0}})->plan(req);
-  const FrontEndResult fast = mpl({{"rho", 1000.0}})->plan(req);
+  const FrontEndResult slow = mpl(optimal({{"rho", 1.0}}))->plan(req);
+  const FrontEndResult fast = mpl(optimal({{"rho", 1000.0}}))->plan(req);
   ASSERT_TRUE(slow.success() && fast.success());
   // Optimal under each cost: weighting time more cannot make the optimal plan take longer.
   EXPECT_LE(fast.duration_s, slow.duration_s + 1e-9);
@@ -143,18 +153,66 @@ TEST(Mpl, ExpansionCapIsTheDocumentedFailure) {
   req.map = &map;
   req.problem = {{0.5, 0.5, 0.5}, map.to_center({44, 24, 9})};
   req.goal_threshold = 0.1;
-  const FrontEndResult r = mpl({{"max_expansions", 500}})->plan(req);
+  // The free-space bound cannot see that the goal is walled in, so the search runs into its cap.
+  const FrontEndResult r = mpl({{"heuristic", "free_space"}, {"max_expansions", 500}})->plan(req);
   EXPECT_EQ(r.status, FrontEndStatus::expansion_limit);
   EXPECT_EQ(r.expansions, 500);
   req.budget.iterations = 200;
-  EXPECT_EQ(mpl()->plan(req).status, FrontEndStatus::timeout);
+  EXPECT_EQ(mpl({{"heuristic", "free_space"}})->plan(req).status, FrontEndStatus::timeout);
+  // The goal-distance field at the map's resolution proves it: no successor of the start lies in
+  // a cube that reaches the goal, so the open list empties after one expansion. (Coarser cubes
+  // see through this 2-cell shell: a cube is free when any of its cells is.)
+  const FrontEndResult proved = mpl({{"heuristic_cell", 0.1}})->plan(req);
+  EXPECT_EQ(proved.status, FrontEndStatus::no_path);
+  EXPECT_LE(proved.expansions, 1);
+}
+
+// The speed bound is the robot's, a norm: per-axis bounds alone would let a diagonal plan cruise
+// at sqrt 2 v_max, which no back-end flying the plan's duration could follow.
+TEST(Mpl, SpeedNormStaysWithinVmaxOnADiagonal) {
+  VoxelMap map(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(200, 200, 20));
+  FrontEndRequest req;
+  req.map = &map;
+  req.problem = {{0.5, 0.5, 1.0}, {19.5, 19.5, 1.0}};
+  req.budget.iterations = 200000;
+  for (const auto& params : {optimal({{"dt", 0.5}}), nlohmann::json::object()}) {
+    const FrontEndResult r = mpl(params)->plan(req);
+    ASSERT_TRUE(r.success()) << r.reason;
+    double top = 0;
+    for (const TimedState& s : r.states) top = std::max(top, s.v.norm());
+    EXPECT_LE(top, req.limits.v_max + 1e-9) << params.dump();
+    // 26.9 m at no more than 3 m/s: never faster than 9 s, and the lattice does cruise.
+    EXPECT_GE(r.duration_s, 26.8 / req.limits.v_max) << params.dump();
+    EXPECT_GE(top, 0.7 * req.limits.v_max) << params.dump();
+  }
+}
+
+// The obstacle-aware heuristic heads down the right corridor: on generated mazes it solves with
+// far fewer expansions than the free-space bound at the same weight.
+TEST(Mpl, DistanceFieldHeuristicExpandsFewerNodesInMazes) {
+  int64_t field_total = 0, free_total = 0;
+  for (uint64_t seed : {3, 4, 5}) {
+    const test::GeneratedCase c = test::generated_case("maze", seed, {{"p", 0.2}});
+    FrontEndRequest req;
+    req.map = &c.map;
+    req.problem = c.problem;
+    req.budget.iterations = 400000;
+    const FrontEndResult field = mpl({{"heuristic_weight", 3.0}})->plan(req);
+    const FrontEndResult free_space =
+        mpl({{"heuristic_weight", 3.0}, {"heuristic", "free_space"}})->plan(req);
+    ASSERT_TRUE(field.success()) << seed << ": " << field.reason;
+    ASSERT_TRUE(free_space.success()) << seed << ": " << free_space.reason;
+    field_total += field.expansions;
+    free_total += free_space.expansions;
+  }
+  EXPECT_LT(field_total * 3, free_total) << field_total << " vs " << free_total;
 }
 
 TEST(Mpl, RejectsBadParameters) {
   EXPECT_FALSE(make_frontend("mpl", {{"dt", 5.0}}).ok());
   EXPECT_FALSE(make_frontend("mpl", {{"levels", 3}}).ok());
   EXPECT_FALSE(make_frontend("mpl", {{"input", "snap"}}).ok());
-  EXPECT_FALSE(make_frontend("mpl", {{"jerk_max", 0.0}}).ok());
+  EXPECT_FALSE(make_frontend("mpl", {{"jerk_max", -1.0}}).ok());
 }
 
 }  // namespace

@@ -7,11 +7,7 @@ namespace mpb {
 namespace {
 
 int sample_intervals(const MotionPrimitive& m, double spacing) {
-  // Bounds on the largest speed: with j = 0 the speed is linear in t, so an end holds it; with a
-  // jerk, the per-axis peaks (which may come at different times) bound it.
-  const double top =
-      m.j.isZero() ? std::max(m.v0.norm(), m.velocity(m.duration).norm()) : m.peak_speed().norm();
-  const double length = top * m.duration;  // >= the arc length
+  const double length = m.peak_speed_bound() * m.duration;  // >= the arc length
   return std::max(1, static_cast<int>(std::ceil(length / spacing)));
 }
 
@@ -25,6 +21,11 @@ Eigen::Vector3d MotionPrimitive::peak_speed() const {
     if (t > 0 && t < duration) peak[i] = std::max(peak[i], std::abs(velocity(t)[i]));
   }
   return peak;
+}
+
+double MotionPrimitive::peak_speed_bound() const {
+  if (j.isZero()) return std::max(v0.norm(), velocity(duration).norm());
+  return peak_speed().norm();
 }
 
 std::vector<Eigen::Vector3d> MotionPrimitive::samples(double spacing) const {

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "mpbench/core/stopwatch.hpp"
+#include "mpbench/frontend/goal_distance.hpp"
 #include "mpbench/frontend/motion_primitive.hpp"
 
 namespace mpb {
@@ -60,14 +62,14 @@ double axis_min_time(double dist, double w, double a, double vmax) {
 
 ParamSpecs MplFrontEnd::param_specs() {
   return {
-      {"dt", 0.5, 0.05, 2.0, "s; duration of every primitive", false, {}},
+      {"dt", 0.56, 0.05, 2.0, "s; duration of every primitive", false, {}},
       {"accel_levels", 3, 2, 9, "acceleration values per axis over [-a_max, a_max]", true, {}},
-      {"rho", 100.0, 0.0, 1e4, "weight of time against control effort (LQMT cost)", false, {}},
+      {"rho", 19.0, 0.0, 1e4, "weight of time against control effort (LQMT cost)", false, {}},
       {"heuristic_weight",
-       1.0,
+       5.7,
        1.0,
        10.0,
-       "A* heuristic factor; 1 keeps the plan optimal",
+       "A* heuristic factor (weighted A*); 1 with heuristic free_space keeps the plan optimal",
        false,
        {}},
       {"input",
@@ -78,7 +80,29 @@ ParamSpecs MplFrontEnd::param_specs() {
        "(p, v, a) states, constant-jerk primitives, continuous acceleration",
        true,
        {"acceleration", "jerk"}},
-      {"jerk_max", 4.0, 0.1, 100.0, "m/s^3; per-axis jerk bound of the jerk inputs", false, {}},
+      {"jerk_max",
+       0.0,
+       0.0,
+       100.0,
+       "m/s^3; per-axis jerk bound of the jerk inputs; 0: a_max / dt (one primitive reaches a_max "
+       "from rest)",
+       false,
+       {}},
+      {"heuristic",
+       0,
+       0,
+       1,
+       "distance_field: time along the obstacle-aware goal distance or the free-space bound, "
+       "whichever is larger; free_space: the admissible free-space bound alone",
+       true,
+       {"distance_field", "free_space"}},
+      {"heuristic_cell",
+       0.37,
+       0.1,
+       2.0,
+       "m; cube size of the goal-distance field (distance_field heuristic)",
+       false,
+       {}},
       {"max_expansions",
        100000,
        10,
@@ -97,6 +121,8 @@ MplFrontEnd::MplFrontEnd(const ParamValues& params)
       input_(params.get_choice("input") == "jerk" ? PrimitiveInput::jerk
                                                   : PrimitiveInput::acceleration),
       jerk_max_(params.get("jerk_max")),
+      distance_field_(params.get_choice("heuristic") == "distance_field"),
+      heuristic_cell_(params.get("heuristic_cell")),
       max_expansions_(static_cast<int64_t>(params.get("max_expansions"))) {}
 
 FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
@@ -110,7 +136,7 @@ FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
 
   // The input set: every combination of the per-axis levels of the input (acceleration or jerk).
   const bool jerk = input_ == PrimitiveInput::jerk;
-  const double u_max = jerk ? jerk_max_ : a_max;
+  const double u_max = !jerk ? a_max : jerk_max_ > 0 ? jerk_max_ : a_max / dt_;
   const double u_step = 2 * u_max / (accel_levels_ - 1);
   std::vector<Eigen::Vector3d> inputs;
   for (int i = 0; i < accel_levels_; ++i)
@@ -137,8 +163,11 @@ FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
     }
     return key;
   };
-  // Admissible for both orders: a jerk-limited trajectory with |a_i| <= a_max is one of those the
-  // acceleration bound considers.
+  // The free-space bound is admissible for both orders: a jerk-limited trajectory with
+  // |a_i| <= a_max is one of those the acceleration bound considers. The distance field adds the
+  // time to cover the obstacle-aware distance at v_max (less one cube, its resolution).
+  std::optional<GoalDistance> field;
+  if (distance_field_) field.emplace(map, goal, radius, heuristic_cell_);
   auto heuristic = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
     double t = 0;
     for (int i = 0; i < 3; ++i) {
@@ -146,6 +175,7 @@ FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
       const double toward = d >= 0 ? v[i] : -v[i];
       t = std::max(t, axis_min_time(std::abs(d) - radius, toward, a_max, v_max));
     }
+    if (field) t = std::max(t, ((*field)(p)-field->cell()) / v_max);
     return heuristic_weight_ * rho_ * t;
   };
 
@@ -192,13 +222,13 @@ FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
     const Node from = node;
     for (size_t u = 0; u < inputs.size(); ++u) {
       const MotionPrimitive prim = primitive(from, inputs[u]);
-      // v_max holds per axis over the whole primitive (the ends for a linear v, the turning point
-      // of a quadratic one); a is linear in t, so its ends bound it.
-      if ((prim.peak_speed().array() > v_max + 1e-9).any()) continue;
+      // ||v|| <= v_max over the whole primitive (see peak_speed_bound); a is linear in t, so its
+      // ends bound it.
+      if (prim.peak_speed_bound() > v_max + 1e-9) continue;
       const Eigen::Vector3d a1 = jerk ? prim.acceleration(dt_) : zero;
       if ((a1.array().abs() > a_max + 1e-9).any()) continue;
       const Eigen::Vector3d p1 = prim.position(dt_), v1 = prim.velocity(dt_);
-      if (!map.contains(p1)) continue;
+      if (!map.contains(p1) || (field && !field->reachable(p1))) continue;
       const double g1 = from.g + prim.cost(rho_);
       const Key key = key_of(p1, v1, a1);
       auto it = index.find(key);

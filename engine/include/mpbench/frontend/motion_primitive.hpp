@@ -33,6 +33,9 @@ struct MotionPrimitive {
   // max over [0, T] of |v_i(t)| per axis: the ends, and for a jerk primitive the turning point
   // of the quadratic v_i when it falls inside.
   Eigen::Vector3d peak_speed() const;
+  // An upper bound on max over [0, T] of ||v(t)||: exact with j = 0 (v is linear in t, its norm
+  // convex, so an end holds the maximum); with a jerk, the norm of the per-axis peaks.
+  double peak_speed_bound() const;
 
   // Samples at equal time steps, both ends included, spaced no more than `spacing` apart along
   // the curve (the arc length is bounded by the largest speed times the duration).

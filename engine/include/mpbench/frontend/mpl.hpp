@@ -6,16 +6,17 @@
 // State (p, v) of a double integrator; inputs are the constant accelerations on a uniform grid
 // of `accel_levels` values per axis in [-a_max, a_max]^3, each held for `dt`. With `input` =
 // jerk, the state is (p, v, a) of a triple integrator and the inputs are constant jerks in
-// [-jerk_max, jerk_max]^3 (|a_i| <= a_max enforced at every state). Edge cost is the
-// LQMT cost (|u|^2 + rho) dt. A* with the admissible heuristic rho * T_min, where T_min is the
-// largest over the axes of the minimum time to come within the goal threshold along that axis
-// under |v_i| <= v_max and |a_i| <= a_max. v_max holds per axis at every instant (velocity is
-// linear in time, so checking the primitive's end suffices). Primitives are checked densely:
-// every chord between samples spaced at most one map cell apart must pass segment_free. From a
-// start at rest the reachable states lie on a lattice (positions in steps of a_step dt^2 / 2,
-// velocities in steps of a_step dt), so duplicates are pruned exactly by their lattice key.
-// Failure modes: `expansion_limit` after `max_expansions` (the lattice of a blocked goal is too
-// large to exhaust), `timeout` on the request's budget, `no_path` when the open list empties.
+// [-jerk_max, jerk_max]^3 (|a_i| <= a_max enforced at every state). Edge cost is the LQMT cost
+// (|u|^2 + rho) dt. Weighted A*: f = g + w rho T, T the larger of the admissible free-space
+// bound (per axis, the minimum time to come within the goal threshold along that axis under
+// v_max and a_max) and the obstacle-aware goal distance (GoalDistance) covered at v_max; a
+// successor whose cube cannot reach the goal is dropped. ||v|| <= v_max along every primitive
+// (the robot's bound is a norm). Primitives are checked densely: every chord between samples
+// spaced at most one map cell apart must pass segment_free. From a start at rest the reachable
+// states lie on a lattice (positions in steps of a_step dt^2 / 2, velocities in steps of
+// a_step dt), so duplicates are pruned exactly by their lattice key. Failure modes:
+// `expansion_limit` after `max_expansions`, `timeout` on the request's budget, `no_path` when the
+// open list empties. Defaults were tuned with Optuna (docs/frontends.md, MPL).
 #include <cstdint>
 
 #include "mpbench/core/params.hpp"
@@ -37,6 +38,8 @@ class MplFrontEnd : public FrontEnd {
   double heuristic_weight_;  // > 1 trades optimality for speed (weighted A*)
   PrimitiveInput input_;     // acceleration: (p, v) states; jerk: (p, v, a) states
   double jerk_max_;          // m/s^3, per axis, for jerk inputs
+  bool distance_field_;      // heuristic: also the obstacle-aware goal distance (GoalDistance)
+  double heuristic_cell_;    // m; cube size of that field
   int64_t max_expansions_;
 };
 
