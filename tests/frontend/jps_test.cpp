@@ -1,11 +1,14 @@
-// JPS against its reference: the same optimal cost as 26-connected A* on many random maps, with
-// fewer expansions; plus hand-checked costs and the failure statuses of the grid search.
+// JPS and A* against an independent reference (a textbook Dijkstra written here, sharing no code
+// with the grid search): the same optimal cost on many random maps, JPS with fewer generated
+// successors; plus hand-checked costs, the open list, and the failure statuses of the search.
 #include <cmath>
+#include <queue>
 
 #include <gtest/gtest.h>
 
 #include "frontend/test_maps.hpp"
 #include "mpbench/frontend/astar.hpp"
+#include "mpbench/frontend/bucket_queue.hpp"
 #include "mpbench/frontend/grid_search.hpp"
 #include "mpbench/frontend/jps.hpp"
 #include "mpbench/map/environment.hpp"
@@ -15,6 +18,73 @@ namespace mpb {
 namespace {
 
 using test::MapKind;
+
+// Optimal 26-connected cost in cells with the planners' move rule (every cell a move sweeps is
+// free), by Dijkstra on a binary heap; infinity when the goal is unreachable.
+double reference_cost(const VoxelMap& map, const Eigen::Vector3i& start,
+                      const Eigen::Vector3i& goal) {
+  std::vector<double> dist(map.cell_count(), INFINITY);
+  using Item = std::pair<double, size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  dist[map.linear(start)] = 0;
+  open.push({0, map.linear(start)});
+  while (!open.empty()) {
+    const auto [d, k] = open.top();
+    open.pop();
+    if (d > dist[k]) continue;
+    const Eigen::Vector3i c = map.unlinear(k);
+    if (c == goal) return d;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (!dx && !dy && !dz) continue;
+          bool free = true;  // the box from c to c + (dx, dy, dz), c excluded
+          for (int m = 1; m < 8 && free; ++m) {
+            const Eigen::Vector3i s =
+                c + Eigen::Vector3i(m & 1 ? dx : 0, m & 2 ? dy : 0, m & 4 ? dz : 0);
+            free = map.in_bounds(s) && !map.occupied(s);
+          }
+          if (!free) continue;
+          const size_t n = map.linear(c + Eigen::Vector3i(dx, dy, dz));
+          const double nd = d + std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
+          if (nd < dist[n]) {
+            dist[n] = nd;
+            open.push({nd, n});
+          }
+        }
+  }
+  return INFINITY;
+}
+
+TEST(BucketQueue, PopsByBucketLastInFirstOutAndKeepsItsLowerBound) {
+  BucketQueue q;
+  q.reset(10.0, 0.5, 4.0);
+  q.push({11.2, 0, 1});
+  q.push({10.1, 0, 2});
+  q.push({10.3, 0, 3});  // same bucket as 10.1, pushed later: popped first
+  q.push({13.9, 0, 4});
+  BucketQueue::Entry e{};
+  ASSERT_TRUE(q.pop(e));
+  EXPECT_EQ(e.cell, 3);
+  EXPECT_DOUBLE_EQ(q.lower_bound(), 10.0);
+  ASSERT_TRUE(q.pop(e));
+  EXPECT_EQ(e.cell, 2);
+  q.push({10.2, 0, 5});  // into the current bucket, last in: next out
+  ASSERT_TRUE(q.pop(e));
+  EXPECT_EQ(e.cell, 5);
+  ASSERT_TRUE(q.pop(e));
+  EXPECT_EQ(e.cell, 1);
+  EXPECT_DOUBLE_EQ(q.lower_bound(), 11.0);
+  q.push({10.6, 0, 6});  // below the current bucket
+  EXPECT_EQ(q.lower_bound(), -INFINITY);
+  ASSERT_TRUE(q.pop(e));
+  EXPECT_EQ(e.cell, 6);
+  ASSERT_TRUE(q.pop(e));
+  EXPECT_EQ(e.cell, 4);
+  EXPECT_LE(q.lower_bound(), 13.9);
+  EXPECT_TRUE(q.empty());
+  EXPECT_FALSE(q.pop(e));
+}
 
 TEST(GridSearch, FreeSpaceCostIsOctileDistance) {
   VoxelMap map(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(20, 20, 20));
@@ -70,20 +140,23 @@ TEST(GridSearch, ExpansionCapStopsWithTimeout) {
   EXPECT_EQ(r.expansions, 10);
 }
 
-// The acceptance property: on 160 seeded maps of four kinds, JPS (with either heuristic) and A*
-// with the column heuristic find a path exactly when plain A* does, at the same cost; JPS expands
-// fewer cells in total. Plain A* with the octile heuristic is the reference.
-TEST(Jps, CostEqualsAstarOnRandomMaps) {
-  GridSearch reference, other;
-  int solved = 0, compared = 0;
-  int64_t jps_expansions = 0, astar_expansions = 0;
+// The acceptance property: on 160 seeded maps of four kinds, A* and JPS (either heuristic, jumps
+// of one cell and of up to six) find a path exactly when the reference Dijkstra does, at its
+// cost; JPS generates fewer successors than A* in total.
+TEST(Jps, CostEqualsReferenceOnRandomMaps) {
+  GridSearch search;
+  int solved = 0;
+  int64_t jps_generated = 0, astar_generated = 0;
   const MapKind kinds[] = {MapKind::boxes, MapKind::walls, MapKind::noise, MapKind::pillars};
   const struct {
     GridExpansion mode;
     GridHeuristic heuristic;
-  } variants[] = {{GridExpansion::jps, GridHeuristic::column},
-                  {GridExpansion::jps, GridHeuristic::octile},
-                  {GridExpansion::astar, GridHeuristic::column}};
+    int max_jump;
+  } variants[] = {{GridExpansion::astar, GridHeuristic::octile, 1},
+                  {GridExpansion::astar, GridHeuristic::column, 1},
+                  {GridExpansion::jps, GridHeuristic::column, 1},
+                  {GridExpansion::jps, GridHeuristic::octile, 1},
+                  {GridExpansion::jps, GridHeuristic::column, 6}};
   for (uint64_t seed = 0; seed < 160; ++seed) {
     const MapKind kind = kinds[seed % 4];
     const VoxelMap map = test::random_map(kind, seed, {36, 28, 12});
@@ -91,24 +164,46 @@ TEST(Jps, CostEqualsAstarOnRandomMaps) {
     auto s = test::random_free_point(map, rng), g = test::random_free_point(map, rng);
     ASSERT_TRUE(s && g);
     const auto sc = map.to_index(*s), gc = map.to_index(*g);
-    auto a = reference.search(map, sc, gc, GridExpansion::astar, 1e9, -1);
-    ++compared;
+    const double reference = reference_cost(map, sc, gc);
     for (const auto& v : variants) {
-      auto j = other.search(map, sc, gc, v.mode, 1e9, -1, v.heuristic);
-      ASSERT_EQ(a.status, j.status) << "seed " << seed;
-      if (a.status != FrontEndStatus::solved) continue;
-      EXPECT_NEAR(j.cost, a.cost, 1e-9) << "seed " << seed << " kind " << static_cast<int>(kind)
-                                        << " heuristic " << static_cast<int>(v.heuristic);
-      if (v.mode == GridExpansion::jps && v.heuristic == GridHeuristic::octile)
-        jps_expansions += j.expansions;
+      auto r = search.search(map, sc, gc, v.mode, 1e9, -1, v.heuristic, v.max_jump);
+      ASSERT_EQ(r.status,
+                std::isfinite(reference) ? FrontEndStatus::solved : FrontEndStatus::no_path)
+          << "seed " << seed;
+      if (r.status != FrontEndStatus::solved) continue;
+      EXPECT_NEAR(r.cost, reference * map.resolution(), 1e-9)
+          << "seed " << seed << " kind " << static_cast<int>(kind) << " mode "
+          << static_cast<int>(v.mode) << " heuristic " << static_cast<int>(v.heuristic)
+          << " max_jump " << v.max_jump;
+      if (v.heuristic != GridHeuristic::octile || v.max_jump != 1) continue;
+      (v.mode == GridExpansion::jps ? jps_generated : astar_generated) += r.generated;
     }
-    if (a.status != FrontEndStatus::solved) continue;
-    ++solved;
-    astar_expansions += a.expansions;
+    solved += std::isfinite(reference) ? 1 : 0;
   }
-  EXPECT_EQ(compared, 160);
   EXPECT_GE(solved, 130);
-  EXPECT_LT(jps_expansions, astar_expansions);
+  EXPECT_LT(jps_generated, astar_generated / 2);
+}
+
+// Cells of one bucket leave the open list in no order of f, so the search must keep correcting
+// labels until no open cell could still lead to a cheaper goal. With buckets 4 cells wide the
+// order is far from best-first; the cost must still be the reference's.
+TEST(Jps, CostIsExactWhateverTheBucketWidth) {
+  GridSearch search;
+  search.set_bucket_width(4.0);
+  for (uint64_t seed = 0; seed < 40; ++seed) {
+    const VoxelMap map =
+        test::random_map(seed % 2 ? MapKind::boxes : MapKind::walls, seed, {36, 28, 12});
+    Rng rng(derive_seed(seed, 7));
+    const auto sc = map.to_index(*test::random_free_point(map, rng));
+    const auto gc = map.to_index(*test::random_free_point(map, rng));
+    const double reference = reference_cost(map, sc, gc);
+    if (!std::isfinite(reference)) continue;
+    for (GridExpansion mode : {GridExpansion::astar, GridExpansion::jps}) {
+      auto r = search.search(map, sc, gc, mode, 1e9, -1, GridHeuristic::octile);
+      ASSERT_EQ(r.status, FrontEndStatus::solved);
+      EXPECT_NEAR(r.cost, reference * map.resolution(), 1e-9) << "seed " << seed;
+    }
+  }
 }
 
 // Where walls span the height, the column heuristic is nearly exact: on the pillar maps it
@@ -148,10 +243,10 @@ TEST(Jps, ColumnHeuristicRejectsAnEnclosedColumnWithoutExpanding) {
 
 // The same on generated maps (6 mazes, 6 obstacle fields of 8 x 5 x 3 m, inflated by 0.3 m),
 // two problems each.
-TEST(Jps, CostEqualsAstarOnGeneratedMaps) {
+TEST(Jps, CostEqualsReferenceOnGeneratedMaps) {
   GridSearch jps, astar;
   int solved = 0;
-  int64_t jps_expansions = 0, astar_expansions = 0;
+  int64_t jps_generated = 0, astar_generated = 0;
   const nlohmann::json size = {{"size_x", 8.0}, {"size_y", 5.0}, {"size_z", 3.0}};
   for (uint64_t seed = 1; seed <= 12; ++seed) {
     auto env = generate_environment(seed % 2 ? "maze" : "obstacle", size, seed);
@@ -159,19 +254,20 @@ TEST(Jps, CostEqualsAstarOnGeneratedMaps) {
     const VoxelMap map = env->rasterize(0.1).inflated(0.3);
     for (const Problem& p : sample_problems(map, env->record, 2, seed, 4.0)) {
       const auto sc = map.to_index(p.start), gc = map.to_index(p.goal);
+      const double reference = reference_cost(map, sc, gc) * map.resolution();
       auto a = astar.search(map, sc, gc, GridExpansion::astar, 1e9, -1);
       auto j = jps.search(map, sc, gc, GridExpansion::jps, 1e9, -1, GridHeuristic::column);
       ASSERT_EQ(a.status, FrontEndStatus::solved) << "seed " << seed;  // problems are connected
       ASSERT_EQ(j.status, FrontEndStatus::solved) << "seed " << seed;
-      EXPECT_NEAR(j.cost, a.cost, 1e-9) << "seed " << seed;
-      jps_expansions += j.expansions;
-      astar_expansions += a.expansions;
+      EXPECT_NEAR(a.cost, reference, 1e-9) << "seed " << seed;
+      EXPECT_NEAR(j.cost, reference, 1e-9) << "seed " << seed;
+      jps_generated += j.generated;
+      astar_generated += a.generated;
       ++solved;
     }
   }
   EXPECT_GE(solved, 20);
-  // In total: on a short, nearly straight problem the bounded jumps can cost a few more.
-  EXPECT_LT(jps_expansions, astar_expansions);
+  EXPECT_LT(jps_generated, astar_generated / 2);
 }
 
 TEST(Jps, WaypointSegmentsAreCollisionFreeAndCostMatchesLength) {
@@ -192,10 +288,9 @@ TEST(Jps, WaypointSegmentsAreCollisionFreeAndCostMatchesLength) {
     for (size_t k = 1; k < r.path.size(); ++k)
       EXPECT_TRUE(map.segment_free(r.path[k - 1], r.path[k])) << "seed " << seed << " k " << k;
     // Start and goal are cell centres here, so the waypoint length is the grid cost.
-    GridSearch reference;
-    auto a = reference.search(map, map.to_index(req.problem.start), map.to_index(req.problem.goal),
-                              GridExpansion::astar, 1e9, -1);
-    EXPECT_NEAR(r.length_m, a.cost, 1e-9);
+    const double reference =
+        reference_cost(map, map.to_index(req.problem.start), map.to_index(req.problem.goal));
+    EXPECT_NEAR(r.length_m, reference * map.resolution(), 1e-9);
   }
 }
 

@@ -3,7 +3,7 @@
 namespace mpb {
 
 FrontEndResult AstarFrontEnd::plan(const FrontEndRequest& request) {
-  return plan_on_grid(GridExpansion::astar, heuristic_, request);
+  return plan_on_grid(GridExpansion::astar, heuristic_, 1, request);
 }
 
 }  // namespace mpb

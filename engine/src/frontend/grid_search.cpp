@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -13,12 +15,8 @@ namespace {
 
 constexpr int kDirs = 26;
 constexpr uint32_t kRootBit = 1u << kDirs;  // the start cell: every direction is a successor
-constexpr double kTie = 1e-9;               // cells; equal-cost arrivals within this are ties
-// A jump longer than this stops at an ordinary cell, which then becomes a jump point. Extra jump
-// points never lose a path (the cell continues with its natural successors), and the bound lets
-// the heuristic cut off scans away from the goal: an unbounded 3-D diagonal jump scans a whole
-// octant of sub-runs before the open list has any say. 6 was best of 3, 6, 16, 40 on default maps.
-constexpr int kMaxJump = 6;
+constexpr uint32_t kAllDirs = kRootBit - 1;
+constexpr double kTie = 1e-9;  // cells; equal-cost arrivals within this are ties
 
 // Direction tables that do not depend on the map: the 26 moves, their costs in cells, the
 // sub-directions (each non-zero component kept or dropped) that JPS follows naturally, and the
@@ -30,6 +28,12 @@ struct DirTables {
   std::array<uint32_t, kDirs> ahead;  // directions with no component against this one
   std::array<std::vector<Eigen::Vector3i>, kDirs> box;   // cells a move sweeps, target included
   std::array<std::vector<Eigen::Vector3i>, kDirs> perp;  // offsets w with w_i = 0 where d_i != 0
+  // The same as masks over a cell's 26 neighbours (bit k = the neighbour at offset d[k]):
+  std::array<uint32_t, kDirs> sweep;       // the cells the move sweeps
+  std::array<uint32_t, kDirs> blocked_by;  // the moves whose sweep holds neighbour k
+  // For each perpendicular offset w of a move d arriving at n: the bit of n + w, and the cells
+  // the parallel move p + w -> n + w (p = n - d) needs free, as offsets from n.
+  std::array<std::array<uint32_t, 8>, kDirs> perp_bit, parallel_cells;
 
   int index(const Eigen::Vector3i& v) const {
     for (int k = 0; k < kDirs; ++k)
@@ -48,6 +52,7 @@ struct DirTables {
   }
 
   DirTables() {
+    blocked_by.fill(0);
     int k = 0;
     for (int z = -1; z <= 1; ++z)
       for (int y = -1; y <= 1; ++y)
@@ -67,34 +72,32 @@ struct DirTables {
         if ((w.array() * d[k].array()).cwiseAbs().sum() != 0) continue;
         perp[k].push_back(w);
       }
+      sweep[k] = 0;
+      for (const auto& s : box[k]) sweep[k] |= 1u << index(s);
+      for (const auto& s : box[k]) blocked_by[index(s)] |= 1u << k;
+      for (size_t i = 0; i < perp[k].size(); ++i) {
+        const Eigen::Vector3i& w = perp[k][i];
+        perp_bit[k][i] = 1u << index(w);
+        parallel_cells[k][i] = 1u << index(w - d[k]);  // p + w itself
+        for (const auto& s : box[k])                   // and the cells the move sweeps from it
+          if (s != d[k]) parallel_cells[k][i] |= 1u << index(w - d[k] + s);
+      }
     }
   }
 };
 
+const DirTables kTables;  // built at load time: no initialisation guard on the hot path
 const DirTables& tables() {
-  static const DirTables t;
-  return t;
+  return kTables;
 }
 
 // Octile distance in 3-D, in cells: the exact free-space cost under these moves.
 double octile(int dx, int dy, int dz) {
-  std::array<int, 3> a{std::abs(dx), std::abs(dy), std::abs(dz)};
-  std::sort(a.begin(), a.end());  // a[0] <= a[1] <= a[2]
-  static const double kS2 = std::sqrt(2.0), kS3 = std::sqrt(3.0);
-  return kS3 * a[0] + kS2 * (a[1] - a[0]) + (a[2] - a[1]);
+  const int a = std::abs(dx), b = std::abs(dy), c = std::abs(dz);
+  const int lo = std::min({a, b, c}), hi = std::max({a, b, c}), mid = a + b + c - lo - hi;
+  constexpr double kS2 = 1.4142135623730951, kS3 = 1.7320508075688772;
+  return kS3 * lo + kS2 * (mid - lo) + (hi - mid);
 }
-
-// Heap order: lowest f first; among equal f the deeper node (larger g), then the lower index, so
-// the order, and with it the path, is the same on every run.
-// A function object rather than a function pointer, so the heap operations inline it.
-struct After {
-  template <typename Open>
-  bool operator()(const Open& a, const Open& b) const {
-    if (a.f != b.f) return a.f > b.f;
-    if (a.g != b.g) return a.g < b.g;
-    return a.cell > b.cell;
-  }
-};
 
 Eigen::Vector3i sign(const Eigen::Vector3i& v) {
   return {(v.x() > 0) - (v.x() < 0), (v.y() > 0) - (v.y() < 0), (v.z() > 0) - (v.z() < 0)};
@@ -107,7 +110,7 @@ void GridSearch::prepare(const VoxelMap& map, bool project_columns) {
   pdims_ = dims + Eigen::Vector3i::Constant(2);
   resolution_ = map.resolution();
   const size_t n = static_cast<size_t>(pdims_.x()) * pdims_.y() * pdims_.z();
-  blocked_.assign(n, 1);
+  blocked_.assign(n + 3, 1);  // + 3: blocked_around reads a word at the last cell
   const size_t columns = static_cast<size_t>(pdims_.x()) * pdims_.y();
   col_free_.assign(project_columns ? columns : 0, 0);
   const auto& occ = map.occupancy();
@@ -122,93 +125,106 @@ void GridSearch::prepare(const VoxelMap& map, bool project_columns) {
       uint8_t* free_column = col_free_.data() + col;
       for (int x = 0; x < dims.x(); ++x) free_column[x] |= out[x] ^ 1;
     }
-  if (g_.size() != n) {
-    g_.assign(n, 0);
-    parent_.assign(n, -1);
-    stamp_.assign(n, 0);
-    arrival_.assign(n, 0);
+  if (nodes_.size() != n) {
+    nodes_.assign(n, Node{});
     run_ = 0;
   }
   if (++run_ >= std::numeric_limits<uint32_t>::max() / 2 - 1) {  // stamps would wrap
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+    for (Node& node : nodes_) node.stamp = 0;
     run_ = 1;
   }
-  heap_.clear();
   const auto& t = tables();
   auto lin = [&](const Eigen::Vector3i& v) {
     return static_cast<int32_t>(v.x() + pdims_.x() * (v.y() + pdims_.y() * v.z()));
   };
-  for (int k = 0; k < kDirs; ++k) {
-    off_[k] = lin(t.d[k]);
-    box_n_[k] = static_cast<uint8_t>(t.box[k].size());
-    perp_n_[k] = static_cast<uint8_t>(t.perp[k].size());
-    for (size_t b = 0; b < t.box[k].size(); ++b) box_[k][b] = lin(t.box[k][b]);
-    for (size_t w = 0; w < t.perp[k].size(); ++w) perp_[k][w] = lin(t.perp[k][w]);
+  for (int r = 0; r < 9; ++r) row_off_[r] = lin({0, r % 3 - 1, r / 3 - 1});
+  for (int k = 0; k < kDirs; ++k) off_[k] = lin(t.d[k]);
+}
+
+// Nine loads of three neighbouring bytes (one per row of the 3 x 3 x 3 block) instead of 26 single
+// loads. Bit x + 3 y + 9 z (each in 0..2) of the block is the direction index, except that the
+// centre, bit 13, is not a direction: the bits above it move down by one.
+uint32_t GridSearch::blocked_around(int32_t n) const {
+  static_assert(std::endian::native == std::endian::little, "bytes are read as one word");
+  uint32_t block = 0;
+  const uint8_t* base = blocked_.data() + n - 1;
+  for (int r = 0; r < 9; ++r) {
+    uint32_t row;
+    std::memcpy(&row, base + row_off_[r], sizeof row);  // blocked_ has 3 bytes of slack
+    row &= 0x010101u;
+    block |= ((row | (row >> 7) | (row >> 14)) & 7u) << (3 * r);
   }
+  return (block & 0x1FFFu) | ((block >> 14) << 13);
 }
 
-bool GridSearch::legal(int32_t n, int dir) const {
-  for (int b = 0; b < box_n_[dir]; ++b)
-    if (blocked_[n + box_[dir][b]]) return false;
-  return true;
+namespace {
+
+// A move is legal when every cell it sweeps is free (no corner cutting).
+bool legal(uint32_t around, int dir) {
+  return (around & tables().sweep[dir]) == 0;
 }
 
-// n was reached by `dir` from p = n - d. A perpendicular neighbour n + w is forced when the
-// parallel move p + w -> n + w is not allowed (p + w or a cell it sweeps is blocked): the parallel
-// run that would otherwise reach n + w, and everything beyond it, without passing through n is
-// interrupted there, so n must become a jump point.
-bool GridSearch::has_forced(int32_t n, int dir) const {
-  const int32_t p = n - off_[dir];
-  for (int k = 0; k < perp_n_[dir]; ++k)
-    if (!blocked_[n + perp_[dir][k]] &&
-        (blocked_[p + perp_[dir][k]] || !legal(p + perp_[dir][k], dir)))
-      return true;
+// A cell n reached by `dir` from p = n - d has a forced neighbour n + w (w perpendicular to d)
+// when n + w is free but the parallel move p + w -> n + w is not allowed (p + w or a cell it
+// sweeps is blocked): the parallel run that would otherwise reach n + w, and everything beyond
+// it, without passing through n is interrupted there, so n must become a jump point. Every cell
+// involved is a neighbour of n, so one mask of n's blocked neighbours answers it.
+bool has_forced(uint32_t around, int dir) {
+  const auto& t = tables();
+  const size_t count = t.perp[dir].size();
+  for (size_t i = 0; i < count; ++i)
+    if (!(around & t.perp_bit[dir][i]) && (around & t.parallel_cells[dir][i])) return true;
   return false;
 }
+
+}  // namespace
 
 // Natural successors are the arrival direction and the directions it contains. A jump point with
 // a forced neighbour also takes every direction that does not turn back against the arrival:
 // several forced offsets can combine into a diagonal that no single offset's rule names, so the
 // forced set is taken whole rather than per offset.
-uint32_t GridSearch::jps_successors(int32_t n, uint32_t arrival_mask) const {
-  constexpr uint32_t kAll = (1u << kDirs) - 1;
-  if (arrival_mask & kRootBit) return kAll;
+uint32_t GridSearch::jps_successors(uint32_t around, uint32_t arrival_mask) const {
+  if (arrival_mask & kRootBit) return kAllDirs;
   const auto& t = tables();
   uint32_t succ = 0;
-  for (int dir = 0; dir < kDirs; ++dir) {
-    if (!(arrival_mask & (1u << dir))) continue;
+  for (uint32_t m = arrival_mask; m; m &= m - 1) {
+    const int dir = __builtin_ctz(m);
     succ |= (1u << dir) | t.subs[dir];
-    if (has_forced(n, dir)) succ |= t.ahead[dir];
+    if (has_forced(around, dir)) succ |= t.ahead[dir];
   }
   return succ;
 }
 
-// Steps from n along `dir` until a jump point: the goal, a cell with a forced neighbour, the
-// kMaxJump-th cell, or (for diagonals) a cell from which a contained direction reaches one. -1
-// when the run is blocked.
-int32_t GridSearch::jump(int32_t n, int dir, int32_t goal, int& steps) const {
+// Steps from n (whose blocked neighbours are `around`) along `dir` until a jump point: the goal,
+// a cell with a forced neighbour, the max_jump_-th cell, or (for diagonals) a cell from which a
+// contained direction reaches one. -1 when the run is blocked.
+int32_t GridSearch::jump(int32_t n, uint32_t around, int dir, int32_t goal, int& steps) const {
   const auto& t = tables();
   const int32_t off = off_[dir];
   const uint32_t subs = t.subs[dir];
   steps = 0;
+  if (max_jump_ == 1) {  // every cell is a jump point: no scan, and no look at the next cell
+    if (!legal(around, dir)) return -1;
+    steps = 1;
+    return n + off;
+  }
   for (;;) {
-    if (!legal(n, dir)) return -1;
+    if (!legal(around, dir)) return -1;
     n += off;
     ++steps;
-    if (n == goal || has_forced(n, dir) || steps >= kMaxJump) return n;
+    around = blocked_around(n);
+    if (n == goal || has_forced(around, dir) || steps >= max_jump_) return n;
     for (uint32_t m = subs; m; m &= m - 1) {
       int sub_steps = 0;
-      if (jump(n, __builtin_ctz(m), goal, sub_steps) >= 0) return n;
+      if (jump(n, around, __builtin_ctz(m), goal, sub_steps) >= 0) return n;
     }
   }
 }
 
-double GridSearch::heuristic(int32_t n) const {
-  const int column = n % (pdims_.x() * pdims_.y()), z = n / (pdims_.x() * pdims_.y());
-  const int x = column % pdims_.x(), y = column / pdims_.x();
+double GridSearch::heuristic(int x, int y, int z) const {
   const double h = octile(x - goal_xyz_.x(), y - goal_xyz_.y(), z - goal_xyz_.z());
   if (!use_columns_) return h;
-  const double planar = col_dist_[static_cast<size_t>(column)];
+  const double planar = col_dist_[static_cast<size_t>(x) + static_cast<size_t>(pdims_.x()) * y];
   const double dz = z - goal_xyz_.z();
   const double squared = planar * planar + dz * dz;  // infinite when the goal is unreachable
   return squared > h * h ? std::sqrt(squared) : h;
@@ -257,44 +273,39 @@ void GridSearch::column_distances() {
   }
 }
 
-void GridSearch::push(int32_t cell, double g) {
-  const double f = g + heuristic(cell);
-  if (f == std::numeric_limits<double>::infinity()) return;  // the goal is unreachable from it
-  heap_.push_back({f, g, cell});
-  std::push_heap(heap_.begin(), heap_.end(), After{});
-}
-
-void GridSearch::relax(int32_t from, int32_t to, double g, uint32_t arrival_bit, bool keep_ties) {
+// Called for every successor of every expansion, and most calls find no improvement, so the
+// test comes first and the rest stays out of line.
+inline void GridSearch::relax(int32_t from, int32_t to, const Eigen::Vector3i& xyz, double g,
+                              uint32_t arrival_bit, bool keep_ties) {
   const uint32_t open = 2 * run_, closed = 2 * run_ + 1;
-  if (stamp_[to] != open && stamp_[to] != closed) {
-    stamp_[to] = open;
-    g_[to] = g;
-    parent_[to] = from;
-    arrival_[to] = arrival_bit;
-    push(to, g);
-    return;
-  }
-  if (g < g_[to] - kTie) {
-    g_[to] = g;
-    parent_[to] = from;
-    arrival_[to] = arrival_bit;
-    stamp_[to] = open;
-    push(to, g);
-  } else if (keep_ties && g <= g_[to] + kTie && !(arrival_[to] & arrival_bit)) {
+  Node& node = nodes_[static_cast<size_t>(to)];
+  const bool seen = node.stamp == open || node.stamp == closed;
+  if (seen && g >= node.g - kTie && !keep_ties) return;
+  if (!seen || g < node.g - kTie) {
+    node = {g, from, open, arrival_bit};
+    push(to, xyz, g);
+  } else if (keep_ties && g <= node.g + kTie && !(node.arrival & arrival_bit)) {
     // JPS prunes by arrival direction, so an equally short arrival from another direction must
     // add its successors too, or an optimal continuation can be lost.
-    arrival_[to] |= arrival_bit;
-    if (stamp_[to] == closed) {
-      stamp_[to] = open;
-      push(to, g_[to]);
+    node.arrival |= arrival_bit;
+    if (node.stamp == closed) {
+      node.stamp = open;
+      push(to, xyz, node.g);
     }
   }
 }
 
+void GridSearch::push(int32_t cell, const Eigen::Vector3i& xyz, double g) {
+  const double f = g + heuristic(xyz.x(), xyz.y(), xyz.z());
+  if (f == std::numeric_limits<double>::infinity()) return;  // the goal is unreachable from it
+  queue_.push({f, g, cell});
+}
+
 GridSearchResult GridSearch::search(const VoxelMap& map, const Eigen::Vector3i& start,
                                     const Eigen::Vector3i& goal, GridExpansion mode, double time_ms,
-                                    int64_t max_expansions, GridHeuristic heuristic) {
+                                    int64_t max_expansions, GridHeuristic heuristic, int max_jump) {
   GridSearchResult result;
+  max_jump_ = std::max(1, max_jump);
   use_columns_ = heuristic == GridHeuristic::column;
   prepare(map, use_columns_);
   const auto& t = tables();
@@ -309,45 +320,64 @@ GridSearchResult GridSearch::search(const VoxelMap& map, const Eigen::Vector3i& 
   if (use_columns_) column_distances();
 
   const Stopwatch clock;
-  const uint32_t closed = 2 * run_ + 1;
-  relax(-1, s, 0.0, kRootBit, false);
-  bool found = false;
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), After{});
-    const Open top = heap_.back();
-    heap_.pop_back();
-    const int32_t n = top.cell;
-    if (stamp_[n] == closed || top.g > g_[n] + kTie) continue;  // stale entry
-    if (n == goal_) {
-      found = true;
-      break;
+  const uint32_t open = 2 * run_, closed = 2 * run_ + 1;
+  const Eigen::Vector3i start_xyz = start + Eigen::Vector3i::Ones();
+  // f rises by at most twice a successor's cost: its g by the cost, and h falls by at most it.
+  const double span = 2 * max_jump_ * std::sqrt(3.0) + 1;
+  queue_.reset(GridSearch::heuristic(start_xyz.x(), start_xyz.y(), start_xyz.z()), bucket_width_,
+               span);
+  relax(-1, s, start_xyz, 0.0, kRootBit, false);
+  const int32_t plane = pdims_.x() * pdims_.y();
+  BucketQueue::Entry top;
+  while (queue_.pop(top)) {
+    // Once the goal is reached, a cell whose f is not below the goal's g cannot lead to a
+    // cheaper path; when no cell in the queue can, the goal's g is optimal.
+    const Node& target = nodes_[static_cast<size_t>(goal_)];
+    if ((target.stamp == open || target.stamp == closed) && top.f >= target.g - kTie) {
+      if (queue_.lower_bound() >= target.g - kTie) break;
+      continue;
     }
+    const int32_t n = top.cell;
+    Node& node = nodes_[static_cast<size_t>(n)];
+    if (node.stamp == closed || top.g > node.g + kTie) continue;  // stale entry
     if (max_expansions >= 0 ? result.expansions >= max_expansions
                             : ((result.expansions & 255) == 0 && clock.elapsed_ms() > time_ms)) {
       result.status = FrontEndStatus::timeout;
       return result;
     }
-    stamp_[n] = closed;
+    node.stamp = closed;
     ++result.expansions;
-    const double g = g_[n];
+    const double g = node.g;
+    const uint32_t around = blocked_around(n);
+    const int32_t z = n / plane, y = (n - z * plane) / pdims_.x();
+    const Eigen::Vector3i xyz(n - z * plane - y * pdims_.x(), y, z);
     if (mode == GridExpansion::astar) {
-      for (int dir = 0; dir < kDirs; ++dir)
-        if (legal(n, dir)) relax(n, n + off_[dir], g + t.cost[dir], 0, false);
+      uint32_t blocked_moves = 0;
+      for (uint32_t m = around; m; m &= m - 1) blocked_moves |= t.blocked_by[__builtin_ctz(m)];
+      for (uint32_t m = ~blocked_moves & kAllDirs; m; m &= m - 1) {
+        const int dir = __builtin_ctz(m);
+        relax(n, n + off_[dir], xyz + t.d[dir], g + t.cost[dir], 0, false);
+        ++result.generated;
+      }
     } else {
-      for (uint32_t m = jps_successors(n, arrival_[n]); m; m &= m - 1) {
+      for (uint32_t m = jps_successors(around, node.arrival); m; m &= m - 1) {
         const int dir = __builtin_ctz(m);
         int steps = 0;
-        const int32_t j = jump(n, dir, goal_, steps);
-        if (j >= 0) relax(n, j, g + steps * t.cost[dir], 1u << dir, true);
+        const int32_t j = jump(n, around, dir, goal_, steps);
+        if (j < 0) continue;
+        relax(n, j, xyz + steps * t.d[dir], g + steps * t.cost[dir], 1u << dir, true);
+        ++result.generated;
       }
     }
   }
+  const Node& target = nodes_[static_cast<size_t>(goal_)];
+  const bool found = target.stamp == open || target.stamp == closed;
   if (!found) return result;  // the reachable region is exhausted: no_path
 
   result.status = FrontEndStatus::solved;
-  result.cost = g_[goal_] * resolution_;
+  result.cost = target.g * resolution_;
   std::vector<Eigen::Vector3i> cells;
-  for (int32_t c = goal_; c >= 0; c = parent_[c]) {
+  for (int32_t c = goal_; c >= 0; c = nodes_[static_cast<size_t>(c)].parent) {
     const int x = c % pdims_.x(), y = (c / pdims_.x()) % pdims_.y(),
               z = c / (pdims_.x() * pdims_.y());
     cells.emplace_back(x - 1, y - 1, z - 1);
@@ -379,7 +409,7 @@ GridHeuristic grid_heuristic_from(const ParamValues& values) {
   return values.get_choice("heuristic") == "column" ? GridHeuristic::column : GridHeuristic::octile;
 }
 
-FrontEndResult plan_on_grid(GridExpansion mode, GridHeuristic heuristic,
+FrontEndResult plan_on_grid(GridExpansion mode, GridHeuristic heuristic, int max_jump,
                             const FrontEndRequest& request) {
   thread_local GridSearch search;
   const Stopwatch clock;
@@ -389,7 +419,7 @@ FrontEndResult plan_on_grid(GridExpansion mode, GridHeuristic heuristic,
   const int64_t cap = request.budget.iterations ? *request.budget.iterations : -1;
   GridSearchResult grid =
       search.search(map, map.to_index(problem.start), map.to_index(problem.goal), mode,
-                    request.budget.time_ms, cap, heuristic);
+                    request.budget.time_ms, cap, heuristic, max_jump);
   FrontEndResult result;
   result.status = grid.status;
   result.expansions = grid.expansions;

@@ -3,7 +3,7 @@
 namespace mpb {
 
 FrontEndResult JpsFrontEnd::plan(const FrontEndRequest& request) {
-  return plan_on_grid(GridExpansion::jps, heuristic_, request);
+  return plan_on_grid(GridExpansion::jps, heuristic_, max_jump_, request);
 }
 
 }  // namespace mpb

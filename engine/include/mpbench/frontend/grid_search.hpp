@@ -8,7 +8,7 @@
 // what makes the straight segment between consecutive waypoints pass VoxelMap::segment_free,
 // which a corner-cutting diagonal through two blocked cells would not.
 //
-// Heuristics (both consistent, so the first expansion of the goal is optimal):
+// Heuristics (both consistent and admissible):
 // - octile: the 3-D octile distance, exact without obstacles.
 // - column: max(octile, sqrt(D2^2 + dz^2)), where D2 is the exact 8-connected distance to the
 //   goal's column on the map projected along z (a column is free when any of its cells is). Every
@@ -16,6 +16,20 @@
 //   move, so by Minkowski's inequality this never overestimates; it is 1-Lipschitz in the move
 //   cost, hence consistent. Walls that span the height (mazes, buildings) make it nearly exact,
 //   and a start whose column cannot reach the goal's is `no_path` before any 3-D expansion.
+//
+// Why the work is what it is: the octile metric has many shortest paths, and the cells on them
+// (between start and goal they fill a zonotope of ~10^5 cells on a 20 m default-map problem) all
+// have f = octile(start, goal). When obstacles make the optimum even 2 % longer, every one of
+// them reachable without detour has f below the optimum, and any A*-like search with an
+// admissible heuristic must expand it. The search therefore aims at cheap expansions:
+// - the open list is a bucket queue (bucket_queue.hpp), exact by label correcting;
+// - a cell's 26 neighbours are read once into a bit mask; legal moves and forced neighbours are
+//   table lookups on it;
+// - JPS's pruning (natural and forced successors only) cuts the successors generated per
+//   expansion from up to 26 to about 3. Its jumps are one cell long by default (`max_jump`):
+//   in cluttered 3-D maps nearly every scanned cell has a forced neighbour or a sub-scan that
+//   finds one, so longer jumps expanded barely fewer cells (117,000 against 147,000 with 6 on the
+//   slowest default problem) for 2.5 times the work.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -23,6 +37,7 @@
 #include <Eigen/Core>
 
 #include "mpbench/core/params.hpp"
+#include "mpbench/frontend/bucket_queue.hpp"
 #include "mpbench/frontend/frontend.hpp"
 #include "mpbench/map/voxel_map.hpp"
 
@@ -40,6 +55,7 @@ struct GridSearchResult {
   std::vector<Eigen::Vector3i> cells;  // start cell first; collinear runs merged into their ends
   double cost = 0;                     // m; the summed move costs of the optimal grid path
   int64_t expansions = 0;              // cells taken off the open list and expanded
+  int64_t generated = 0;               // successors handed to the open list (relaxations)
 };
 
 // Holds the per-cell arrays between searches, so planning on maps of one size allocates once.
@@ -49,28 +65,27 @@ class GridSearch {
   // search stops after that many expansions, so the outcome does not depend on the machine.
   GridSearchResult search(const VoxelMap& map, const Eigen::Vector3i& start,
                           const Eigen::Vector3i& goal, GridExpansion mode, double time_ms,
-                          int64_t max_expansions, GridHeuristic heuristic = GridHeuristic::octile);
+                          int64_t max_expansions, GridHeuristic heuristic = GridHeuristic::octile,
+                          int max_jump = 1);
+
+  // The open list's bucket width in cells (bucket_queue.hpp). The cost found does not depend on
+  // it, the work does: 1/16 expanded 18 % fewer cells than 1/4 and half as many as 1 on 200
+  // default obstacle maps.
+  void set_bucket_width(double cells) { bucket_width_ = cells; }
 
  private:
-  struct Open {
-    double f, g;
-    int32_t cell;
-  };
   void prepare(const VoxelMap& map, bool project_columns);  // columns: the column heuristic
   void column_distances();  // fills col_dist_ from the goal's column (Dijkstra in 2-D)
-  bool legal(int32_t n, int dir) const;
-  bool has_forced(int32_t n, int dir) const;
-  uint32_t jps_successors(int32_t n, uint32_t arrival_mask) const;
-  int32_t jump(int32_t n, int dir, int32_t goal, int& steps) const;
-  double heuristic(int32_t n) const;
-  void relax(int32_t from, int32_t to, double g, uint32_t arrival_bit, bool keep_ties);
-  void push(int32_t cell, double g);
+  uint32_t blocked_around(int32_t n) const;  // bit k: the neighbour in direction k is blocked
+  uint32_t jps_successors(uint32_t around, uint32_t arrival_mask) const;
+  int32_t jump(int32_t n, uint32_t around, int dir, int32_t goal, int& steps) const;
+  double heuristic(int x, int y, int z) const;  // padded coordinates
+  void relax(int32_t from, int32_t to, const Eigen::Vector3i& xyz, double g, uint32_t arrival_bit,
+             bool keep_ties);
+  void push(int32_t cell, const Eigen::Vector3i& xyz, double g);
 
-  // Linear offsets of the 26 moves on the padded grid, the cells each move sweeps, and the
-  // perpendicular offsets checked for forced neighbours (see grid_search.cpp).
-  std::array<int32_t, 26> off_{};
-  std::array<std::array<int32_t, 8>, 26> box_{}, perp_{};
-  std::array<uint8_t, 26> box_n_{}, perp_n_{};
+  std::array<int32_t, 26> off_{};     // linear offsets of the 26 moves on the padded grid
+  std::array<int32_t, 9> row_off_{};  // the 3 x 3 rows (dy, dz) of a cell's neighbourhood
   // Padded grid: one blocked layer around the map, so neighbour lookups need no bounds tests.
   Eigen::Vector3i pdims_ = Eigen::Vector3i::Zero();
   double resolution_ = 0;
@@ -80,11 +95,17 @@ class GridSearch {
   std::vector<uint8_t> col_done_;  // settled by column_distances()
   std::array<std::vector<int32_t>, 3> col_buckets_;
   bool use_columns_ = false;
-  std::vector<double> g_;
-  std::vector<int32_t> parent_;
-  std::vector<uint32_t> stamp_;    // 2 * run_: open this run; 2 * run_ + 1: closed this run
-  std::vector<uint32_t> arrival_;  // JPS: the directions by which the best g was reached
-  std::vector<Open> heap_;
+  int max_jump_ = 1;
+  double bucket_width_ = 1.0 / 16;
+  // Per cell, in one record so a relaxation touches one cache line.
+  struct Node {
+    double g = 0;
+    int32_t parent = -1;
+    uint32_t stamp = 0;    // 2 * run_: open this run; 2 * run_ + 1: closed this run
+    uint32_t arrival = 0;  // JPS: the directions by which the best g was reached
+  };
+  std::vector<Node> nodes_;
+  BucketQueue queue_;
   uint32_t run_ = 0;
   int32_t goal_ = 0;
   Eigen::Vector3i goal_xyz_ = Eigen::Vector3i::Zero();
@@ -95,7 +116,7 @@ class GridSearch {
 // thread's GridSearch, so the ~20 bytes per cell of search arrays are allocated once per thread
 // and map size, not once per planner: the runner makes a planner per trial, and first-touching
 // 20 MB cost more than the search itself on a default map.
-FrontEndResult plan_on_grid(GridExpansion mode, GridHeuristic heuristic,
+FrontEndResult plan_on_grid(GridExpansion mode, GridHeuristic heuristic, int max_jump,
                             const FrontEndRequest& request);
 
 // The `heuristic` parameter both grid planners declare (choices "column", "octile").
