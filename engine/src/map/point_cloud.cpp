@@ -1,5 +1,6 @@
 #include "mpbench/map/point_cloud.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -217,25 +218,41 @@ Result<Points> read_pcd_file(const std::string& path) {
   return points;
 }
 
-// PCL reads PCD only from files, so uploaded bytes go through a private temporary file.
+// PCL reads PCD only from files, so uploaded bytes go through a private temporary file: an
+// unnamed one (O_TMPFILE, read through /proc/self/fd) where the file system allows, which
+// vanishes with its descriptor even if the process dies mid-parse; else a named one removed on
+// every way out of this function, a throw from the reader (PCL, bad_alloc) included.
 Result<Points> read_pcd_bytes(std::string_view bytes) {
-  const char* dir = std::getenv("TMPDIR");
-  std::string path = std::string(dir && *dir ? dir : "/tmp") + "/mpbench-cloud-XXXXXX";
-  const int fd = ::mkstemp(path.data());
-  if (fd < 0)
-    return Error{"io", std::string("cannot create a temporary file: ") + std::strerror(errno)};
+  const char* dir_env = std::getenv("TMPDIR");
+  const std::string dir = dir_env && *dir_env ? dir_env : "/tmp";
+  std::string path;
+  int fd = ::open(dir.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
+  if (fd >= 0) {
+    path = "/proc/self/fd/" + std::to_string(fd);
+  } else {
+    path = dir + "/mpbench-cloud-XXXXXX";
+    fd = ::mkstemp(path.data());
+    if (fd < 0)
+      return Error{"io", std::string("cannot create a temporary file: ") + std::strerror(errno)};
+  }
+  const bool named = path.rfind("/proc/", 0) != 0;
+  struct Cleanup {
+    int fd;
+    const std::string& path;
+    bool named;
+    ~Cleanup() {
+      ::close(fd);
+      if (named) std::remove(path.c_str());
+    }
+  } cleanup{fd, path, named};
   size_t written = 0;
   while (written < bytes.size()) {
     const ssize_t w = ::write(fd, bytes.data() + written, bytes.size() - written);
     if (w <= 0) break;
     written += static_cast<size_t>(w);
   }
-  ::close(fd);
-  Result<Points> out = written == bytes.size()
-                           ? read_pcd_file(path)
-                           : Result<Points>(Error{"io", "cannot write a temporary file"});
-  std::remove(path.c_str());
-  return out;
+  if (written != bytes.size()) return Error{"io", "cannot write a temporary file"};
+  return read_pcd_file(path);
 }
 
 // ---- PLY -------------------------------------------------------------------------------------

@@ -2,12 +2,21 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
 #include "mpbench/experiment/trial_record.hpp"
 
 namespace mpb::server {
 
 namespace {
+
+// A text cell a spreadsheet would run as a formula (=, +, -, @, or a leading tab/CR) gets a
+// leading apostrophe (OWASP's CSV injection advice): a spec named =HYPERLINK(...) stays text.
+std::string defuse(const std::string& s) {
+  if (!s.empty() && std::string_view("=+-@\t\r").find(s[0]) != std::string_view::npos)
+    return "'" + s;
+  return s;
+}
 
 std::string quote(const std::string& s) {
   if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
@@ -27,7 +36,7 @@ std::string cell(const FlatValue& v) {
     if (!std::isfinite(*d)) return "";
     return nlohmann::json(*d).dump();  // shortest text that reads back as the same double
   }
-  return quote(std::get<std::string>(v));
+  return quote(defuse(std::get<std::string>(v)));  // text only: numbers are never defused
 }
 
 constexpr const char* kLead[] = {"id", "experiment_id", "map_id"};
