@@ -158,6 +158,33 @@ CREATE TABLE api_tokens (
     // (resolved parameters) are interned in json_values. Version-1 rows are rebuilt from their
     // stored lines.
     {"", rebuild_trials_from_lines},
+    // 3: tasks can fail alone (docs/server.md, "Task workers"): state 'failed' and the reason in
+    // `error`. SQLite cannot change a CHECK constraint in place, so the table is rebuilt; trials
+    // keep their task_id (same ids).
+    {R"sql(
+CREATE TABLE trial_tasks_v2 (
+  id             INTEGER PRIMARY KEY AUTOINCREMENT,
+  experiment_id  INTEGER NOT NULL REFERENCES experiments(id) ON DELETE CASCADE,
+  task_index     INTEGER NOT NULL,
+  map_index      INTEGER NOT NULL,
+  problem_index  INTEGER NOT NULL,
+  frontend_index INTEGER NOT NULL,
+  state          TEXT NOT NULL
+                 CHECK (state IN ('queued','running','done','cancelled','failed')),
+  attempts       INTEGER NOT NULL DEFAULT 0,
+  lease_owner    TEXT,
+  lease_expires  TEXT,
+  error          TEXT,
+  UNIQUE (experiment_id, task_index)
+);
+INSERT INTO trial_tasks_v2 (id, experiment_id, task_index, map_index, problem_index,
+                            frontend_index, state, attempts, lease_owner, lease_expires)
+  SELECT id, experiment_id, task_index, map_index, problem_index, frontend_index, state,
+         attempts, lease_owner, lease_expires FROM trial_tasks;
+DROP TABLE trial_tasks;
+ALTER TABLE trial_tasks_v2 RENAME TO trial_tasks;
+CREATE INDEX trial_tasks_state ON trial_tasks(state, experiment_id, task_index);
+)sql", nullptr},
 };
 
 bool has_table(Connection& c, const char* name) {

@@ -6,7 +6,7 @@ namespace {
 
 constexpr const char* kColumns =
     "id, experiment_id, task_index, map_index, problem_index, frontend_index, state, attempts, "
-    "COALESCE(lease_owner, '')";
+    "COALESCE(lease_owner, ''), COALESCE(error, '')";
 
 TaskRow read_row(Statement& st) {
   TaskRow t;
@@ -19,6 +19,7 @@ TaskRow read_row(Statement& st) {
   t.state = st.text(6);
   t.attempts = static_cast<int>(st.int64(7));
   t.lease_owner = st.text(8);
+  t.error = st.text(9);
   return t;
 }
 
@@ -35,6 +36,8 @@ TaskCounts read_counts(Statement& st) {
       n.done = k;
     else if (state == "cancelled")
       n.cancelled = k;
+    else if (state == "failed")
+      n.failed = k;
   }
   return n;
 }
@@ -73,6 +76,34 @@ bool complete_task(Connection& c, int64_t task_id, const std::string& owner) {
                "WHERE id = ? AND state = 'running' AND lease_owner = ?");
   st.bind_all(task_id, owner).run();
   return c.changes() == 1;
+}
+
+bool fail_task(Connection& c, int64_t task_id, const std::string& owner,
+               const std::string& reason) {
+  Statement st(c,
+               "UPDATE trial_tasks SET state = 'failed', error = ?3, lease_owner = NULL, "
+               "lease_expires = NULL WHERE id = ?1 AND state = 'running' AND lease_owner = ?2");
+  st.bind_all(task_id, owner, reason).run();
+  return c.changes() == 1;
+}
+
+bool requeue_task(Connection& c, int64_t task_id, const std::string& owner,
+                  const std::string& reason, bool count_attempt) {
+  Statement st(c,
+               "UPDATE trial_tasks SET state = 'queued', error = ?3, lease_owner = NULL, "
+               "lease_expires = NULL, attempts = MAX(0, attempts - ?4) "
+               "WHERE id = ?1 AND state = 'running' AND lease_owner = ?2");
+  st.bind_all(task_id, owner, reason, int64_t{count_attempt ? 0 : 1}).run();
+  return c.changes() == 1;
+}
+
+std::optional<TaskRow> first_failed_task(Connection& c, int64_t experiment_id) {
+  Statement st(c, std::string("SELECT ") + kColumns +
+                      " FROM trial_tasks WHERE experiment_id = ? AND state = 'failed' "
+                      "ORDER BY task_index LIMIT 1");
+  st.bind(1, experiment_id);
+  if (!st.step()) return std::nullopt;
+  return read_row(st);
 }
 
 int requeue_running(Connection& c) {

@@ -7,7 +7,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -24,10 +30,26 @@ extern char** environ;
 
 namespace mpb::testing_support {
 
+inline double process_rss_mb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string key;
+  while (in >> key) {
+    if (key == "VmRSS:") {
+      double kb = 0;
+      in >> kb;
+      return kb / 1024.0;
+    }
+    std::getline(in, key);
+  }
+  return 0;
+}
+
 class ServerProcess {
  public:
-  // extra: more CLI arguments (e.g. {"--token-file", f}).
-  ServerProcess(const std::string& db, std::vector<std::string> extra = {}, int workers = 2) {
+  // extra: more CLI arguments (e.g. {"--token-file", f}); env: NAME=value pairs added to the
+  // server's environment (e.g. TMPDIR).
+  ServerProcess(const std::string& db, std::vector<std::string> extra = {}, int workers = 2,
+                std::vector<std::string> env = {}) {
     std::vector<std::string> args = {MPBENCH_BINARY, "serve", "--db",      db,
                                      "--port",       "0",     "--workers", std::to_string(workers)};
     args.insert(args.end(), extra.begin(), extra.end());
@@ -40,7 +62,11 @@ class ServerProcess {
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    if (posix_spawn(&pid_, MPBENCH_BINARY, &actions, nullptr, argv.data(), environ) != 0)
+    std::vector<char*> envp;
+    for (auto& e : env) envp.push_back(e.data());
+    for (char** e = environ; *e; ++e) envp.push_back(*e);
+    envp.push_back(nullptr);
+    if (posix_spawn(&pid_, MPBENCH_BINARY, &actions, nullptr, argv.data(), envp.data()) != 0)
       throw std::runtime_error("cannot start " + std::string(MPBENCH_BINARY));
     posix_spawn_file_actions_destroy(&actions);
     close(out[1]);
@@ -58,6 +84,34 @@ class ServerProcess {
   ServerProcess& operator=(const ServerProcess&) = delete;
 
   int port() const { return port_; }
+  pid_t pid() const { return pid_; }
+  // Resident memory of the server process (VmRSS), in MB; its task workers are not counted.
+  double rss_mb() const { return process_rss_mb(pid_); }
+  // The server's child processes (its task workers).
+  std::vector<pid_t> children() const {
+    std::vector<pid_t> out;
+    std::error_code ec;
+    for (const auto& t :
+         std::filesystem::directory_iterator("/proc/" + std::to_string(pid_) + "/task", ec)) {
+      std::ifstream in(t.path() / "children");
+      pid_t p = 0;
+      while (in >> p) out.push_back(p);
+    }
+    return out;
+  }
+  // Waits (up to `seconds`, generous) for the process to exit by itself; its exit status, or -1.
+  int wait_exit(int seconds) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+    while (std::chrono::steady_clock::now() < deadline) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return -1;
+  }
   httplib::Client client() const {
     httplib::Client c("127.0.0.1", port_);
     c.set_read_timeout(60, 0);
@@ -100,6 +154,61 @@ class ServerProcess {
   pid_t pid_ = -1;
   int out_ = -1;
   int port_ = 0;
+};
+
+// A raw TCP connection to 127.0.0.1:port, for clients httplib cannot play (slow, broken, huge).
+class RawSocket {
+ public:
+  explicit RawSocket(int port) {
+    fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (fd_ < 0 || ::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0)
+      throw std::runtime_error("cannot connect to port " + std::to_string(port));
+  }
+  ~RawSocket() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  RawSocket(const RawSocket&) = delete;
+  RawSocket& operator=(const RawSocket&) = delete;
+  bool send(const std::string& bytes) {
+    size_t off = 0;
+    while (off < bytes.size()) {
+      const ssize_t n = ::send(fd_, bytes.data() + off, bytes.size() - off, MSG_NOSIGNAL);
+      if (n <= 0) return false;
+      off += static_cast<size_t>(n);
+    }
+    return true;
+  }
+  // Everything until the server closes (or `seconds` pass: a generous bound, not a timing).
+  std::string read_all(int seconds = 60) {
+    receive_until([] { return false; }, seconds);
+    return std::move(got_);
+  }
+  // Reads until `needle` has arrived (or the server closed, or `seconds` passed).
+  std::string read_until(const std::string& needle, int seconds = 60) {
+    receive_until([&] { return got_.find(needle) != std::string::npos; }, seconds);
+    return got_;
+  }
+  int fd() const { return fd_; }
+
+ private:
+  template <typename Done>
+  void receive_until(Done done, int seconds) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+    while (!done() && std::chrono::steady_clock::now() < deadline) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 100) <= 0) continue;
+      char buf[65536];
+      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) break;
+      got_.append(buf, static_cast<size_t>(n));
+    }
+  }
+  int fd_ = -1;
+  std::string got_;
 };
 
 inline nlohmann::json body_json(const httplib::Result& r) {

@@ -20,11 +20,14 @@
 
 namespace mpb::server {
 
+class HttpServer;
+
 struct App {
   ServerConfig config;
   db::Database& db;
   JobQueue& queue;
   EventHub& events;
+  const HttpServer& http;
   ResponseCache cache;
   std::atomic<bool> stopping{false};
 };
@@ -76,6 +79,13 @@ struct Route {
 };
 const std::vector<Route>& routes();
 void register_routes(httplib::Server& server, App& app);
+// Request limits, run before routing (request_limits.cpp): false = refused, `res` holds the
+// error. Ranges (one, on static files only), body framing, Content-Length against the cap.
+bool check_request(const App& app, httplib::Request& req, httplib::Response& res);
+// Reads a POST body into req.body through httplib's decoding reader, capped at max_body_bytes
+// of decoded bytes; false = refused (413/415/400 in `res`, the connection closes after it).
+bool read_body(const App& app, const httplib::Request& req, httplib::Response& res,
+               const httplib::ContentReader& reader);
 // Bearer-token check, run before routing (and before the body is read).
 httplib::Server::HandlerResponse check_access(const App& app, const httplib::Request& req,
                                               httplib::Response& res);

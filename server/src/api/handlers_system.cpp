@@ -1,8 +1,12 @@
 // Health, planner descriptions, server-sent events and the dashboard's static files.
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <sstream>
 
 #include "app.hpp"
+#include "http_server.hpp"
 #include "mpbench/backend/registry.hpp"
 #include "mpbench/db/tasks.hpp"
 #include "mpbench/frontend/registry.hpp"
@@ -12,12 +16,15 @@
 namespace mpb::server {
 
 void get_health(App& app, const httplib::Request&, httplib::Response& res) {
+  // No file paths here: /api/health stays open under --private (for probes).
   const auto n = app.db.read([](db::Connection& c) { return db::count_all_tasks(c); });
   send_json(res, {{"status", "ok"},
                   {"version", "0.1.0"},
-                  {"db", app.config.db_path},
                   {"workers", app.queue.workers()},
-                  {"queue", {{"queued", n.queued}, {"running", n.running}}}});
+                  {"busy_workers", app.queue.busy()},
+                  {"queue", {{"queued", n.queued}, {"running", n.running}}},
+                  {"connections", app.http.connections()},
+                  {"event_streams", app.events.streams()}});
 }
 
 namespace {
@@ -42,27 +49,22 @@ void get_planners(App&, const httplib::Request&, httplib::Response& res) {
 }
 
 void get_events(App& app, const httplib::Request&, httplib::Response& res) {
-  auto sub = app.events.subscribe();
+  if (app.events.full())
+    throw ApiError(ErrorCode::unavailable,
+                   "the server has " + std::to_string(app.events.streams()) +
+                       " open event streams, its limit (--max-event-streams); retry later");
   res.set_header("Cache-Control", "no-cache");
   res.set_header("X-Accel-Buffering", "no");
-  res.set_chunked_content_provider(
-      "text/event-stream",
-      [&app, sub, first = true](size_t, httplib::DataSink& sink) mutable {
-        if (first) {
-          first = false;
-          const std::string hello = "retry: 2000\n: connected\n\n";
-          return sink.write(hello.data(), hello.size());
-        }
-        if (app.stopping || sub->closed()) return false;
-        auto e = sub->next(std::chrono::milliseconds(10000));
-        // A comment line every 10 s keeps proxies from closing an idle stream and lets us notice
-        // a client that went away.
-        const std::string chunk =
-            e ? "event: " + e->name + "\ndata: " + e->data + "\n\n" : std::string(": ping\n\n");
-        if (app.stopping || (!e && sub->closed())) return false;
-        return sink.write(chunk.data(), chunk.size());
-      },
-      [&app, sub](bool) { app.events.unsubscribe(sub); });
+  // httplib has written the response head when it first asks for content; the socket then goes
+  // to the event hub's writer thread, and this request's thread is free again.
+  res.set_chunked_content_provider("text/event-stream", [&app](size_t, httplib::DataSink&) {
+    const int fd = HttpServer::take_socket();
+    if (fd >= 0 && !app.events.adopt(fd)) {
+      ::shutdown(fd, SHUT_RDWR);  // filled up meanwhile: the client's EventSource retries
+      ::close(fd);
+    }
+    return false;  // nothing more for httplib to write
+  });
 }
 
 void get_static(App& app, const httplib::Request& req, httplib::Response& res) {

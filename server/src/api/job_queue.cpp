@@ -1,8 +1,10 @@
 #include "mpbench/server/job_queue.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include "mpbench/db/experiments.hpp"
@@ -10,28 +12,35 @@
 #include "mpbench/db/stored_maps.hpp"
 #include "mpbench/db/tasks.hpp"
 #include "mpbench/db/trials.hpp"
-#include "mpbench/experiment/map_instance.hpp"
 #include "mpbench/experiment/spec.hpp"
 #include "mpbench/experiment/trial.hpp"
-#include "mpbench/map/mpmap_io.hpp"
 #include "mpbench/server/api_error.hpp"
+#include "task_process.hpp"
+#include "task_protocol.hpp"
 
 namespace mpb::server {
 
-struct JobQueue::MapSlot {
-  std::mutex mutex;  // held while the map is prepared, so it is prepared once
-  std::shared_ptr<const MapInstance> map;
-  std::optional<int64_t> row_id;  // the maps row, when the map could be made
-  uint64_t used = 0;
+// One worker thread's process and what it is running (guarded by `mutex`, so cancel and stop see
+// either the experiment set or the worker seeing their flag: task_process.hpp, arm()).
+struct JobQueue::Worker {
+  explicit Worker(std::vector<std::string> argv) : process(std::move(argv)) {}
+  TaskProcess process;
+  std::mutex mutex;
+  int64_t experiment = 0;  // of the task in flight; 0: idle
+};
+
+// An experiment's spec as stored (sent to workers) and parsed (for its limits).
+struct JobQueue::Job {
+  nlohmann::json spec_json;
+  std::shared_ptr<const ExperimentSpec> spec;
+};
+
+struct JobQueue::Lease {
+  db::TaskRow task;
+  std::string owner;
 };
 
 namespace {
-
-// Maps kept in memory. Tasks are leased in task order, which is map-major, so the workers share
-// a few maps at a time; the bound keeps a paper-scale sweep (1,200 maps) out of memory.
-size_t map_cache_limit(int workers) {
-  return static_cast<size_t>(2 * workers + 2);
-}
 
 // A spec naming stored map files may only use relative paths without "..": the server reads
 // them from its working directory, and a remote user must not make it read files elsewhere.
@@ -49,12 +58,35 @@ std::optional<std::string> unsafe_file(const ExperimentSpec& spec) {
   return std::nullopt;
 }
 
+// maps x problems x front-ends x back-ends, saturating at INT64_MAX.
+int64_t trial_count64(const ExperimentSpec& spec) {
+  int64_t maps = 0;
+  for (const auto& m : spec.maps)
+    if (__builtin_add_overflow(maps, static_cast<int64_t>(std::max(0, m.count)), &maps))
+      return INT64_MAX;
+  int64_t n = maps;
+  for (const int64_t factor :
+       {static_cast<int64_t>(spec.problems_per_map), static_cast<int64_t>(spec.frontends.size()),
+        static_cast<int64_t>(spec.backends.size())})
+    if (__builtin_mul_overflow(n, factor, &n)) return INT64_MAX;
+  return n;
+}
+
+std::string task_name(const db::TaskRow& t, const ExperimentSpec* spec) {
+  std::string frontend = std::to_string(t.frontend_index);
+  if (spec && t.frontend_index >= 0 && t.frontend_index < static_cast<int>(spec->frontends.size()))
+    frontend = spec->frontends[static_cast<size_t>(t.frontend_index)];
+  return "task " + std::to_string(t.task_index) + " (map " + std::to_string(t.map_index) +
+         ", problem " + std::to_string(t.problem_index) + ", " + frontend + ")";
+}
+
 }  // namespace
 
 JobQueue::JobQueue(db::Database& db, EventHub& events, QueueOptions options)
-    : db_(db), events_(events), options_(options) {
+    : db_(db), events_(events), options_(std::move(options)) {
   if (options_.workers <= 0)
     options_.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  options_.tasks.attempts = std::max(1, options_.tasks.attempts);
 }
 
 JobQueue::~JobQueue() {
@@ -62,18 +94,41 @@ JobQueue::~JobQueue() {
 }
 
 void JobQueue::start() {
-  const int requeued = db_.write([](db::Connection& c) { return db::requeue_running(c); });
-  (void)requeued;
+  // A worker process that died makes a write to its pipe fail with EPIPE, not kill the server.
+  ::signal(SIGPIPE, SIG_IGN);
+  db_.write([](db::Connection& c) { return db::requeue_running(c); });
   stop_ = false;
-  for (int i = 0; i < options_.workers; ++i) threads_.emplace_back([this, i] { worker_loop(i); });
+  for (int i = 0; i < options_.workers; ++i)
+    workers_.push_back(std::make_unique<Worker>(options_.worker_command));
+  for (int i = 0; i < options_.workers; ++i)
+    threads_.emplace_back([this, i] { worker_loop(*workers_[static_cast<size_t>(i)], i); });
 }
 
 void JobQueue::stop() {
   stop_ = true;
   wake_.notify_all();
+  kill_running(0);
   for (auto& t : threads_)
     if (t.joinable()) t.join();
   threads_.clear();
+  workers_.clear();
+}
+
+int JobQueue::busy() const {
+  int n = 0;
+  for (const auto& w : workers_) {
+    std::lock_guard<std::mutex> lock(w->mutex);
+    n += w->experiment != 0;
+  }
+  return n;
+}
+
+void JobQueue::kill_running(int64_t experiment_id) {
+  for (auto& w : workers_) {
+    std::lock_guard<std::mutex> lock(w->mutex);
+    if (w->experiment != 0 && (experiment_id == 0 || w->experiment == experiment_id))
+      w->process.kill();
+  }
 }
 
 int64_t JobQueue::submit(const nlohmann::json& body, const std::string& owner) {
@@ -82,7 +137,9 @@ int64_t JobQueue::submit(const nlohmann::json& body, const std::string& owner) {
   const ExperimentSpec& spec = *parsed;
   if (auto bad = unsafe_file(spec)) throw ApiError(ErrorCode::unprocessable, *bad);
   if (auto bad = db::check_stored_maps(db_, spec)) throw ApiError(ErrorCode::unprocessable, *bad);
-  const long long trials = spec.trial_count();
+  // Counted in 64 bits here whatever the spec's own counters do: 42,950 sets of 100,000 maps
+  // must be refused, not wrap to a small number.
+  const int64_t trials = trial_count64(spec);
   if (trials > options_.max_trials)
     throw ApiError(ErrorCode::unprocessable, "the experiment has " + std::to_string(trials) +
                                                  " trials; this server accepts at most " +
@@ -121,6 +178,9 @@ void JobQueue::cancel(int64_t experiment_id) {
     db::cancel_tasks(c, experiment_id);
     db::set_experiment_status(c, experiment_id, "cancelled");
   });
+  // After the tasks are marked: a worker that leased one earlier either sees it cancelled when
+  // it checks, or is listed here and killed (run_one).
+  kill_running(experiment_id);
   publish_experiment(experiment_id);
   forget(experiment_id);
 }
@@ -129,17 +189,19 @@ void JobQueue::remove(int64_t experiment_id) {
   const bool gone =
       db_.write([&](db::Connection& c) { return db::delete_experiment(c, experiment_id); });
   if (!gone) throw ApiError(ErrorCode::not_found, "no experiment " + std::to_string(experiment_id));
+  kill_running(experiment_id);
   forget(experiment_id);
 }
 
-void JobQueue::worker_loop(int index) {
+void JobQueue::worker_loop(Worker& worker, int index) {
   const std::string owner = std::to_string(::getpid()) + ":" + std::to_string(index);
   while (!stop_) {
     bool worked = false;
     try {
-      worked = run_one(owner);
-    } catch (const std::exception&) {
+      worked = run_one(worker, owner);
+    } catch (const std::exception& e) {
       // A database error outside a task (e.g. the disk is full): back off and retry.
+      std::fprintf(stderr, "mpbench serve: job queue: %s\n", e.what());
       worked = false;
     }
     if (!worked) {
@@ -150,7 +212,13 @@ void JobQueue::worker_loop(int index) {
   }
 }
 
-bool JobQueue::run_one(const std::string& owner) {
+double JobQueue::cpu_limit_s(const ExperimentSpec& spec) const {
+  if (options_.tasks.stage_cpu_s <= 0) return 0;
+  const double budget_s = spec.budget.iterations ? 0.0 : spec.budget.time_ms / 1000.0;
+  return budget_s + options_.tasks.stage_cpu_s * static_cast<double>(1 + spec.backends.size());
+}
+
+bool JobQueue::run_one(Worker& worker, const std::string& owner) {
   bool became_running = false;
   auto task = db_.write([&](db::Connection& c) {
     auto t = db::lease_task(c, owner, options_.lease_seconds);
@@ -164,142 +232,207 @@ bool JobQueue::run_one(const std::string& owner) {
     return t;
   });
   if (!task) return false;
+  const Lease lease{*task, owner};
   const int64_t exp = task->experiment_id;
   if (became_running) publish_experiment(exp);
-  bool finished = false;
-  try {
-    auto spec = spec_for(exp);
-    if (!spec) return true;  // deleted meanwhile
-    auto slot = map_for(exp, *spec, task->map_index);
-    const std::optional<int64_t> map_row = slot->row_id;
-    const TaskKey key{task->map_index, task->problem_index, task->frontend_index};
-    auto results = run_trial(*spec, *slot->map, key);
-    db_.write([&](db::Connection& c) {
-      if (!db::complete_task(c, task->id, owner)) return;  // cancelled or deleted: drop it
-      for (const auto& r : results) {
-        auto id = db::insert_trial(c, exp, task->id, map_row, r.record);
-        if (id) db::put_trajectory(c, *id, artifacts_to_json(r.artifacts));
-      }
-      const auto n = db::count_tasks(c, exp);
-      if (n.queued == 0 && n.running == 0) {
-        auto e = db::get_experiment(c, exp);
-        if (e && !db::is_final_status(e->status)) {
-          db::set_experiment_status(c, exp, "done");
-          finished = true;
-        }
-      }
-    });
-  } catch (const std::exception& ex) {
-    // An engine or database failure inside a task is a bug, not a planning failure (those are
-    // statuses in the lines): fail the experiment loudly rather than retry forever.
-    db_.write([&](db::Connection& c) {
-      db::cancel_tasks(c, exp);
-      auto e = db::get_experiment(c, exp);
-      if (e && !db::is_final_status(e->status))
-        db::set_experiment_status(c, exp, "failed", std::string(ex.what()));
-    });
-    publish_experiment(exp);
-    forget(exp);
+  auto job = job_for(exp);
+  if (!job) return true;  // deleted meanwhile (its tasks went with it)
+
+  {
+    std::lock_guard<std::mutex> lock(worker.mutex);
+    worker.experiment = exp;
+    worker.process.arm();
+  }
+  struct Idle {
+    Worker& w;
+    ~Idle() {
+      std::lock_guard<std::mutex> lock(w.mutex);
+      w.experiment = 0;
+    }
+  } idle{worker};
+  // Cancelled, deleted or stopping since the lease: cancel() and stop() flag first, then look
+  // for workers, so checking after arm() leaves no gap.
+  const auto now = db_.read([&](db::Connection& c) { return db::get_task(c, task->id); });
+  if (stop_ || !now || now->state != "running" || now->lease_owner != owner) {
+    if (stop_)
+      db_.write([&](db::Connection& c) { db::requeue_task(c, task->id, owner, "", false); });
     return true;
   }
+
+  const double cpu_s = cpu_limit_s(*job->spec);
+  nlohmann::json request = {{"experiment", exp},
+                            {"map_index", task->map_index},
+                            {"problem_index", task->problem_index},
+                            {"frontend_index", task->frontend_index},
+                            {"cpu_limit_s", cpu_s}};
+  if (!worker.process.knows(exp)) request["spec"] = job->spec_json;
+  if (auto why = given_up_map(exp, task->map_index)) request["map_error"] = *why;
+  const std::chrono::duration<double> wall(cpu_s > 0 ? options_.tasks.wall_per_cpu * cpu_s
+                                                     : 86400.0);
+
+  const TaskOutcome out = worker.process.run(request, wall);
+  switch (out.kind) {
+    case TaskOutcome::Kind::answered:
+      worker.process.learned(exp);
+      if (out.response.value("ok", false)) {
+        commit(lease, out.response);
+      } else {
+        // The engine threw: deterministic, so not retried.
+        settle_failure(lease, false, out.response.value("error", std::string("engine error")),
+                       true);
+      }
+      return true;
+    case TaskOutcome::Kind::killed:
+      // Cancelled or deleted (the row says so already), or the server is stopping.
+      if (stop_)
+        db_.write([&](db::Connection& c) { db::requeue_task(c, task->id, owner, "", false); });
+      return true;
+    case TaskOutcome::Kind::no_worker:
+      std::fprintf(stderr, "mpbench serve: job queue: %s\n", out.reason.c_str());
+      db_.write(
+          [&](db::Connection& c) { db::requeue_task(c, task->id, owner, out.reason, false); });
+      return false;  // back off
+    case TaskOutcome::Kind::died:
+    case TaskOutcome::Kind::timed_out:
+      if (out.over_cpu_limit) {
+        // CPU time does not depend on the machine's load: another attempt would use it up too.
+        char limit[32];
+        std::snprintf(limit, sizeof limit, "%.3g", cpu_s);
+        settle_failure(lease, out.preparing_map,
+                       std::string("it used up its CPU time limit of ") + limit +
+                           " s (the front-end budget plus --task-stage-cpu-s per stage)",
+                       true);
+      } else {
+        settle_failure(lease, out.preparing_map, out.reason, false);
+      }
+      return true;
+  }
+  return true;
+}
+
+void JobQueue::settle_failure(const Lease& lease, bool preparing_map, const std::string& why,
+                              bool final) {
+  const db::TaskRow& t = lease.task;
+  const int64_t exp = t.experiment_id;
+  if (preparing_map) {
+    // The map, not the task, killed the worker: once it has done so max_attempts times its
+    // trials fail at stage "map" with the reason (like a map that could not be made).
+    {
+      std::lock_guard<std::mutex> lock(cache_mutex_);
+      auto& [count, reason] = map_deaths_[{exp, t.map_index}];
+      ++count;
+      reason = why;
+    }
+    db_.write([&](db::Connection& c) { db::requeue_task(c, t.id, lease.owner, why, false); });
+    return;
+  }
+  const bool last = final || t.attempts >= options_.tasks.attempts;
+  bool finished = false;
+  db_.write([&](db::Connection& c) {
+    if (!last) {
+      db::requeue_task(c, t.id, lease.owner, why, true);
+      return;
+    }
+    const std::string reason = final ? why
+                                     : why + " (attempt " + std::to_string(t.attempts) + " of " +
+                                           std::to_string(options_.tasks.attempts) + ")";
+    if (db::fail_task(c, t.id, lease.owner, reason)) finished = finish_if_complete(c, exp);
+  });
+  if (last) publish_progress(exp, finished);
+  if (finished) {
+    publish_experiment(exp);
+    forget(exp);
+  }
+}
+
+void JobQueue::commit(const Lease& lease, const nlohmann::json& response) {
+  const db::TaskRow& t = lease.task;
+  const int64_t exp = t.experiment_id;
+  std::optional<StoredMapReport> report;
+  if (const auto it = response.find("map"); it != response.end() && it->is_object())
+    report = parse_map_report(*it);
+  const std::string uid = response.value("map_uid", std::string());
+  // Each trial's result line back into its typed record (the same table wrote it).
+  std::vector<std::pair<TrialRecord, const nlohmann::json*>> trials;
+  for (const auto& r : response.at("results")) {
+    auto record = trial_record_from_json(r.at("line"));
+    if (!record) {
+      settle_failure(lease, false, "a result line did not read back: " + record.error().message,
+                     true);
+      return;
+    }
+    trials.emplace_back(std::move(*record), &r.at("artifacts"));
+  }
+  bool finished = false;
+  db_.write([&](db::Connection& c) {
+    if (!db::complete_task(c, t.id, lease.owner)) return;  // cancelled or deleted: drop it
+    std::optional<int64_t> map_row;
+    if (report) {
+      map_row = db::find_map_id(c, report->row.uid);
+      if (!map_row) map_row = db::upsert_map(c, report->row);
+      for (auto& p : report->problems) {
+        p.map_id = *map_row;
+        db::put_problem(c, exp, p);
+      }
+    } else if (!uid.empty()) {
+      map_row = db::find_map_id(c, uid);
+    }
+    for (const auto& [record, artifacts] : trials) {
+      auto id = db::insert_trial(c, exp, t.id, map_row, record);
+      if (id) db::put_trajectory(c, *id, *artifacts);
+    }
+    finished = finish_if_complete(c, exp);
+  });
   publish_progress(exp, finished);
   if (finished) {
     publish_experiment(exp);
     forget(exp);
   }
+}
+
+bool JobQueue::finish_if_complete(db::Connection& c, int64_t experiment_id) {
+  const auto n = db::count_tasks(c, experiment_id);
+  if (n.queued != 0 || n.running != 0) return false;
+  auto e = db::get_experiment(c, experiment_id);
+  if (!e || db::is_final_status(e->status)) return false;
+  if (n.failed == 0) {
+    db::set_experiment_status(c, experiment_id, "done");
+    return true;
+  }
+  // The other tasks' trials are stored; the experiment says it is incomplete and why.
+  const auto first = db::first_failed_task(c, experiment_id);
+  auto parsed = parse_experiment_spec(e->spec);
+  std::string message =
+      std::to_string(n.failed) + " of " + std::to_string(n.total()) + " tasks failed";
+  if (first)
+    message += "; first, " + task_name(*first, parsed ? &*parsed : nullptr) + ": " + first->error;
+  db::set_experiment_status(c, experiment_id, "failed", message);
   return true;
 }
 
-std::shared_ptr<const ExperimentSpec> JobQueue::spec_for(int64_t experiment_id) {
+std::shared_ptr<const JobQueue::Job> JobQueue::job_for(int64_t experiment_id) {
   {
     std::lock_guard<std::mutex> lock(cache_mutex_);
-    if (auto it = specs_.find(experiment_id); it != specs_.end()) return it->second;
+    if (auto it = jobs_.find(experiment_id); it != jobs_.end()) return it->second;
   }
   auto row = db_.read([&](db::Connection& c) { return db::get_experiment(c, experiment_id); });
   if (!row) return nullptr;
   auto parsed = parse_experiment_spec(row->spec);
   if (!parsed) throw std::runtime_error("stored spec no longer parses: " + parsed.error().message);
-  auto spec = std::make_shared<const ExperimentSpec>(std::move(*parsed));
+  auto job = std::make_shared<Job>();
+  job->spec_json = row->spec;
+  job->spec = std::make_shared<const ExperimentSpec>(std::move(*parsed));
   std::lock_guard<std::mutex> lock(cache_mutex_);
-  specs_[experiment_id] = spec;
-  return spec;
+  jobs_[experiment_id] = job;
+  return job;
 }
 
-std::shared_ptr<JobQueue::MapSlot> JobQueue::map_for(int64_t experiment_id,
-                                                     const ExperimentSpec& spec, int map_index) {
-  std::shared_ptr<MapSlot> slot;
-  {
-    std::lock_guard<std::mutex> lock(cache_mutex_);
-    auto& s = maps_[{experiment_id, map_index}];
-    if (!s) s = std::make_shared<MapSlot>();
-    s->used = ++map_clock_;
-    slot = s;
-    while (maps_.size() > map_cache_limit(options_.workers)) {
-      auto oldest = std::min_element(maps_.begin(), maps_.end(), [](const auto& a, const auto& b) {
-        return a.second->used < b.second->used;
-      });
-      maps_.erase(oldest);  // a worker still using it holds its own shared_ptr
-    }
-  }
-  std::lock_guard<std::mutex> lock(slot->mutex);
-  if (!slot->map) {
-    auto made = prepare_map(spec, map_index, db::stored_map_loader(db_));
-    auto map = made ? std::make_shared<const MapInstance>(std::move(*made))
-                    : std::make_shared<const MapInstance>(
-                          unavailable_map(spec, map_index, made.error().message));
-    if (map->error.empty()) {
-      store_map(experiment_id, *map);
-      slot->row_id = db_.read([&](db::Connection& c) { return db::find_map_id(c, map->id); });
-    }
-    slot->map = std::move(map);
-  }
-  return slot;
-}
-
-void JobQueue::store_map(int64_t experiment_id, const MapInstance& map) {
-  const bool stored =
-      db_.read([&](db::Connection& c) { return db::find_map_id(c, map.id).has_value(); });
-  db::MapRow row;
-  if (!stored) {
-    row.uid = map.id;
-    row.kind = map.record.kind;
-    row.params = map.record.params;
-    row.seed = static_cast<int64_t>(map.record.seed);
-    const auto& g = map.planning;
-    for (int k = 0; k < 3; ++k) {
-      row.origin[k] = g.origin()[k];
-      row.size[k] = g.size()[k];
-      row.dims[k] = g.dims()[k];
-    }
-    row.resolution = g.resolution();
-    row.encoding = "mpmap";
-    row.data = encode_mpmap(g);  // encoded outside the write lock
-    row.ecs = db::EcsRow{map.ecs.density,
-                         map.ecs.clutter,
-                         map.ecs.structure,
-                         map.ecs.radius,
-                         static_cast<int64_t>(map.ecs.cells),
-                         static_cast<int64_t>(map.ecs.occupied)};
-  }
-  db_.write([&](db::Connection& c) {
-    int64_t id = 0;
-    if (stored) {
-      id = db::find_map_id(c, map.id).value_or(0);
-    } else {
-      id = db::upsert_map(c, row);
-    }
-    for (size_t p = 0; p < map.problems.size(); ++p) {
-      db::ProblemRow pr;
-      pr.map_id = id;
-      pr.map_index = map.index;
-      pr.problem_index = static_cast<int>(p);
-      for (int k = 0; k < 3; ++k) {
-        pr.start[k] = map.problems[p].start[k];
-        pr.goal[k] = map.problems[p].goal[k];
-      }
-      db::put_problem(c, experiment_id, pr);
-    }
-  });
+std::optional<std::string> JobQueue::given_up_map(int64_t experiment_id, int map_index) {
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  auto it = map_deaths_.find({experiment_id, map_index});
+  if (it == map_deaths_.end() || it->second.first < options_.tasks.attempts) return std::nullopt;
+  return "preparing this map ended its task worker " + std::to_string(it->second.first) +
+         " times; last: " + it->second.second;
 }
 
 void JobQueue::publish_progress(int64_t experiment_id, bool force) {
@@ -329,10 +462,10 @@ void JobQueue::publish_experiment(int64_t experiment_id) {
 
 void JobQueue::forget(int64_t experiment_id) {
   std::lock_guard<std::mutex> lock(cache_mutex_);
-  specs_.erase(experiment_id);
+  jobs_.erase(experiment_id);
   last_progress_.erase(experiment_id);
-  for (auto it = maps_.begin(); it != maps_.end();)
-    it = it->first.first == experiment_id ? maps_.erase(it) : std::next(it);
+  for (auto it = map_deaths_.begin(); it != map_deaths_.end();)
+    it = it->first.first == experiment_id ? map_deaths_.erase(it) : std::next(it);
 }
 
 }  // namespace mpb::server

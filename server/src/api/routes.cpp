@@ -3,6 +3,7 @@
 #include <regex>
 
 #include "app.hpp"
+#include "http_server.hpp"
 
 namespace mpb::server {
 
@@ -103,12 +104,17 @@ void register_routes(httplib::Server& server, App& app) {
       guarded(app, h, req, res);
     };
     const std::string m = r.method;
-    if (m == "GET")
+    if (m == "GET") {
       server.Get(pattern, wrapped);
-    else if (m == "POST")
-      server.Post(pattern, wrapped);
-    else if (m == "DELETE")
+    } else if (m == "POST") {
+      // Read through a content reader, so the body cap counts decoded bytes (request_limits.cpp).
+      server.Post(pattern, [&app, h](const httplib::Request& req, httplib::Response& res,
+                                     const httplib::ContentReader& reader) {
+        if (read_body(app, req, res, reader)) guarded(app, h, req, res);
+      });
+    } else if (m == "DELETE") {
       server.Delete(pattern, wrapped);
+    }
   }
   // Everything else that is a GET: the dashboard's files (registered last, so /api wins).
   server.Get(R"(/.*)", [&app](const httplib::Request& req, httplib::Response& res) {
@@ -121,12 +127,16 @@ void register_routes(httplib::Server& server, App& app) {
     // for a big /api/ecs. Responses go out uncompressed instead (a proxy in front of a shared
     // server may compress). The request object httplib hands us is its own non-const local, so
     // dropping the header here is well defined.
-    const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
+    auto& request = const_cast<httplib::Request&>(req);
+    request.headers.erase("Accept-Encoding");
+    if (!check_request(app, request, res)) return httplib::Server::HandlerResponse::Handled;
     return check_access(app, req, res);
   });
   // httplib calls this for every status >= 400, including ours: fill only empty bodies (its own
   // 404s for unknown routes, 413 for oversized bodies, 400 for unparsable requests).
   server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    // A body cut off at the raw-byte cap reaches httplib's own reader as a failed read (400).
+    if (HttpServer::body_over_limit()) res.status = 413;
     if (!res.body.empty()) return;
     const ErrorCode code = code_for_status(res.status);
     std::string message;

@@ -3,34 +3,56 @@
 #include <stdexcept>
 
 #include "app.hpp"
+#include "http_server.hpp"
 
 namespace mpb::server {
+
+namespace {
+
+QueueOptions queue_options(const ServerConfig& c) {
+  QueueOptions q;
+  q.workers = c.workers;
+  q.lease_seconds = c.lease_seconds;
+  q.max_trials = c.max_trials;
+  q.tasks = c.tasks;
+  q.worker_command = {c.task_worker_exe,
+                      "worker",
+                      "--db",
+                      c.db_path,
+                      "--memory-mb",
+                      std::to_string(c.tasks.memory_mb),
+                      "--nice",
+                      std::to_string(c.tasks.nice)};
+  return q;
+}
+
+EventHubOptions event_options(const ServerConfig& c) {
+  EventHubOptions o;
+  o.max_streams = c.max_event_streams;
+  return o;
+}
+
+}  // namespace
 
 struct Server::Impl {
   explicit Impl(ServerConfig c)
       : db(c.db_path),
-        queue(db, events, QueueOptions{c.workers, c.lease_seconds, c.max_trials}),
-        app{std::move(c), db, queue, events, ResponseCache(1024), {}} {}
+        events(event_options(c)),
+        queue(db, events, queue_options(c)),
+        http(c.http),
+        app{std::move(c), db, queue, events, http, ResponseCache(1024), {}} {}
 
   db::Database db;
   EventHub events;
   JobQueue queue;
+  HttpServer http;
   App app;
-  httplib::Server http;
   std::mutex stop_mutex;
   bool stopped = false;
 };
 
 Server::Server(ServerConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {
-  auto& http = impl_->http;
-  const int threads = std::max(4, impl_->app.config.http_threads);
-  http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
-  http.set_payload_max_length(impl_->app.config.max_body_bytes);
-  http.set_keep_alive_max_count(1000);
-  // httplib writes headers and body separately; with Nagle's algorithm a small response then
-  // waits for the client's delayed ACK (~40 ms). Latency matters more than packet count here.
-  http.set_tcp_nodelay(true);
-  register_routes(http, impl_->app);
+  register_routes(impl_->http, impl_->app);
 }
 
 Server::~Server() {
@@ -39,12 +61,7 @@ Server::~Server() {
 
 int Server::bind() {
   const auto& c = impl_->app.config;
-  int port = c.port;
-  if (port == 0) {
-    port = impl_->http.bind_to_any_port(c.host);
-  } else if (!impl_->http.bind_to_port(c.host, port)) {
-    port = -1;
-  }
+  const int port = impl_->http.bind(c.host, c.port);
   if (port < 0)
     throw std::runtime_error("cannot listen on " + c.host + ":" + std::to_string(c.port) +
                              " (address in use or not available)");
@@ -53,7 +70,7 @@ int Server::bind() {
 }
 
 void Server::run() {
-  impl_->http.listen_after_bind();
+  impl_->http.run();
 }
 
 void Server::stop() {

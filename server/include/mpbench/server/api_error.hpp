@@ -7,14 +7,19 @@
 namespace mpb::server {
 
 enum class ErrorCode {
-  bad_request,        // 400: malformed JSON, bad query parameter
-  unauthorized,       // 401: missing or wrong bearer token
-  forbidden,          // 403
-  not_found,          // 404
-  conflict,           // 409: e.g. cancelling a finished experiment
-  payload_too_large,  // 413
-  unprocessable,      // 422: parses but is refused (bad spec, garbage point cloud)
-  internal,           // 500
+  bad_request,            // 400: malformed JSON, bad query parameter
+  unauthorized,           // 401: missing or wrong bearer token
+  forbidden,              // 403
+  not_found,              // 404
+  request_timeout,        // 408: the request head did not arrive in time
+  conflict,               // 409: e.g. cancelling a finished experiment
+  payload_too_large,      // 413: body above --max-body-mb (after decoding)
+  unsupported_media,      // 415: a body the server does not take (multipart, unknown encoding)
+  range_not_satisfiable,  // 416: more than one byte range, or a range past the end
+  unprocessable,          // 422: parses but is refused (bad spec, garbage point cloud)
+  headers_too_large,      // 431
+  internal,               // 500
+  unavailable,            // 503: at a capacity limit (connections, event streams); retry later
 };
 
 struct ApiError : std::runtime_error {

@@ -1,13 +1,16 @@
 #pragma once
 // The persistent job queue: experiments are stored with their tasks in the database; worker
-// threads lease tasks, run them through the engine (prepare_map, run_trial) and commit each
-// task's trials, artifacts and done state in one transaction. See docs/server.md, "Queue".
+// threads lease tasks, hand each to a task worker process (prepare_map, run_trial in a process of
+// its own) and commit the task's trials, artifacts and done state in one transaction. A task
+// that crashes or hangs its process fails alone. See docs/server.md, "Queue" and "Task workers".
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -15,11 +18,11 @@
 #include <nlohmann/json.hpp>
 
 #include "mpbench/db/database.hpp"
+#include "mpbench/server/config.hpp"
 #include "mpbench/server/event_hub.hpp"
 
 namespace mpb {
 struct ExperimentSpec;
-struct MapInstance;
 }  // namespace mpb
 
 namespace mpb::server {
@@ -28,6 +31,13 @@ struct QueueOptions {
   int workers = 1;
   int lease_seconds = 3600;
   long long max_trials = 1000000;
+  // A task whose worker process dies (crash, memory) is re-run; after `tasks.attempts` it is
+  // failed with the reason, and a map whose preparation kills a worker that often is given up.
+  // A task may use its front-end's wall budget plus `tasks.stage_cpu_s` CPU seconds per stage
+  // (the map's preparation and the front-end, then each back-end with its simulation).
+  TaskLimits tasks;
+  // argv of a task worker process (`mpbench worker --db FILE ...`).
+  std::vector<std::string> worker_command;
 };
 
 class JobQueue {
@@ -37,27 +47,37 @@ class JobQueue {
 
   // Re-queues tasks a crash left running, then starts the workers.
   void start();
-  // Stops after the tasks in flight (their results are committed).
+  // Stops the tasks in flight at once (their worker processes are killed; the tasks go back to
+  // queued and run again on the next start) and joins the workers.
   void stop();
 
   // Parses and stores a spec, expands its tasks (one transaction); returns the experiment id.
   // Throws ApiError(unprocessable) with the parser's message for a bad spec.
   int64_t submit(const nlohmann::json& spec, const std::string& owner);
-  // Cancels the remaining tasks; throws ApiError(not_found / conflict).
+  // Cancels the remaining tasks and kills the running ones; throws ApiError(not_found/conflict).
   void cancel(int64_t experiment_id);
   void remove(int64_t experiment_id);
 
   int workers() const { return options_.workers; }
+  // Workers running a task now (for /api/health).
+  int busy() const;
 
  private:
-  struct MapSlot;
-  void worker_loop(int index);
-  bool run_one(const std::string& owner);
-  std::shared_ptr<const ExperimentSpec> spec_for(int64_t experiment_id);
-  // The map's slot, prepared (and stored in the database) on first use.
-  std::shared_ptr<MapSlot> map_for(int64_t experiment_id, const ExperimentSpec& spec,
-                                   int map_index);
-  void store_map(int64_t experiment_id, const MapInstance& map);
+  struct Worker;
+  struct Job;
+  struct Lease;
+  void worker_loop(Worker& worker, int index);
+  bool run_one(Worker& worker, const std::string& owner);
+  void commit(const Lease& lease, const nlohmann::json& response);
+  // A task whose worker died, timed out or threw: re-run, or failed when `final` (no retry can
+  // help) or out of attempts. A death while preparing a map counts against the map instead.
+  void settle_failure(const Lease& lease, bool preparing_map, const std::string& why, bool final);
+  // The experiment's final status once nothing is queued or running; true when it changed.
+  bool finish_if_complete(db::Connection& c, int64_t experiment_id);
+  std::shared_ptr<const Job> job_for(int64_t experiment_id);
+  std::optional<std::string> given_up_map(int64_t experiment_id, int map_index);
+  void kill_running(int64_t experiment_id);  // 0: every experiment
+  double cpu_limit_s(const ExperimentSpec& spec) const;
   void publish_progress(int64_t experiment_id, bool force);
   void publish_experiment(int64_t experiment_id);
   void forget(int64_t experiment_id);
@@ -65,15 +85,15 @@ class JobQueue {
   db::Database& db_;
   EventHub& events_;
   QueueOptions options_;
+  std::vector<std::unique_ptr<Worker>> workers_;
   std::vector<std::thread> threads_;
   std::atomic<bool> stop_{false};
   std::mutex wake_mutex_;
   std::condition_variable wake_;
 
   std::mutex cache_mutex_;
-  std::map<int64_t, std::shared_ptr<const ExperimentSpec>> specs_;
-  std::map<std::pair<int64_t, int>, std::shared_ptr<MapSlot>> maps_;
-  uint64_t map_clock_ = 0;  // LRU stamp for maps_
+  std::map<int64_t, std::shared_ptr<const Job>> jobs_;
+  std::map<std::pair<int64_t, int>, std::pair<int, std::string>> map_deaths_;  // count, reason
   std::map<int64_t, std::chrono::steady_clock::time_point> last_progress_;
 };
 
