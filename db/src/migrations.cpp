@@ -184,7 +184,7 @@ INSERT INTO trial_tasks_v2 (id, experiment_id, task_index, map_index, problem_in
 DROP TABLE trial_tasks;
 ALTER TABLE trial_tasks_v2 RENAME TO trial_tasks;
 CREATE INDEX trial_tasks_state ON trial_tasks(state, experiment_id, task_index);
-)sql", nullptr},
+)sql"},
 };
 
 bool has_table(Connection& c, const char* name) {

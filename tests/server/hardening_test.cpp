@@ -45,6 +45,22 @@ std::string largest_static_file() {
                                                                                     : "/index.html";
 }
 
+// `head -c N /dev/zero | gzip`: a small body that inflates to N bytes.
+std::string gzip_of_zeros(size_t n) {
+  const std::string cmd = "head -c " + std::to_string(n) + " /dev/zero | gzip -1 -c";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(cmd.c_str(), "r"), ::pclose);
+  std::string out;
+  char buf[65536];
+  size_t got = 0;
+  while (pipe && (got = std::fread(buf, 1, sizeof buf, pipe.get())) > 0) out.append(buf, got);
+  return out;
+}
+
+std::string post_head(const std::string& path, const std::string& extra_headers) {
+  return "POST " + path + " HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n" +
+         extra_headers + "\r\n";
+}
+
 TEST(Hardening, MultiRangeRequestsAreRefusedWithoutAToken) {
   TempDir dir;
   const std::string tokens = dir.file("tokens");
@@ -71,22 +87,6 @@ TEST(Hardening, MultiRangeRequestsAreRefusedWithoutAToken) {
   ASSERT_TRUE(api);
   EXPECT_EQ(api->status, 200);
   EXPECT_EQ(json::parse(api->body)["status"], "ok");
-}
-
-// `head -c N /dev/zero | gzip`: a small body that inflates to N bytes.
-std::string gzip_of_zeros(size_t n) {
-  const std::string cmd = "head -c " + std::to_string(n) + " /dev/zero | gzip -1 -c";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(cmd.c_str(), "r"), ::pclose);
-  std::string out;
-  char buf[65536];
-  size_t got = 0;
-  while (pipe && (got = std::fread(buf, 1, sizeof buf, pipe.get())) > 0) out.append(buf, got);
-  return out;
-}
-
-std::string post_head(const std::string& path, const std::string& extra_headers) {
-  return "POST " + path + " HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n" +
-         extra_headers + "\r\n";
 }
 
 TEST(Hardening, BodyCapHoldsForChunkedGzipAndHugeLengths) {
@@ -145,6 +145,25 @@ TEST(Hardening, BodyCapHoldsForChunkedGzipAndHugeLengths) {
                      gz));
   const std::string r = s.read_all();
   EXPECT_EQ(status_of(r), 202) << r.substr(0, 300);
+}
+
+TEST(Hardening, ABodyRefusedUnreadIsNotTakenForTheNextRequest) {
+  TempDir dir;
+  const std::string tokens = dir.file("tokens");
+  std::ofstream(tokens) << "s3cret\n";
+  ServerProcess server(dir.file("n.db"), {"--token-file", tokens});
+  RawSocket s(server.port());
+  const std::string body = "{\"name\":\"x\"}\r\n\r\nGET /api/nothing HTTP/1.1\r\n\r\n";
+  // No token: 401 before the body is read; then the same connection asks for /api/health.
+  ASSERT_TRUE(s.send(
+      post_head("/api/experiments", "Content-Length: " + std::to_string(body.size()) + "\r\n") +
+      body + "GET /api/health HTTP/1.1\r\nHost: x\r\n\r\n"));
+  const std::string r = s.read_all();
+  EXPECT_EQ(status_of(r), 401) << r;
+  EXPECT_NE(r.find("Connection: close"), std::string::npos) << r;
+  EXPECT_EQ(r.find("HTTP/1.1 404"), std::string::npos) << "the body was read as a request: " << r;
+  EXPECT_EQ(r.find("HTTP/1.1 400"), std::string::npos) << r;
+  expect_healthy(server, "after a refused body");
 }
 
 TEST(Hardening, FailedUploadsLeaveNoTemporaryFile) {

@@ -179,7 +179,8 @@ TEST(Maps, ExperimentsRunOnMapsStoredInTheDatabase) {
     EXPECT_TRUE(t["frontend_success"].get<bool>()) << t.dump();
   }
   EXPECT_EQ(linked, (std::set<int64_t>{maze_id, real_id}));
-  EXPECT_EQ(trials.back()["map_kind"], "real");
+  for (const auto& t : trials)  // workers commit in any order: check by the linked map
+    EXPECT_EQ(t["map_kind"], t["map_id"] == real_id ? "real" : "maze") << t.dump();
   EXPECT_EQ(count(db, "maps"), maps_before);
 
   spec["maps"][0]["ids"] = {maze_id, 999};

@@ -70,7 +70,8 @@ TEST(TaskWorkers, CancelStopsTheRunningTaskAndTheNextExperimentRuns) {
 
 TEST(TaskWorkers, ATaskPastItsCpuLimitFailsAloneAndTheOthersFinish) {
   TempDir dir;
-  ServerProcess server(dir.file("cpu.db"), {"--task-stage-cpu-s", "1"}, 1);
+  // Nice 0: on a loaded machine a niced worker would take minutes for its 2 CPU seconds.
+  ServerProcess server(dir.file("cpu.db"), {"--task-stage-cpu-s", "1", "--task-nice", "0"}, 1);
   auto c = server.client();
   json spec = testing_support::small_spec("cpu", 1, 1);
   spec["frontends"] = {"jps", "rrtstar"};  // jps: done in milliseconds; rrtstar: endless

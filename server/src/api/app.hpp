@@ -82,6 +82,10 @@ void register_routes(httplib::Server& server, App& app);
 // Request limits, run before routing (request_limits.cpp): false = refused, `res` holds the
 // error. Ranges (one, on static files only), body framing, Content-Length against the cap.
 bool check_request(const App& app, httplib::Request& req, httplib::Response& res);
+// The connection closes after this response ("Connection: close" tells the client so): for
+// answers given without reading the request's body, which would otherwise read as the next request.
+void close_after(httplib::Response& res);
+bool has_body(const httplib::Request& req);
 // Reads a POST body into req.body through httplib's decoding reader, capped at max_body_bytes
 // of decoded bytes; false = refused (413/415/400 in `res`, the connection closes after it).
 bool read_body(const App& app, const httplib::Request& req, httplib::Response& res,

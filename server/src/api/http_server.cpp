@@ -4,6 +4,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
+#include <strings.h>
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
 #include <sys/socket.h>
@@ -18,6 +19,7 @@
 #include <cstring>
 #include <deque>
 #include <mutex>
+#include <string_view>
 #include <thread>
 #include <unordered_map>
 #include <vector>
@@ -75,6 +77,32 @@ void send_error(int fd, int status, const char* reason, const std::string& messa
       "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
       "\r\nConnection: close\r\n\r\n" + body;
   (void)::send(fd, text.data(), text.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+}
+
+// The body framing a request head declares: its Content-Length (0 without one), or chunked.
+struct BodyFraming {
+  uint64_t length = 0;
+  bool chunked = false;
+};
+
+BodyFraming body_framing(std::string_view head) {
+  BodyFraming f;
+  size_t at = head.find("\r\n");
+  while (at != std::string_view::npos && at + 2 < head.size()) {
+    const size_t end = head.find("\r\n", at + 2);
+    const std::string_view line = head.substr(at + 2, end - at - 2);
+    const size_t colon = line.find(':');
+    if (colon != std::string_view::npos) {
+      const std::string_view name = line.substr(0, colon);
+      const std::string value(line.substr(colon + 1));
+      if (::strncasecmp(name.data(), "content-length", name.size()) == 0 && name.size() == 14)
+        f.length = std::strtoull(value.c_str(), nullptr, 10);
+      if (::strncasecmp(name.data(), "transfer-encoding", name.size()) == 0 && name.size() == 17)
+        f.chunked = true;
+    }
+    at = end;
+  }
+  return f;
 }
 
 // How long a closing connection is drained (see HttpServer::Impl::linger) and how much of it.
@@ -398,6 +426,7 @@ struct HttpServer::Impl {
   // One request on a pool thread, then back to the poller (keep-alive) or closed.
   void serve(Connection& c) {
     c.head_bytes = c.head_end();
+    const BodyFraming framing = body_framing(std::string_view(c.in).substr(c.in_pos, c.head_bytes));
     c.delivered = 0;
     c.body_deadline = Clock::now() + seconds(limits.body_timeout_s);
     c.close_after = c.body_over = false;
@@ -419,7 +448,10 @@ struct HttpServer::Impl {
       drop(c);
       return;
     }
-    if (closed || last || c.close_after || c.body_over) {
+    // A body the request was answered without reading (a 401 before routing, say) would be read
+    // as the next request: such a connection, and any chunked one, is closed instead.
+    const bool body_unread = framing.chunked || c.delivered < c.head_bytes + framing.length;
+    if (closed || last || c.close_after || c.body_over || body_unread) {
       linger(c);
       return;
     }

@@ -58,6 +58,8 @@ std::optional<std::string> unsafe_file(const ExperimentSpec& spec) {
   return std::nullopt;
 }
 
+constexpr double kWallMarginS = 3600;
+
 // maps x problems x front-ends x back-ends, saturating at INT64_MAX.
 int64_t trial_count64(const ExperimentSpec& spec) {
   int64_t maps = 0;
@@ -267,8 +269,10 @@ bool JobQueue::run_one(Worker& worker, const std::string& owner) {
                             {"cpu_limit_s", cpu_s}};
   if (!worker.process.knows(exp)) request["spec"] = job->spec_json;
   if (auto why = given_up_map(exp, task->map_index)) request["map_error"] = *why;
-  const std::chrono::duration<double> wall(cpu_s > 0 ? options_.tasks.wall_per_cpu * cpu_s
-                                                     : 86400.0);
+  // The wall-clock limit only catches a worker that waits without computing (it never should):
+  // at nice 10 on a loaded machine a task may get a few percent of a core, hence the margin.
+  const std::chrono::duration<double> wall(
+      cpu_s > 0 ? options_.tasks.wall_per_cpu * cpu_s + kWallMarginS : 86400.0);
 
   const TaskOutcome out = worker.process.run(request, wall);
   switch (out.kind) {

@@ -28,6 +28,16 @@ bool is_static_get(const httplib::Request& req) {
 
 }  // namespace
 
+void close_after(httplib::Response& res) {
+  res.set_header("Connection", "close");
+  HttpServer::close_after_response();
+}
+
+bool has_body(const httplib::Request& req) {
+  return req.has_header("Transfer-Encoding") ||
+         (req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0");
+}
+
 bool check_request(const App& app, httplib::Request& req, httplib::Response& res) {
   // One range at most, and only on the dashboard's files. httplib answers a multi-range request
   // by building every part in memory (2,000 ranges of a 4.8 MB file: ~10 GB); API answers are
@@ -43,7 +53,7 @@ bool check_request(const App& app, httplib::Request& req, httplib::Response& res
 
   const std::string te = req.get_header_value("Transfer-Encoding");
   if (!te.empty() && ::strcasecmp(te.c_str(), "chunked") != 0) {
-    HttpServer::close_after_response();
+    close_after(res);
     refuse(res, ErrorCode::bad_request,
            "Transfer-Encoding '" + te + "' is not supported (only chunked)");
     return false;
@@ -54,13 +64,13 @@ bool check_request(const App& app, httplib::Request& req, httplib::Response& res
     errno = 0;
     const unsigned long long length = std::strtoull(text.c_str(), &end, 10);
     if (text.empty() || *end != '\0' || errno != 0 || text[0] == '-') {
-      HttpServer::close_after_response();
+      close_after(res);
       refuse(res, ErrorCode::bad_request, "Content-Length '" + text + "' is not a byte count");
       return false;
     }
     if (length > app.config.http.max_body_bytes) {
       // Refused before a byte of it is read; the connection closes, so the rest is never read.
-      HttpServer::close_after_response();
+      close_after(res);
       refuse(res, ErrorCode::payload_too_large,
              "the request body has " + std::to_string(length) +
                  " bytes; this server takes at "
@@ -79,7 +89,7 @@ bool check_request(const App& app, httplib::Request& req, httplib::Response& res
 bool read_body(const App& app, const httplib::Request& req, httplib::Response& res,
                const httplib::ContentReader& reader) {
   if (req.is_multipart_form_data()) {
-    HttpServer::close_after_response();
+    close_after(res);
     refuse(res, ErrorCode::unsupported_media,
            "multipart bodies are not taken; send the file's bytes as the body");
     return false;
@@ -98,7 +108,7 @@ bool read_body(const App& app, const httplib::Request& req, httplib::Response& r
     return true;
   });
   if (over || HttpServer::body_over_limit()) {
-    HttpServer::close_after_response();
+    close_after(res);
     body.clear();
     body.shrink_to_fit();
     refuse(res, ErrorCode::payload_too_large,
@@ -106,7 +116,7 @@ bool read_body(const App& app, const httplib::Request& req, httplib::Response& r
     return false;
   }
   if (!ok) {
-    HttpServer::close_after_response();
+    close_after(res);
     const int status = res.status >= 400 ? res.status : 400;
     refuse(res, code_for_status(status),
            status == 415 ? "the body's Content-Encoding is not supported"

@@ -89,6 +89,7 @@ httplib::Server::HandlerResponse check_access(const App& app, const httplib::Req
   for (const auto& t : app.config.tokens) ok |= constant_time_equal(given, t);
   if (ok) return R::Unhandled;
   res.set_header("WWW-Authenticate", "Bearer");
+  if (has_body(req)) close_after(res);  // refused before its body was read
   fail(res, ErrorCode::unauthorized,
        given.empty()
            ? "this server needs 'Authorization: Bearer <token>' for " + req.method + " " + req.path

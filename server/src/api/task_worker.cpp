@@ -109,7 +109,8 @@ class Worker {
     }
     json results = json::array();
     for (const auto& r : run_trial(spec, *map, key))
-      results.push_back({{"line", to_json(r.record)}, {"artifacts", artifacts_to_json(r.artifacts)}});
+      results.push_back(
+          {{"line", to_json(r.record)}, {"artifacts", artifacts_to_json(r.artifacts)}});
     return {{"ok", true},
             {"map_uid", map->error.empty() ? map->id : std::string()},
             {"map", std::move(report)},

@@ -25,7 +25,7 @@ struct HttpLimits {
 struct TaskLimits {
   int attempts = 3;          // a task whose worker process dies is run at most this often
   double stage_cpu_s = 120;  // CPU s per stage of a task (+ its wall budget); 0: no limit
-  double wall_per_cpu = 10;  // wall-clock limit = this x the CPU limit
+  double wall_per_cpu = 10;  // wall-clock limit = this x the CPU limit + 1 h
   size_t memory_mb = 8192;   // address space of a worker process; 0: no limit
   int nice = 10;             // workers run below the HTTP threads' CPU priority
 };
