@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
 #include "backend/backend_fixtures.hpp"
 #include "mpbench/backend/registry.hpp"
 
@@ -99,6 +104,22 @@ TEST(Gcopter, FixedDurationsAndInactiveConstraintsGiveTheClosedFormQuintic) {
   EXPECT_LT(worst, 1e-4);
 }
 
+// The start allocation follows the trapezoidal speed profile (rest to rest, v_max 3, a_max 2):
+// a 0.1 m first piece takes the profile's sqrt(2 * 0.1 / a_max) s, not its length's share.
+TEST(Gcopter, InitialDurationsFollowTheSpeedProfile) {
+  Corridor c;
+  c.path = {{0, 0, 0}, {0.1, 0, 0}, {10.1, 0, 0}};
+  c.polytopes = {box({-1, -1, -1}, {1, 1, 1}), box({-1, -1, -1}, {11, 1, 1})};
+  GcopterProblem problem;
+  const RobotLimits limits;
+  ASSERT_FALSE(problem.setup(c, limits, {}).has_value());
+  const Eigen::VectorXd& T = problem.initial_durations();
+  ASSERT_EQ(T.size(), 2);
+  EXPECT_NEAR(T(0), std::sqrt(2 * 0.1 / limits.a_max), 1e-12);
+  const double total = 10.1 / limits.v_max + limits.v_max / limits.a_max;
+  EXPECT_NEAR(T.sum(), total, 1e-12);
+}
+
 void expect_feasible(const test::PlanningMap& m, const Corridor& corridor, const BackEndResult& r,
                      const RobotLimits& limits) {
   ASSERT_TRUE(r.success()) << to_string(r.status) << ": " << r.reason;
@@ -163,6 +184,60 @@ TEST(Gcopter, MazeAndObstacleProblemsStayInCorridorAndLimits) {
     solve_on(test::obstacle_map(seed, size, 40), seed * 11, forests);
   EXPECT_EQ(mazes, 3);
   EXPECT_EQ(forests, 3);
+}
+
+// A corridor stored under tests/fixtures/ (path and polytopes of a real default obstacle problem,
+// each face as [a_x, a_y, a_z, b] of a . x <= b).
+Corridor stored_corridor(const std::string& name) {
+  std::ifstream in(std::string(MPBENCH_FIXTURES) + "/" + name);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  Corridor c;
+  for (const auto& p : j.at("path")) c.path.emplace_back(p[0], p[1], p[2]);
+  for (const auto& faces : j.at("polytopes")) {
+    Polytope P;
+    P.A.resize(static_cast<Eigen::Index>(faces.size()), 3);
+    P.b.resize(static_cast<Eigen::Index>(faces.size()));
+    for (size_t f = 0; f < faces.size(); ++f) {
+      for (int k = 0; k < 3; ++k) P.A(static_cast<Eigen::Index>(f), k) = faces[f][k];
+      P.b(static_cast<Eigen::Index>(f)) = faces[f][3];
+    }
+    c.polytopes.push_back(P);
+  }
+  return c;
+}
+
+BackEndResult solve_stored(const Corridor& corridor, const GcopterOptions& options) {
+  FrontEndResult fe;
+  BackEndRequest request;
+  request.corridor = &corridor;
+  request.frontend = &fe;
+  return GcopterBackEnd(options).optimize(request);
+}
+
+// Two default obstacle problems on which gcopter used to stop early with a waypoint outside the
+// corridor (see each fixture's description): a short stub at the start, and a short piece between
+// long ones. Both must now converge inside the corridor, as the reference GCOPTER does (< 1 mm).
+TEST(Gcopter, ConvergesOnStoredCorridorsWhereItUsedToStopEarly) {
+  for (const char* name : {"gcopter_start_stub.json", "gcopter_short_piece.json"}) {
+    SCOPED_TRACE(name);
+    const Corridor corridor = stored_corridor(name);
+    ASSERT_EQ(corridor.path.size(), corridor.polytopes.size() + 1);
+    const GcopterOptions defaults;
+    const BackEndResult r = solve_stored(corridor, defaults);
+    EXPECT_TRUE(r.success()) << to_string(r.status) << ": " << r.reason;
+    EXPECT_LE(r.max_violation, 1e-3);
+    EXPECT_LT(r.iterations, defaults.max_iterations);
+  }
+}
+
+// Why the waypoint penalty exists: without it, the short piece's stiffness holds a waypoint out
+// of the neighbouring polytope until the iteration cap.
+TEST(Gcopter, WithoutTheWaypointPenaltyAShortPieceKeepsItsWaypointOutside) {
+  GcopterOptions options;
+  options.weight_waypoint = 0;
+  const BackEndResult r = solve_stored(stored_corridor("gcopter_short_piece.json"), options);
+  EXPECT_FALSE(r.success());
+  EXPECT_GT(r.max_violation, options.corridor_tolerance);
 }
 
 TEST(Gcopter, UnusableInputsAreClearFailures) {

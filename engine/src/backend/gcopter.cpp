@@ -42,17 +42,28 @@ double smoothed_l1(double x, double mu, double& derivative) {
   return mu * r2 * r * (1.0 - 0.5 * r);
 }
 
-// Durations from a trapezoidal speed profile (v_max, a_max) over the whole path, shared out in
-// proportion to segment length: a feasible-looking start that the solver then shortens.
-Eigen::VectorXd initial_durations(const std::vector<Eigen::Vector3d>& path, const RobotLimits& l) {
+// Durations from the trapezoidal speed profile (v_max, a_max, at rest at both ends) over the
+// whole path: piece i gets the time the profile takes from arc length s_i to s_{i+1}. A short
+// first or last piece thus starts or ends slowly, as the robot does, rather than getting its
+// length's share of the total time; that share makes a 0.1 m stub from rest last 0.05 s, a
+// guess so stiff that the solver collapses the piece onto the start and leaves the next piece
+// starting outside its polytope.
+Eigen::VectorXd profile_durations(const std::vector<Eigen::Vector3d>& path, const RobotLimits& l) {
   const int n = static_cast<int>(path.size()) - 1;
+  std::vector<double> s(path.size(), 0.0);
+  for (int i = 0; i < n; ++i) s[i + 1] = s[i] + (path[i + 1] - path[i]).norm();
+  const double total = s.back();
+  // Cruise speed: v_max when the profile can reach it, else the peak of the triangle.
+  const double v = std::min(l.v_max, std::sqrt(total * l.a_max));
+  const double ramp = v * v / (2 * l.a_max);  // length of each of the two ramps
+  const double cruise_time = (total - 2 * ramp) / v;
+  auto time_at = [&](double x) {  // the profile's time at arc length x
+    if (x <= ramp) return std::sqrt(2 * x / l.a_max);
+    if (x <= total - ramp) return v / l.a_max + (x - ramp) / v;
+    return 2 * v / l.a_max + cruise_time - std::sqrt(2 * std::max(0.0, total - x) / l.a_max);
+  };
   Eigen::VectorXd T(n);
-  double total = 0;
-  for (int i = 0; i < n; ++i) total += (path[i + 1] - path[i]).norm();
-  const double ramp = l.v_max * l.v_max / l.a_max;
-  const double time =
-      total >= ramp ? total / l.v_max + l.v_max / l.a_max : 2.0 * std::sqrt(total / l.a_max);
-  for (int i = 0; i < n; ++i) T(i) = std::max(1e-2, time * (path[i + 1] - path[i]).norm() / total);
+  for (int i = 0; i < n; ++i) T(i) = std::max(1e-2, time_at(s[i + 1]) - time_at(s[i]));
   return T;
 }
 
@@ -76,11 +87,28 @@ struct Objective {
   }
 };
 
+// The feasibility test after (and between) solves: corridor excursion in m, speed and thrust
+// excess relative to their limits.
+struct Verdict {
+  double max_violation = 0;
+  bool feasible = false;
+};
+Verdict judge(const GcopterProblem::Check& check, const RobotLimits& l, const GcopterOptions& o) {
+  const double speed_excess = std::max(0.0, check.max_speed / l.v_max - 1.0);
+  const double thrust_excess =
+      std::max(0.0, std::max(check.max_thrust - l.max_thrust, l.min_thrust - check.min_thrust) /
+                        l.max_thrust);
+  return {std::max({check.corridor, speed_excess, thrust_excess}),
+          check.corridor <= o.corridor_tolerance && speed_excess <= o.limit_tolerance &&
+              thrust_excess <= o.limit_tolerance};
+}
+
 }  // namespace
 
 std::optional<std::string> GcopterOptions::invalid() const {
-  if (!(rho >= 0) || !(weight_corridor > 0) || !(weight_speed > 0) || !(weight_thrust > 0))
-    return "gcopter: rho must be >= 0 and the penalty weights > 0";
+  if (!(rho >= 0) || !(weight_corridor > 0) || !(weight_waypoint >= 0) || !(weight_speed > 0) ||
+      !(weight_thrust > 0))
+    return "gcopter: rho and weight_waypoint must be >= 0 and the other penalty weights > 0";
   if (!(smoothing > 0) || !(corridor_margin >= 0)) return "gcopter: smoothing must be > 0";
   if (samples_per_piece < 2 || check_samples_per_piece < 2 || max_iterations < 1 || memory < 1)
     return "gcopter: samples, iterations and memory must be positive";
@@ -115,7 +143,7 @@ std::optional<std::string> GcopterProblem::setup(const Corridor& corridor,
   tail.col(0) = corridor.path.back();
   spline_.reset(head, tail, pieces_);
 
-  const Eigen::VectorXd T0 = initial_durations(corridor.path, limits);
+  const Eigen::VectorXd T0 = profile_durations(corridor.path, limits);
   fixed_T_ = T0;
   const int time_vars = options.optimize_time ? pieces_ : 0;
   x0_.resize(time_vars + 3 * (pieces_ - 1));
@@ -200,9 +228,33 @@ double GcopterProblem::cost(const Eigen::VectorXd& x, Eigen::VectorXd& gradient)
   }
 
   spline_.propagate_gradient(dK_dc_, dK_dT_, dK_dq_);
+  cost += waypoint_penalty();
   const int time_vars = options_.optimize_time ? pieces_ : 0;
   for (int i = 0; i < time_vars; ++i) gradient(i) = dK_dT_(i) * dT_dtau(x(i));
   for (int i = 0; i + 1 < pieces_; ++i) gradient.segment<3>(time_vars + 3 * i) = dK_dq_.col(i);
+  return cost;
+}
+
+// Interior waypoint i must lie in the overlap of polytopes i and i + 1. The integral already
+// penalises it as the end sample of piece i and the start sample of piece i + 1, but with the
+// trapezoid weight T / (2 K) of each piece, which vanishes as the piece gets short. A short piece
+// is also the stiffest (jerk energy grows like T^-5), so on the default obstacle maps a 0.1-0.3 m
+// piece could pull its waypoint 1-8 cm out of the neighbouring polytope and hold it there: the
+// penalty's optimum itself was infeasible. This point penalty, whose weight does not shrink with
+// T, keeps the waypoint in the overlap (GCOPTER gets the same by construction, placing waypoints
+// in the overlap's V-representation). Adds to dK_dq_.
+double GcopterProblem::waypoint_penalty() {
+  double cost = 0, d = 0;
+  for (int i = 0; i + 1 < pieces_; ++i)
+    for (int side = 0; side < 2; ++side) {
+      const Polytope& P = corridor_->polytopes[i + side];
+      for (int f = 0; f < P.faces(); ++f) {
+        const double viol = P.A.row(f).dot(q_.col(i)) - P.b(f) + options_.corridor_margin;
+        if (viol <= 0) continue;
+        cost += options_.weight_waypoint * smoothed_l1(viol, options_.smoothing, d);
+        dK_dq_.col(i) += options_.weight_waypoint * d * P.A.row(f).transpose();
+      }
+    }
   return cost;
 }
 
@@ -243,6 +295,13 @@ ParamSpecs GcopterBackEnd::param_specs() {
        1.0,
        1e9,
        "corridor penalty weight (per m s)",
+       false,
+       {}},
+      {"weight_waypoint",
+       d.weight_waypoint,
+       0.0,
+       1e9,
+       "penalty weight (per m) holding each waypoint in its two polytopes' overlap",
        false,
        {}},
       {"weight_speed", d.weight_speed, 1.0, 1e9, "speed penalty weight (per m^2/s^2 s)", false, {}},
@@ -310,6 +369,7 @@ ParamSpecs GcopterBackEnd::param_specs() {
 GcopterBackEnd::GcopterBackEnd(const ParamValues& v) {
   options_.rho = v.get("rho");
   options_.weight_corridor = v.get("weight_corridor");
+  options_.weight_waypoint = v.get("weight_waypoint");
   options_.weight_speed = v.get("weight_speed");
   options_.weight_thrust = v.get("weight_thrust");
   options_.smoothing = v.get("smoothing");
@@ -354,46 +414,49 @@ BackEndResult GcopterBackEnd::optimize(const BackEndRequest& request) {
   Eigen::VectorXd x = problem.initial_guess();
   double fx = 0;
   std::string solver_note;
-  bool capped = false;
-  // LBFGSpp's line searches throw when the quasi-Newton direction stops being a descent
-  // direction, which happens near the kinks of the smoothed penalties. Restart from the best
-  // point with a fresh history (a steepest-descent step), a few times, within the same cap.
+  auto verdict_at = [&](const Eigen::VectorXd& at) {
+    return judge(problem.check(problem.trajectory(at)), request.limits, options_);
+  };
+  // Two ways a run ends before the answer is good, each met by a restart from the best point
+  // with a fresh history (a steepest-descent step), a few times, within the same cap:
+  // - LBFGSpp's line searches throw when the quasi-Newton direction stops being a descent
+  //   direction, which happens near the kinks of the smoothed penalties;
+  // - the relative-cost test fires on a slow stretch while the trajectory is still outside the
+  //   corridor or the limits: the restart also tightens the test tenfold, so the solver
+  //   converges before a failure is declared.
   for (int attempt = 0; attempt < kSolverAttempts; ++attempt) {
     const int evaluations_before = objective.evaluations;
     param.max_iterations = options_.max_iterations - result.iterations;
+    bool threw = false;
     try {
       result.iterations += solver.minimize(objective, x, fx);
-      capped = result.iterations >= options_.max_iterations;
       solver_note.clear();
-      break;
     } catch (const std::exception& e) {
       // Iterations of an interrupted run are unknown; its evaluations bound them from above.
       result.iterations += std::max(1, objective.evaluations - evaluations_before);
       solver_note = std::string(" (line search stopped early: ") + e.what() + ")";
-      if (result.iterations >= options_.max_iterations || !std::isfinite(objective.best_f)) break;
-      x = objective.best_x;
+      threw = true;
     }
+    if (result.iterations >= options_.max_iterations || !std::isfinite(objective.best_f)) break;
+    if (!threw) {
+      if (verdict_at(objective.best_x).feasible) break;
+      param.delta *= 0.1;
+    }
+    x = objective.best_x;
   }
   if (!std::isfinite(objective.best_f))
     return finish(BackEndStatus::crash, "the objective was never finite" + solver_note);
   result.cost = objective.best_f;
   result.trajectory = problem.trajectory(objective.best_x);
-
   const GcopterProblem::Check check = problem.check(result.trajectory);
-  const RobotLimits& l = request.limits;
-  const double speed_excess = std::max(0.0, check.max_speed / l.v_max - 1.0);
-  const double thrust_excess =
-      std::max(0.0, std::max(check.max_thrust - l.max_thrust, l.min_thrust - check.min_thrust) /
-                        l.max_thrust);
-  result.max_violation = std::max({check.corridor, speed_excess, thrust_excess});
-  const bool feasible = check.corridor <= options_.corridor_tolerance &&
-                        speed_excess <= options_.limit_tolerance &&
-                        thrust_excess <= options_.limit_tolerance;
-  if (feasible)
+  const Verdict verdict = judge(check, request.limits, options_);
+  result.max_violation = verdict.max_violation;
+  if (verdict.feasible)
     return finish(BackEndStatus::solved, solver_note.empty() ? "" : solver_note.substr(1));
   std::ostringstream why;
   why << "corridor excursion " << check.corridor << " m, max speed " << check.max_speed
       << " m/s, thrust [" << check.min_thrust << ", " << check.max_thrust << "] N" << solver_note;
+  const bool capped = result.iterations >= options_.max_iterations;
   return finish(capped ? BackEndStatus::max_iterations : BackEndStatus::constraint_violation,
                 why.str());
 }

@@ -23,6 +23,7 @@ namespace mpb {
 struct GcopterOptions {
   double rho = 16.0;              // time weight: cost per second of duration
   double weight_corridor = 1e4;   // per m of corridor violation, per s
+  double weight_waypoint = 1e4;   // per m of a waypoint outside either of its two polytopes
   double weight_speed = 1e4;      // per (m/s)^2 of v^2 - v_max^2, per s
   double weight_thrust = 1e4;     // per N^2 of thrust outside [t_min, t_max] (squared form), per s
   double smoothing = 1e-2;        // width of the C2 smoothing of the exact (L1) penalties
@@ -49,6 +50,8 @@ class GcopterProblem {
   int dimension() const { return static_cast<int>(x0_.size()); }
   int pieces() const { return pieces_; }
   const Eigen::VectorXd& initial_guess() const { return x0_; }
+  // s; the durations the solve starts from (and keeps when optimize_time is off).
+  const Eigen::VectorXd& initial_durations() const { return fixed_T_; }
   // The objective and its analytic gradient. No allocation.
   double cost(const Eigen::VectorXd& x, Eigen::VectorXd& gradient);
   // The trajectory for decision vector x.
@@ -64,6 +67,7 @@ class GcopterProblem {
 
  private:
   void unpack(const Eigen::VectorXd& x);
+  double waypoint_penalty();
 
   const Corridor* corridor_ = nullptr;
   RobotLimits limits_;
