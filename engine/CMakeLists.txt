@@ -5,7 +5,7 @@ mpbench_area(mpbench_core DIRS src/core DEPS Eigen3::Eigen nlohmann_json::nlohma
              INCLUDES ${ENGINE_INCLUDE})
 
 # Maps, generators, point-cloud import (PCL stays private to this area), ECS, problems.
-mpbench_area(mpbench_map DIRS src/map DEPS mpbench_core ZLIB::ZLIB PRIVATE_DEPS mpbench_pcl)
+mpbench_area(mpbench_map DIRS src/map DEPS mpbench_core ZLIB::ZLIB PRIVATE_DEPS mpbench_pcl mpbench_octomap)
 
 # Front-ends: grid search, motion primitives, and OMPL's sampling planners.
 mpbench_area(mpbench_frontend DIRS src/frontend DEPS mpbench_map Threads::Threads

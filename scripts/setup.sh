@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(
   build-essential cmake pkg-config clang-format
-  libeigen3-dev libompl-dev libpcl-dev liblbfgspp-dev
+  libeigen3-dev libompl-dev libpcl-dev liblbfgspp-dev liboctomap-dev
   libsqlite3-dev sqlite3 nlohmann-json3-dev libcpp-httplib-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium wrk curl
@@ -42,3 +42,7 @@ if [ -f web/package-lock.json ]; then
     echo "setup: web/node_modules up to date"
   fi
 fi
+
+# Real scans for the map tests (LAS, PLY and OctoMap files from Debian packages; not committed).
+# The server image skips them (MPBENCH_SKIP_SCANS=1 in docker/Dockerfile).
+[ "${MPBENCH_SKIP_SCANS:-0}" = 1 ] || bash scripts/fetch_scans.sh

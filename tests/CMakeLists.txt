@@ -26,7 +26,7 @@ function(mpbench_test_area area)
 endfunction()
 
 mpbench_test_area(core DEPS mpbench_core)
-mpbench_test_area(map RUNS_CLI DEPS mpbench_map)
+mpbench_test_area(map RUNS_CLI DEPS mpbench_map mpbench_octomap)  # octomap: tests write trees
 mpbench_test_area(frontend RUNS_CLI DEPS mpbench_frontend)
 mpbench_test_area(backend RUNS_CLI DEPS mpbench_backend mpbench_frontend)
 mpbench_test_area(sim DEPS mpbench_sim)

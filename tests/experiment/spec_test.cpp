@@ -126,7 +126,7 @@ TEST_F(SpecTest, DbMapSetsTakeIdsAndLoadThroughTheHost) {
   const StoredMapLoader loader = [&](int64_t id) -> Result<StoredMap> {
     asked.push_back(id);
     if (id != 2) return invalid_argument("no map " + std::to_string(id));
-    return StoredMap{stored, "maze-stored-2"};
+    return StoredMap{stored, "maze-stored-2", {}, {}};
   };
   auto made = prepare_map(*r, 1, loader);
   ASSERT_TRUE(made.ok()) << made.error().message;

@@ -159,6 +159,12 @@ export const getSummary = (id, { kind, frontend, backend } = {}) =>
     query: { map_kind: kind, frontend, backend },
   });
 
+// The summary beside the paper's Tables I and II (95 % Wilson intervals, marks), same filters.
+export const getPaperComparison = (id, { kind, frontend, backend } = {}) =>
+  request('GET', `/api/experiments/${id}/paper`, {
+    query: { map_kind: kind, frontend, backend },
+  });
+
 // Trials of one experiment; mapId narrows to one map (the viewer's list).
 export const listTrials = (id, { limit = 100, offset = 0, mapId, kind, frontend, backend, success, after } = {}) =>
   request('GET', `/api/experiments/${id}/trials`, {

@@ -6,7 +6,8 @@
 // Pure: testable in Node.
 import { parseNumber } from './spec.js';
 
-export const cloudFormats = ['pcd', 'ply', 'xyz'];
+// Point clouds, LAS (LAZ is refused: decompress it first) and OctoMap octrees.
+export const cloudFormats = ['pcd', 'ply', 'xyz', 'las', 'bt', 'ot'];
 export const resolutionRange = { min: 0.02, max: 1 }; // the server's bounds, in metres
 export const defaultResolution = '0.1';
 export const mapsPageSize = 25;
@@ -57,17 +58,18 @@ function nameOf(text, errors) {
 export function buildUploadQuery(form, file) {
   const errors = [];
   if (!file) {
-    errors.push({ field: 'file', message: 'choose a point cloud file (.pcd, .ply or .xyz)' });
+    errors.push({ field: 'file', message: 'choose a scan file (.pcd, .ply, .xyz, .las, .bt or .ot)' });
   } else if (file.size === 0) {
     errors.push({ field: 'file', message: `${file.name} is empty` });
   }
   let format = form.format || null;
   if (format && !cloudFormats.includes(format)) {
-    errors.push({ field: 'format', message: `format must be pcd, ply or xyz, got '${format}'` });
+    errors.push({ field: 'format', message: `format must be one of ${cloudFormats.join(', ')}, got '${format}'` });
   }
   if (!format && file) {
     format = formatFromFileName(file.name);
-    if (!format) errors.push({ field: 'format', message: `cannot tell the format of '${file.name}' from its name: choose pcd, ply or xyz` });
+    if (/\.laz$/i.test(file.name)) errors.push({ field: 'file', message: `${file.name} is LAZ (compressed LAS): decompress it to .las first` });
+    else if (!format) errors.push({ field: 'format', message: `cannot tell the format of '${file.name}' from its name: choose one of ${cloudFormats.join(', ')}` });
   }
   const resolution = resolutionOf(form.resolution, errors);
   const { crop, error } = parseCrop(form.crop);

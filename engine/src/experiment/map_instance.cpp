@@ -76,8 +76,50 @@ MapInstance unavailable_map(const ExperimentSpec& spec, int map_index, std::stri
   return out;
 }
 
+namespace {
+
+// Member `member` of a "real" set: its scan (from the cache when there is one), then the crop
+// the map's seed picks.
+Result<Environment> real_crop(const ExperimentSpec& spec, const RealSetSpec& real,
+                              const StoredMapLoader& load_stored, ScanCache* scans, uint64_t seed) {
+  auto load = [&]() -> Result<Scan> {
+    if (!real.source_file.empty()) return read_scan_file(real.source_file, real.scan_options());
+    if (!load_stored)
+      return invalid_argument("a real map set cut from stored map " +
+                              std::to_string(real.source_map_id) +
+                              " needs a results database: run it on the server, or with "
+                              "`mpbench run --db FILE`");
+    auto stored = load_stored(real.source_map_id);
+    if (!stored) return stored.error();
+    return scan_from_stored({std::move(stored->cloud), std::move(stored->cloud_format),
+                             real.source_label(), std::move(stored->map)},
+                            real.scan_options());
+  };
+  Result<std::shared_ptr<const Scan>> scan = Error{};
+  if (scans) {
+    scan = scans->get(to_json(real).dump(), load);
+  } else if (auto loaded = load()) {
+    scan = std::make_shared<const Scan>(std::move(*loaded));
+  } else {
+    scan = loaded.error();
+  }
+  if (!scan) return scan.error();
+  CropSetOptions options;
+  options.size = real.size;
+  options.yaw = real.yaw;
+  options.max_attempts = real.max_attempts;
+  options.filter = {real.min_density, spec.robot.radius, spec.resolution, spec.inflation,
+                    spec.min_problem_distance};
+  auto pick = pick_crop(**scan, options, real_crop_seed(seed));
+  if (!pick) return pick.error();
+  pick->environment.record.seed = seed;
+  return std::move(pick->environment);
+}
+
+}  // namespace
+
 Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index,
-                                const StoredMapLoader& load_stored) {
+                                const StoredMapLoader& load_stored, ScanCache* scans) {
   if (map_index < 0 || map_index >= spec.map_count())
     return invalid_argument("map index " + std::to_string(map_index) + " is out of range");
   const MapSlot slot = map_slot(spec, map_index);
@@ -104,6 +146,8 @@ Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index,
     if (!stored) return stored.error();
     out.id = stored->uid;
     env = environment_for_map(stored->map);
+  } else if (set.kind == "real") {
+    env = real_crop(spec, set.real, load_stored, scans, seed);
   } else {
     env = generate_environment(set.kind, draw_map_params(spec, map_index), seed);
   }

@@ -7,15 +7,12 @@
 #include <set>
 #include <tuple>
 
+#include "mpbench/experiment/wilson.hpp"
+
 namespace mpb {
 
 double wilson_lower(int64_t successes, int64_t trials) {
-  if (trials <= 0) return 0;
-  const double z = 1.96, n = static_cast<double>(trials);
-  const double p = static_cast<double>(successes) / n;
-  const double centre = p + z * z / (2 * n);
-  const double spread = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n));
-  return std::max(0.0, (centre - spread) / (1 + z * z / n));
+  return trials <= 0 ? 0 : wilson_interval(successes, trials).lower;
 }
 
 Recommendation recommend_pairs(const Eigen::Vector3d& target,

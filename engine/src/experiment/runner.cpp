@@ -28,7 +28,7 @@ class MapCache {
       entry = &entries_.at(map_index);
     }
     std::call_once(entry->built, [&] {
-      auto made = prepare_map(spec_, map_index, load_stored_);
+      auto made = prepare_map(spec_, map_index, load_stored_, &scans_);
       auto instance = made ? std::make_shared<const MapInstance>(std::move(*made))
                            : std::make_shared<const MapInstance>(
                                  unavailable_map(spec_, map_index, made.error().message));
@@ -53,6 +53,7 @@ class MapCache {
   };
   const ExperimentSpec& spec_;
   const StoredMapLoader& load_stored_;
+  ScanCache scans_;  // the scans of "real" sets, read once per run
   std::mutex mutex_;
   std::map<int, Entry> entries_;  // std::map: entries never move once made
 };

@@ -153,6 +153,12 @@ std::optional<std::string> parse_map_set(const json& j, size_t index, MapSetSpec
   const std::string where = "maps[" + std::to_string(index) + "]: ";
   if (!j.is_object()) return where + "must be an object";
   Reader r(j, where);
+  if (j.contains("kind") && j["kind"] == "real") {
+    out.kind = "real";
+    if (auto e = parse_real_set(j, where, out.real)) return e;
+    out.count = 1;
+    return r.integer("count", 1, kMaxMaps, out.count);
+  }
   if (auto e = r.check_keys({"kind", "count", "params", "files", "ids"})) return e;
   if (!j.contains("kind")) return where + "'kind' is required";
   if (auto e = r.string("kind", out.kind)) return e;
@@ -224,7 +230,9 @@ nlohmann::json ExperimentSpec::to_json() const {
   json maps_json = json::array();
   for (const auto& m : maps) {
     json e{{"kind", m.kind}, {"count", m.count}};
-    if (m.kind == "file")
+    if (m.kind == "real")
+      e.update(mpb::to_json(m.real));
+    else if (m.kind == "file")
       e["files"] = m.files;
     else if (m.kind == "db")
       e["ids"] = m.ids;

@@ -57,6 +57,8 @@ VoxelMap Environment::rasterize(double resolution) const {
           return mpb::rasterize(s, origin, size, resolution);
         else if constexpr (std::is_same_v<T, PointSet>)
           return voxelize_points(s, origin, size, resolution);
+        else if constexpr (std::is_same_v<T, BoxSet>)
+          return rasterize_boxes(s, origin, size, resolution);
         else
           return resample(s, origin, size, resolution);
       },

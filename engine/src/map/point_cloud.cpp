@@ -17,6 +17,7 @@
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 
+#include "mpbench/map/las.hpp"
 #include "mpbench/map/mpmap_io.hpp"
 
 namespace mpb {
@@ -462,14 +463,24 @@ Result<std::vector<Eigen::Vector3d>> read_cloud_bytes(std::string_view bytes,
   if (f == "pcd") return read_pcd_bytes(bytes);
   if (f == "ply") return read_ply(bytes);
   if (f == "xyz") return read_xyz(bytes);
-  return invalid_argument("unknown cloud format '" + format + "' (known: pcd, ply, xyz)");
+  if (f == "las") {
+    auto las = read_las(bytes);
+    if (!las) return las.error();
+    return std::move(las->points);
+  }
+  return invalid_argument("unknown cloud format '" + format + "' (known: pcd, ply, xyz, las)");
 }
 
 Result<std::string> cloud_format_from_path(const std::string& path) {
   const size_t dot = path.find_last_of('.');
   const std::string ext = dot == std::string::npos ? "" : lower(path.substr(dot + 1));
-  if (ext == "pcd" || ext == "ply" || ext == "xyz") return ext;
-  return invalid_argument("'" + path + "': unknown point-cloud extension (use .pcd, .ply or .xyz)");
+  if (ext == "pcd" || ext == "ply" || ext == "xyz" || ext == "las") return ext;
+  if (ext == "laz")
+    return invalid_argument("'" + path +
+                            "': LAZ (LASzip-compressed LAS) is not supported; decompress it to "
+                            ".las first");
+  return invalid_argument("'" + path +
+                          "': unknown point-cloud extension (use .pcd, .ply, .xyz or .las)");
 }
 
 Result<Environment> environment_from_points(std::vector<Eigen::Vector3d> points,

@@ -61,6 +61,7 @@ void cancel_experiment(App&, const httplib::Request&, httplib::Response&);
 void delete_experiment(App&, const httplib::Request&, httplib::Response&);
 void list_trials(App&, const httplib::Request&, httplib::Response&);
 void get_summary(App&, const httplib::Request&, httplib::Response&);
+void get_paper_comparison(App&, const httplib::Request&, httplib::Response&);
 void get_results_csv(App&, const httplib::Request&, httplib::Response&);
 void get_ompl_export(App&, const httplib::Request&, httplib::Response&);
 void get_trial(App&, const httplib::Request&, httplib::Response&);

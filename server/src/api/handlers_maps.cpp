@@ -10,6 +10,7 @@
 #include "mpbench/map/environment.hpp"
 #include "mpbench/map/mpmap_io.hpp"
 #include "mpbench/map/point_cloud.hpp"
+#include "mpbench/map/scan.hpp"
 
 namespace mpb::server {
 
@@ -147,8 +148,12 @@ void upload_map(App& app, const httplib::Request& req, httplib::Response& res) {
   if (req.body.empty()) throw ApiError(ErrorCode::bad_request, "the body must hold the cloud file");
   std::string format = query_str(req, "format");
   if (format.empty()) format = "pcd";
-  if (format != "pcd" && format != "ply" && format != "xyz")
-    throw ApiError(ErrorCode::bad_request, "format must be pcd, ply or xyz, got '" + format + "'");
+  if (format == "laz")
+    throw ApiError(ErrorCode::unprocessable,
+                   "LAZ (LASzip-compressed LAS) is not supported; decompress it to .las first");
+  if (!is_scan_format(format))
+    throw ApiError(ErrorCode::bad_request,
+                   "format must be pcd, ply, xyz, las, bt or ot, got '" + format + "'");
   std::optional<Eigen::AlignedBox3d> crop;
   if (req.has_param("crop")) {
     const std::string text = req.get_param_value("crop");
@@ -172,7 +177,9 @@ void upload_map(App& app, const httplib::Request& req, httplib::Response& res) {
   }
   const std::string name = query_str(req, "name");
   if (name.size() > 200) throw ApiError(ErrorCode::bad_request, "name is longer than 200 chars");
-  auto env = environment_from_cloud_bytes(req.body, format, crop);
+  auto scan = read_scan(req.body, format, name.empty() ? "upload." + format : name);
+  if (!scan) throw ApiError(ErrorCode::unprocessable, scan.error().message);
+  auto env = environment_from_scan(*scan, crop);
   if (!env) throw ApiError(ErrorCode::unprocessable, env.error().message);
   char res_text[32];
   std::snprintf(res_text, sizeof res_text, "%.6g", resolution);

@@ -11,6 +11,7 @@
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/ompl_export.hpp"
 #include "mpbench/db/trials.hpp"
+#include "mpbench/experiment/paper_comparison.hpp"
 #include "mpbench/experiment/summary.hpp"
 #include "mpbench/server/csv.hpp"
 
@@ -84,6 +85,24 @@ void get_summary(App& app, const httplib::Request& req, httplib::Response& res) 
     auto summary = summarize_lines(lines);
     summary["experiment_id"] = id;
     return summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  });
+  res.set_content(body, "application/json");
+}
+
+// The summary beside the paper's Tables I and II (paper_comparison.hpp), same filters.
+void get_paper_comparison(App& app, const httplib::Request& req, httplib::Response& res) {
+  const int64_t id = path_id(req);
+  require_experiment(app, id);
+  auto f = filter_of(req);
+  f.after = 0;
+  const std::string key =
+      "paper:" + std::to_string(id) + ":" + f.map_kind + ":" + f.frontend + ":" + f.backend;
+  const auto version = app.db.read([&](db::Connection& c) { return db::results_version(c); });
+  const std::string body = app.cache.get(key, version, [&] {
+    const auto lines = app.db.read([&](db::Connection& c) { return db::trial_lines(c, id, f); });
+    auto comparison = to_json(compare_with_paper(summarize_lines(lines)));
+    comparison["experiment_id"] = id;
+    return comparison.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   });
   res.set_content(body, "application/json");
 }

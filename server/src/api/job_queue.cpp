@@ -45,16 +45,18 @@ namespace {
 // A spec naming stored map files may only use relative paths without "..": the server reads
 // them from its working directory, and a remote user must not make it read files elsewhere.
 std::optional<std::string> unsafe_file(const ExperimentSpec& spec) {
-  for (size_t i = 0; i < spec.maps.size(); ++i)
-    for (const auto& f : spec.maps[i].files) {
+  for (size_t i = 0; i < spec.maps.size(); ++i) {
+    std::vector<std::string> files = spec.maps[i].files;
+    if (!spec.maps[i].real.source_file.empty()) files.push_back(spec.maps[i].real.source_file);
+    for (const auto& f : files) {
       std::filesystem::path p(f);
       bool up = false;
       for (const auto& part : p)
         if (part == "..") up = true;
       if (p.is_absolute() || up)
-        return "maps[" + std::to_string(i) + "].files: '" + f +
-               "' must be a relative path without '..'";
+        return "maps[" + std::to_string(i) + "]: '" + f + "' must be a relative path without '..'";
     }
+  }
   return std::nullopt;
 }
 

@@ -25,6 +25,7 @@ const std::vector<Route>& routes() {
     {"DELETE", "/api/experiments/{id}",                  delete_experiment, "Delete an experiment and its trials",    204},
     {"GET",    "/api/experiments/{id}/trials",           list_trials,       "Trials, paged and filtered",             200},
     {"GET",    "/api/experiments/{id}/summary",          get_summary,       "Tables I and II of the paper",           200},
+    {"GET",    "/api/experiments/{id}/paper",            get_paper_comparison, "Tables I and II beside the paper's (Wilson 95 %)", 200},
     {"GET",    "/api/experiments/{id}/results.csv",      get_results_csv,   "One CSV row per trial",                  200},
     {"GET",    "/api/experiments/{id}/export/ompl",      get_ompl_export,   "SQLite file in OMPL's benchmark schema", 200},
     {"GET",    "/api/trials/{id}",                       get_trial,         "One trial with its trajectories",        200},

@@ -98,7 +98,7 @@ class Worker {
             unavailable_map(spec, key.map_index, request["map_error"].get<std::string>()));
       } else {
         write_frame(options_.out_fd, {{"phase", "map"}});
-        auto made = prepare_map(spec, key.map_index, loader());
+        auto made = prepare_map(spec, key.map_index, loader(), &scans_);
         map = made ? std::make_shared<const MapInstance>(std::move(*made))
                    : std::make_shared<const MapInstance>(
                          unavailable_map(spec, key.map_index, made.error().message));
@@ -128,6 +128,7 @@ class Worker {
   const TaskWorkerOptions& options_;
   std::map<int64_t, std::shared_ptr<const ExperimentSpec>> specs_;
   MapCache maps_;
+  ScanCache scans_;  // scans of "real" map sets, read once and shared by the crops cut from them
   std::unique_ptr<db::Database> db_;
 };
 

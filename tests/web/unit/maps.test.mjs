@@ -46,9 +46,13 @@ test('upload mistakes are caught before sending, each naming its field', () => {
   const fields = (f, fl) => buildUploadQuery(f, fl).errors.map((e) => e.field);
   assert.deepEqual(fields(form(), null), ['file']);
   assert.deepEqual(fields(form(), file('empty.pcd', 0)), ['file']);
-  assert.deepEqual(fields(form(), file('scan.las')), ['format']);
-  assert.match(buildUploadQuery(form(), file('scan.las')).errors[0].message, /cannot tell the format of 'scan.las'/);
-  assert.deepEqual(fields(form({ format: 'las' }), file('scan.pcd')), ['format']);
+  assert.deepEqual(fields(form(), file('scan.e57')), ['format']);
+  assert.match(buildUploadQuery(form(), file('scan.e57')).errors[0].message, /cannot tell the format of 'scan.e57'/);
+  assert.deepEqual(fields(form({ format: 'e57' }), file('scan.pcd')), ['format']);
+  // LAS and OctoMap files are read; LAZ is refused by name before any upload.
+  assert.equal(buildUploadQuery(form(), file('tile.LAS')).query.format, 'las');
+  assert.equal(buildUploadQuery(form(), file('house.bt')).query.format, 'bt');
+  assert.match(buildUploadQuery(form(), file('tile.laz')).errors[0].message, /tile.laz is LAZ/);
   assert.deepEqual(fields(form({ resolution: '0.01' }), file('a.pcd')), ['resolution']);
   assert.deepEqual(fields(form({ resolution: '2' }), file('a.pcd')), ['resolution']);
   assert.deepEqual(fields(form({ resolution: '' }), file('a.pcd')), ['resolution']);

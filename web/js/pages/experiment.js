@@ -6,7 +6,7 @@
 // shows the token notice; the router mounts the page again once a token is saved.
 import { h, replaceChildren } from '../dom.js';
 import {
-  getExperiment, getResultsCsv, getSummary, hasToken, isUnauthorized, listTrials, resultsCsvUrl, subscribeEvents,
+  getExperiment, getPaperComparison, getResultsCsv, getSummary, hasToken, isUnauthorized, listTrials, resultsCsvUrl, subscribeEvents,
 } from '../api.js';
 import { unauthorizedNotice } from '../token-control.js';
 import { ecsLink, formatHash, mapLink, withParams } from '../state.js';
@@ -14,6 +14,7 @@ import { displayName, formatDate, formatProgress, formatSeconds } from '../forma
 import { successTableModel } from '../tables/success-table.js';
 import { performanceTableModel } from '../tables/performance-table.js';
 import { failuresTableModel } from '../tables/failures-table.js';
+import { paperMarksCaption, paperPerformanceModel, paperSuccessModel } from '../tables/paper-table.js';
 import { renderTable } from '../tables/render.js';
 import { failuresFigure } from '../plots/failures.js';
 import { purge, react } from '../plotly.js';
@@ -36,11 +37,17 @@ export function mount(root, initialView) {
   const failPlotEl = h('div', { class: 'plot failures-plot' });
   const trialsEl = h('div', { 'data-testid': 'trials' });
   const errorEl = h('div', { class: 'error', role: 'alert' });
+  // The paper's tables beside ours, fetched when the section is opened (and on each refresh
+  // while it is open).
+  const paperEl = h('div', { 'data-testid': 'paper-comparison' });
+  const paperDetails = h('details', { 'data-testid': 'paper-details', ontoggle: () => { if (paperDetails.open) loadPaper(); } },
+    h('summary', {}, "Beside the paper: its Tables I and II next to this experiment's"), paperEl);
 
   root.append(
     h('section', { class: 'panel' }, headEl, errorEl, filtersEl),
     h('section', { class: 'panel' }, h('h3', {}, 'Table I — success rate by map kind'), successEl),
     h('section', { class: 'panel' }, h('h3', {}, 'Table II — performance over successful runs'), perfEl),
+    h('section', { class: 'panel' }, paperDetails),
     h('section', { class: 'panel' }, h('h3', {}, 'Failure reasons'), failPlotEl, failTableEl),
     h('section', { class: 'panel' }, h('h3', {}, 'Trials'), trialsEl),
   );
@@ -103,6 +110,22 @@ export function mount(root, initialView) {
     plotted.catch((err) => { errorEl.textContent = err.message; });
   }
 
+  async function loadPaper() {
+    try {
+      const comparison = await getPaperComparison(id, filters());
+      replaceChildren(paperEl,
+        h('p', { class: 'meta', 'data-testid': 'paper-marks' },
+          `Table I cells: ${paperMarksCaption(comparison)}. ▼ / ▲: our 95 % Wilson interval lies wholly below / above the paper's rate.`),
+        renderTable(paperSuccessModel(comparison), { className: 'data paper' }),
+        renderTable(paperPerformanceModel(comparison), { className: 'data paper' }),
+        h('p', { class: 'meta' }, `Paper: ${comparison.citation}.`));
+    } catch (err) {
+      replaceChildren(paperEl, isUnauthorized(err)
+        ? unauthorizedNotice(err, { then: 'the comparison loads' })
+        : h('p', { class: 'error' }, err.message));
+    }
+  }
+
   async function loadTrials() {
     try {
       const { trials, total } = await listTrials(id, { ...filters(), limit: pageSize, offset: trialsOffset });
@@ -138,6 +161,7 @@ export function mount(root, initialView) {
       renderHead();
       renderFilters();
       renderSummary(summary);
+      if (paperDetails.open) loadPaper();
       errorEl.textContent = '';
       refused = false;
       return true;

@@ -6,9 +6,10 @@
 // form's picker), each linking to its page. The list's filter and page are the URL; the forms
 // are not, and keep what was typed when the server refuses it.
 import { h, replaceChildren } from '../dom.js';
-import { ApiError, createMap, getPlanners, isUnauthorized, uploadMap } from '../api.js';
+import { ApiError, createMap, getPlanners, isUnauthorized, submitExperiment, uploadMap } from '../api.js';
+import { buildRealSetSpec, realSetDefaults } from '../real-set.js';
 import { unauthorizedNotice } from '../token-control.js';
-import { mapLink, mapsLink } from '../state.js';
+import { experimentLink, mapLink, mapsLink } from '../state.js';
 import {
   buildGenerateBody, buildUploadQuery, cloudFormats, defaultResolution, formatFromFileName, resolutionRange,
 } from '../maps.js';
@@ -80,7 +81,7 @@ function uploadForm() {
   }
 
   return h('form', { class: 'map-form', id: 'upload-form', novalidate: true, onsubmit: onSubmit },
-    h('p', { class: 'hint' }, 'A scan of your environment (PCD, PLY or XYZ) is voxelised into a map whose page ranks the planner pairs for it.'),
+    h('p', { class: 'hint' }, 'A scan of your environment (PCD, PLY, XYZ, LAS, or an OctoMap .bt/.ot) is voxelised into a map whose page ranks the planner pairs for it.'),
     h('div', { class: 'row' },
       h('label', {}, 'point cloud ', file),
       h('label', {}, 'format ', format)),
@@ -89,6 +90,54 @@ function uploadForm() {
       h('label', {}, 'crop ', crop),
       h('label', {}, 'name ', name)),
     h('div', { class: 'row' }, button, statusEl),
+    errorsEl);
+}
+
+// Crops of an uploaded scan as a set of real maps (as the paper's 600 real maps are crops of
+// large scans), run as an experiment: count, crop size, yaw and density floor; planners to run.
+function realSetForm(planners) {
+  const input = (name, value, attrs = {}) => h('input', { type: 'text', name, value, size: 8, ...attrs });
+  const source = h('input', { type: 'number', name: 'source', min: 1, step: 1, placeholder: 'map id',
+    title: 'the id of a stored map made from an uploaded scan (the list below)' });
+  const count = input('count', realSetDefaults.count);
+  const size = input('size', realSetDefaults.size, { size: 10, title: 'crop size sx,sy,sz in m (paper: 20,10,5)' });
+  const minDensity = input('minDensity', realSetDefaults.minDensity, { title: 'crops with a lower ECS density are redrawn' });
+  const seed = input('seed', realSetDefaults.seed);
+  const yaw = h('input', { type: 'checkbox', name: 'yaw' });
+  const choices = (name, list, first) => h('span', { class: 'choices' }, (list ?? []).map((p, i) =>
+    h('label', {}, h('input', { type: 'checkbox', name, value: p.name, checked: i === 0 && first }), displayName(p.name))));
+  const frontends = choices('frontends', planners.frontends, true);
+  const backends = choices('backends', planners.backends, true);
+  const errorsEl = h('div', { class: 'form-errors', role: 'alert', 'data-testid': 'real-set-errors' });
+  const button = h('button', { type: 'submit', class: 'primary' }, 'Run on the crops');
+  const checked = (el) => [...el.querySelectorAll('input:checked')].map((c) => c.value);
+
+  async function onSubmit(ev) {
+    ev.preventDefault();
+    const { spec, errors } = buildRealSetSpec({
+      source: source.value, count: count.value, size: size.value, yaw: yaw.checked, minDensity: minDensity.value,
+      seed: seed.value, frontends: checked(frontends), backends: checked(backends),
+    });
+    showErrors(errorsEl, errors);
+    if (!spec) return;
+    button.disabled = true;
+    try {
+      const { id } = await submitExperiment(spec);
+      location.hash = experimentLink(id);
+    } catch (err) {
+      replaceChildren(errorsEl, serverError(err, 'real-map set', 'real-set-error'));
+    } finally {
+      button.disabled = false;
+    }
+  }
+
+  return h('form', { class: 'map-form', id: 'real-set-form', novalidate: true, onsubmit: onSubmit },
+    h('p', { class: 'hint' }, 'Crops drawn deterministically from the seed inside the scan; each is kept only when it is dense enough and a start-goal pair is feasible.'),
+    h('div', { class: 'row' },
+      h('label', {}, 'scan (stored map) ', source), h('label', {}, 'crops ', count), h('label', {}, 'size ', size, ' m'),
+      h('label', {}, yaw, ' random yaw'), h('label', {}, 'min density ', minDensity), h('label', {}, 'seed ', seed)),
+    h('div', { class: 'row' }, 'front-ends ', frontends, ' back-ends ', backends),
+    h('div', { class: 'row' }, button),
     errorsEl);
 }
 
@@ -165,6 +214,7 @@ export function mount(root, view) {
   const browse = { kind: view.params.kind, offset: view.params.offset };
   const listEl = h('div', { class: 'maps-list', 'data-testid': 'maps-list' }, h('p', { class: 'loading' }, 'Loading stored maps…'));
   const generateHost = h('div', {}, h('p', { class: 'loading' }, 'Loading generators…'));
+  const realSetHost = h('div', { 'data-testid': 'real-set' });
   let drawn = false;
   const drawnOnce = () => { if (!drawn) { drawn = true; markDrawn('maps'); } };
 
@@ -194,6 +244,7 @@ export function mount(root, view) {
   root.append(
     h('section', { class: 'panel' }, h('h2', {}, 'Upload a point cloud'), uploadForm()),
     h('section', { class: 'panel' }, h('h2', {}, 'Generate a map'), generateHost),
+    h('section', { class: 'panel' }, h('h2', {}, 'Real-map set from an uploaded scan'), realSetHost),
     h('section', { class: 'panel' }, h('h2', {}, 'Stored maps'),
       h('div', { class: 'row' }, h('label', {}, 'show ', list.kindSelect), list.pagerEl),
       listEl));
@@ -208,6 +259,7 @@ export function mount(root, view) {
         replaceChildren(generateHost, generators.length
           ? generateForm(generators)
           : h('p', { class: 'empty' }, 'This server has no map generators.'));
+        replaceChildren(realSetHost, realSetForm(planners));
       })
       .catch((err) => replaceChildren(generateHost, isUnauthorized(err)
         ? unauthorizedNotice(err, { then: 'the generators load' })

@@ -47,12 +47,16 @@ uint64_t map_seed(const ExperimentSpec& spec, int map_index);
 struct StoredMap {
   VoxelMap map;
   std::string uid;
+  std::string cloud;         // the uploaded scan's bytes, when the map was made from one
+  std::string cloud_format;  // its format (pcd, ply, xyz, las, bt, ot)
 };
 using StoredMapLoader = std::function<Result<StoredMap>(int64_t id)>;
 
-// `load_stored` is needed only for map sets of kind "db"; without it their maps fail with a
-// message saying so.
+// `load_stored` is needed only for map sets of kind "db" (and "real" sets cut from a stored
+// map); without it their maps fail with a message saying so. `scans` shares the scans of "real"
+// sets between the maps cut from them; without it each map reads its scan anew.
 Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index,
-                                const StoredMapLoader& load_stored = nullptr);
+                                const StoredMapLoader& load_stored = nullptr,
+                                ScanCache* scans = nullptr);
 
 }  // namespace mpb

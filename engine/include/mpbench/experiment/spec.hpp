@@ -2,7 +2,8 @@
 // An experiment: map sets x problems x planner pairs, as a JSON spec (docs/experiments.md).
 //   {"name":"smoke","seed":1,
 //    "maps":[{"kind":"maze","count":5,"params":{"p":[0.1,0.5]}},{"kind":"obstacle","count":5},
-//            {"kind":"file","files":["lab.mpmap"]},{"kind":"db","ids":[12,13]}],
+//            {"kind":"file","files":["lab.mpmap"]},{"kind":"db","ids":[12,13]},
+//            {"kind":"real","source":"forest.las","count":600,"size":[20,10,5]}],
 //    "problems_per_map":1,"frontends":["jps","rrtstar"],"backends":["gcopter","altro"],
 //    "threads":2}
 // A generator parameter given as [lo, hi] is drawn uniformly per map; a scalar is fixed.
@@ -14,18 +15,22 @@
 
 #include "mpbench/core/result.hpp"
 #include "mpbench/core/robot.hpp"
+#include "mpbench/experiment/real_map_set.hpp"
 #include "mpbench/frontend/frontend.hpp"
 
 namespace mpb {
 
 struct MapSetSpec {
-  std::string kind;  // "maze", "obstacle", "file" (stored .mpmap files) or "db" (see below)
+  // "maze", "obstacle", "file" (stored .mpmap files), "db" (see below) or "real" (crops of a
+  // scan, real_map_set.hpp)
+  std::string kind;
   int count = 0;     // generated maps; for "file" and "db" the number of files or ids
   nlohmann::json params = nlohmann::json::object();  // name -> value or [lo, hi]
   std::vector<std::string> files;                    // kind == "file"
   // kind == "db": ids of maps in a results database. The engine does not read databases: the
   // host that runs the experiment (the server, `mpbench run --db`) passes a StoredMapLoader.
   std::vector<int64_t> ids;
+  RealSetSpec real;  // kind == "real"
 };
 
 struct ExperimentSpec {

@@ -12,6 +12,7 @@
 
 #include "mpbench/core/params.hpp"
 #include "mpbench/core/result.hpp"
+#include "mpbench/map/box_set.hpp"
 #include "mpbench/map/ecs.hpp"
 #include "mpbench/map/map_record.hpp"
 #include "mpbench/map/scene.hpp"
@@ -30,8 +31,9 @@ struct Environment {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
   // What the map is made of. Scene: a cell is occupied iff its centre is inside a primitive.
   // PointSet: a cell is occupied iff a point falls in it (floor((p - origin) / res), clamped).
-  // VoxelMap: resampled, see rasterize().
-  std::variant<Scene, PointSet, VoxelMap> source;
+  // VoxelMap: resampled, see rasterize(). BoxSet (an octree's leaves): a cell is occupied iff
+  // it overlaps a box (box_set.hpp).
+  std::variant<Scene, PointSet, VoxelMap, BoxSet> source;
 
   // dims = ceil(size / resolution). For a stored VoxelMap at another resolution, a new cell is
   // occupied iff its centre lies in an occupied stored cell or it contains the centre of one
