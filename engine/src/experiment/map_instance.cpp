@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "mpbench/core/params.hpp"
 #include "mpbench/core/rng.hpp"
@@ -97,7 +98,19 @@ Result<Environment> real_crop(const ExperimentSpec& spec, const RealSetSpec& rea
   };
   Result<std::shared_ptr<const Scan>> scan = Error{};
   if (scans) {
-    scan = scans->get(to_json(real).dump(), load);
+    // A file is known by its path and its last change, so an edited scan is read again.
+    std::string key = to_json(real).dump();
+    if (!real.source_file.empty()) {
+      std::error_code ec;
+      const auto changed = std::filesystem::last_write_time(real.source_file, ec);
+      const auto bytes = std::filesystem::file_size(real.source_file, ec);
+      if (!ec)
+        key.append("|")
+            .append(std::to_string(changed.time_since_epoch().count()))
+            .append("|")
+            .append(std::to_string(bytes));
+    }
+    scan = scans->get(key, load);
   } else if (auto loaded = load()) {
     scan = std::make_shared<const Scan>(std::move(*loaded));
   } else {

@@ -46,6 +46,20 @@ db::TrialFilter filter_of(const httplib::Request& req) {
   return f;
 }
 
+// Every result line of the experiment that passes `f`, read 10,000 trials at a time.
+std::vector<nlohmann::json> result_lines(App& app, int64_t id, db::TrialFilter f) {
+  std::vector<nlohmann::json> lines;
+  f.limit = 10000;
+  f.offset = 0;
+  for (;;) {
+    auto trials = app.db.read([&](db::Connection& c) { return db::list_trials(c, id, f); });
+    for (const auto& t : trials) lines.push_back(to_json(t.record));
+    if (trials.size() < static_cast<size_t>(f.limit)) break;
+    f.after = trials.back().id;
+  }
+  return lines;
+}
+
 }  // namespace
 
 void list_trials(App& app, const httplib::Request& req, httplib::Response& res) {
@@ -72,17 +86,7 @@ void get_summary(App& app, const httplib::Request& req, httplib::Response& res) 
   const auto version =
       app.db.read([&](db::Connection& c) { return db::experiment_results_version(c, id); });
   const std::string body = app.cache.get(key, version, [&] {
-    std::vector<nlohmann::json> lines;
-    db::TrialFilter page = f;
-    page.limit = 10000;
-    page.offset = 0;
-    for (;;) {
-      auto trials = app.db.read([&](db::Connection& c) { return db::list_trials(c, id, page); });
-      for (const auto& t : trials) lines.push_back(to_json(t.record));
-      if (trials.size() < static_cast<size_t>(page.limit)) break;
-      page.after = trials.back().id;
-    }
-    auto summary = summarize_lines(lines);
+    auto summary = summarize_lines(result_lines(app, id, f));
     summary["experiment_id"] = id;
     return summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   });
@@ -97,10 +101,10 @@ void get_paper_comparison(App& app, const httplib::Request& req, httplib::Respon
   f.after = 0;
   const std::string key =
       "paper:" + std::to_string(id) + ":" + f.map_kind + ":" + f.frontend + ":" + f.backend;
-  const auto version = app.db.read([&](db::Connection& c) { return db::results_version(c); });
+  const auto version =
+      app.db.read([&](db::Connection& c) { return db::experiment_results_version(c, id); });
   const std::string body = app.cache.get(key, version, [&] {
-    const auto lines = app.db.read([&](db::Connection& c) { return db::trial_lines(c, id, f); });
-    auto comparison = to_json(compare_with_paper(summarize_lines(lines)));
+    auto comparison = to_json(compare_with_paper(summarize_lines(result_lines(app, id, f))));
     comparison["experiment_id"] = id;
     return comparison.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   });

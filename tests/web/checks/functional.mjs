@@ -341,6 +341,34 @@ async function mapsPageChecks({ suite, page, base, api, artifacts, binary, work,
     await shot(page, artifacts, 'maps-uploaded');
   });
 
+  await suite.check('maps page: a real-map set of the uploaded scan is submitted as crops of it', async () => {
+    assert(uploaded, 'the upload check did not store a map');
+    await openPage(page, base, '#/maps', 'maps');
+    const form = page.locator('#real-set-form');
+    await form.waitFor({ timeout: 20_000 });
+    // Mistakes are listed and nothing is sent.
+    await form.locator('input[name=size]').fill('1,1');
+    await form.locator('button[type=submit]').click();
+    await page.waitForSelector('[data-testid=real-set-errors] li[data-field=source]');
+    assertEq(await page.locator('[data-testid=real-set-errors] li[data-field=size]').count(), 1, 'size error');
+    await form.locator('input[name=source]').fill(String(uploaded.id));
+    await form.locator('input[name=count]').fill('1');
+    await form.locator('input[name=size]').fill('1,1,1');
+    await form.locator('input[name=minDensity]').fill('0');
+    const [response] = await Promise.all([
+      page.waitForResponse((r) => r.url().endsWith('/api/experiments') && r.request().method() === 'POST'),
+      form.locator('button[type=submit]').click(),
+    ]);
+    assertEq(response.status(), 202, 'submit status');
+    const { id } = await response.json();
+    await page.waitForFunction((n) => location.hash.startsWith(`#/experiments/${n}`), id, { timeout: 20_000 });
+    const experiment = (await api(base, `/api/experiments/${id}`)).body;
+    const set = experiment.spec.maps[0];
+    assertEq(set.kind, 'real', 'map set kind');
+    assertEq(set.source, uploaded.id, 'crops of the uploaded scan');
+    assertEq(JSON.stringify(set.size), '[1,1,1]', 'crop size');
+  });
+
   await suite.check('maps page: a bad crop is caught before sending', async () => {
     await openPage(page, base, '#/maps', 'maps');
     await upload.locator('input[name=file]').setInputFiles({ name: 'e2e-lab.xyz', mimeType: 'text/plain', buffer: smallCloud() });
@@ -785,6 +813,32 @@ async function experimentPageChecks({ suite, page, base, api, artifacts, experim
     const trials = (await api(base, `/api/experiments/${experimentId}/trials?limit=1`)).body.total;
     assertEq(lines.length - 1, trials, 'CSV rows');
     assert(lines[0].includes('frontend') && lines[0].includes('backend'), `CSV header: ${lines[0]}`);
+  });
+
+  await suite.check('experiment page: beside the paper shows the comparison the API returns', async () => {
+    await openPage(page, base, `#/experiments/${experimentId}`, 'experiment');
+    const comparison = (await api(base, `/api/experiments/${experimentId}/paper`)).body;
+    assertEq(comparison.success.length, 15, 'paper Table I rows');
+    await page.locator('[data-testid=paper-details] > summary').click();
+    await page.waitForSelector('[data-testid=paper-comparison] table', { timeout: 20_000 });
+    const cells = await keyedCells(page, '[data-testid=paper-comparison]');
+    let compared = 0;
+    for (const row of comparison.success) {
+      for (const cell of row.cells) {
+        const k = `paper/${row.map_kind}/${row.frontend}/${cell.column}`;
+        assertEq(cells[`${k}/paper`]?.text, formatPercent(cell.paper), `${k}/paper`);
+        const ours = cells[`${k}/ours`];
+        assert(ours, `no cell ${k}/ours`);
+        if (cell.ours === null) assertEq(ours.text, '–', `${k}/ours`);
+        else assert(ours.text.startsWith(`${formatPercent(cell.ours)} [`), `${k}/ours: ${ours.text}`);
+        if (cell.mark === 'below') assert(ours.text.endsWith('▼'), `${k} is below the paper: ${ours.text}`);
+        compared++;
+      }
+    }
+    assertEq(compared, 45, 'Table I cells beside the paper');
+    const caption = await page.locator('[data-testid=paper-marks]').textContent();
+    assert(caption.includes(`${comparison.marks.below} below`), `caption: ${caption}`);
+    await shot(page, artifacts, 'experiment-paper');
   });
 }
 
