@@ -16,20 +16,21 @@
 namespace mpb {
 namespace {
 
-QuadrotorState tilted_moving_state() {
-  QuadrotorState x;
-  x.p = {1, -2, 1.5};
-  x.q = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, -0.5, 0.3).normalized()));
-  x.v = {1.2, -0.4, 0.3};
-  x.w = {0.6, -1.1, 0.4};
+AltroState tilted_moving_state() {
+  AltroState x;
+  x.body.p = {1, -2, 1.5};
+  x.body.q = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, -0.5, 0.3).normalized()));
+  x.body.v = {1.2, -0.4, 0.3};
+  x.body.w = {0.6, -1.1, 0.4};
+  x.thrust = {3.1, 4.2, 3.9, 3.3};
   return x;
 }
 
 // Central differences of x_next(dx, du) (-) x_next(0, 0) in the error-state coordinates.
-void finite_difference_jacobians(const AltroDynamics& dyn, const QuadrotorState& x,
+void finite_difference_jacobians(const AltroDynamics& dyn, const AltroState& x,
                                  const Eigen::Vector4d& u, AltroStateMatrix& A,
                                  AltroInputMatrix& B) {
-  const QuadrotorState y = dyn.step(x, u);
+  const AltroState y = dyn.step(x, u);
   const double h = 1e-6;
   for (int i = 0; i < kAltroErrorDim; ++i) {
     const AltroError e = AltroError::Unit(i) * h;
@@ -44,23 +45,80 @@ void finite_difference_jacobians(const AltroDynamics& dyn, const QuadrotorState&
 }
 
 TEST(AltroDynamics, JacobiansMatchFiniteDifferences) {
-  const AltroDynamics dyn(QuadrotorParams{}, 0.1);
-  const QuadrotorState x = tilted_moving_state();
-  const Eigen::Vector4d u(3.1, 4.2, 3.9, 3.3);
-  AltroStateMatrix A, A_fd;
-  AltroInputMatrix B, B_fd;
-  dyn.jacobians(x, u, A, B);
-  finite_difference_jacobians(dyn, x, u, A_fd, B_fd);
-  EXPECT_LT((A - A_fd).cwiseAbs().maxCoeff(), 1e-6) << "A\n" << A << "\nfd\n" << A_fd;
-  EXPECT_LT((B - B_fd).cwiseAbs().maxCoeff(), 1e-6) << "B\n" << B << "\nfd\n" << B_fd;
-  // The check has teeth: a one-stage (Euler) Jacobian is far from the RK4 one at dt = 0.1.
-  EXPECT_GT((A - AltroStateMatrix::Identity()).cwiseAbs().maxCoeff(), 0.05);
+  for (int substeps : {1, 3}) {
+    SCOPED_TRACE(substeps);
+    const AltroDynamics dyn(QuadrotorParams{}, 0.1, substeps);
+    const AltroState x = tilted_moving_state();
+    const Eigen::Vector4d u(12.0, -30.0, 5.0, 21.0);  // N/s: the thrusts ramp within the step
+    AltroStateMatrix A, A_fd;
+    AltroInputMatrix B, B_fd;
+    dyn.jacobians(x, u, A, B);
+    finite_difference_jacobians(dyn, x, u, A_fd, B_fd);
+    EXPECT_LT((A - A_fd).cwiseAbs().maxCoeff(), 1e-6) << "A\n" << A << "\nfd\n" << A_fd;
+    EXPECT_LT((B - B_fd).cwiseAbs().maxCoeff(), 1e-6) << "B\n" << B << "\nfd\n" << B_fd;
+    // The check has teeth: a one-stage (Euler) Jacobian is far from the RK4 one at dt = 0.1,
+    // and the thrust-rate input reaches the body within the step (B's body rows are not zero).
+    EXPECT_GT((A - AltroStateMatrix::Identity()).cwiseAbs().maxCoeff(), 0.05);
+    EXPECT_GT(B.topRows<kAltroBodyErrorDim>().cwiseAbs().maxCoeff(), 1e-3);
+  }
+}
+
+// With zero thrust rate an interval is the simulator's RK4 step (rk4_step, the shared
+// rigid-body model) once per substep, and the thrusts carry over; a rate ramps them exactly.
+TEST(AltroDynamics, ZeroRateIsTheSharedRk4StepAndThrustsRampExactly) {
+  const QuadrotorParams P;
+  const AltroState x = tilted_moving_state();
+  for (int substeps : {1, 4}) {
+    const AltroDynamics dyn(P, 0.1, substeps);
+    const AltroState y = dyn.step(x, Eigen::Vector4d::Zero());
+    QuadrotorState z = x.body;
+    for (int i = 0; i < substeps; ++i) z = rk4_step(P, z, x.thrust, 0.1 / substeps);
+    EXPECT_LT((y.body.p - z.p).norm(), 1e-12) << substeps;
+    EXPECT_LT((y.body.v - z.v).norm(), 1e-12) << substeps;
+    EXPECT_LT((y.body.w - z.w).norm(), 1e-12) << substeps;
+    EXPECT_LT(y.body.q.angularDistance(z.q), 1e-12) << substeps;
+    EXPECT_EQ(y.thrust, x.thrust);
+    const Eigen::Vector4d rate(10, -10, 5, 0);
+    EXPECT_LT((dyn.step(x, rate).thrust - (x.thrust + 0.1 * rate)).norm(), 1e-12);
+  }
+}
+
+// Substeps converge on the continuous flight: a thrust ramp from level hover, integrated in one
+// interval with 1, 4 and 64 substeps; position error falls by about 4^5 from 1 to 4.
+TEST(AltroDynamics, SubstepsConvergeOnTheContinuousFlight) {
+  const QuadrotorParams P;
+  AltroState x;
+  x.body.p = {1, 1, 1.5};
+  x.thrust.setConstant(P.hover_thrust());
+  const Eigen::Vector4d rate(5, -3, 2, 1);
+  auto fly = [&](int substeps) { return AltroDynamics(P, 0.1, substeps).step(x, rate); };
+  const AltroState exact = fly(64), one = fly(1), four = fly(4);
+  const double e1 = (one.body.p - exact.body.p).norm(), e4 = (four.body.p - exact.body.p).norm();
+  EXPECT_GT(e1, 1e-5);
+  EXPECT_LT(e4, 2e-7);
+  EXPECT_LT(e4, e1 / 100);
+}
+
+// The jerk of the dynamics is the derivative of its acceleration along the flight: central
+// differences of acceleration() over tiny steps.
+TEST(AltroDynamics, JerkIsTheTimeDerivativeOfTheAcceleration) {
+  const QuadrotorParams P;
+  const AltroState x = tilted_moving_state();
+  const Eigen::Vector4d rate(12.0, -30.0, 5.0, 21.0);
+  const double h = 1e-5;
+  const AltroDynamics fwd(P, h);
+  // Backward step: the same ODE integrated with -h from x, thrust rate reversed in time.
+  const AltroDynamics bwd(P, -h);
+  const Eigen::Vector3d fd =
+      (fwd.acceleration(fwd.step(x, rate)) - bwd.acceleration(bwd.step(x, rate))) / (2 * h);
+  EXPECT_LT((fwd.jerk(x, rate) - fd).norm(), 1e-5) << fd.transpose();
+  EXPECT_GT(fd.norm(), 1.0);
 }
 
 TEST(AltroDynamics, ErrorStateRoundTrips) {
-  const QuadrotorState x = tilted_moving_state();
+  const AltroState x = tilted_moving_state();
   AltroError dx;
-  dx << 0.1, -0.2, 0.3, 0.05, -0.1, 0.2, 1, 2, 3, -0.4, 0.5, -0.6;
+  dx << 0.1, -0.2, 0.3, 0.05, -0.1, 0.2, 1, 2, 3, -0.4, 0.5, -0.6, 0.7, -0.8, 0.9, -1.0;
   EXPECT_LT((state_error(state_retract(x, dx), x) - dx).norm(), 1e-12);
 }
 
@@ -138,13 +196,17 @@ TEST(AltroReference, GeometricPathGetsTrapezoidTimingAndItsPolytopes) {
   EXPECT_EQ(ref->polytope.back(), 1);
 }
 
+// A rest-to-rest plan within both limits keeps its own clock, and sparse states (one per
+// constant-acceleration primitive) are interpolated exactly.
 TEST(AltroReference, SparseKinodynamicStatesAreInterpolatedExactlyForConstantAcceleration) {
   Problem1 p = straight_problem();
-  const double a = 1.5;  // x = 1 + a t^2 / 2, sampled only once a second
-  for (int i = 0; i <= 2; ++i) {
-    const double t = i;
-    p.frontend.states.push_back(timed(t, {1 + 0.5 * a * t * t, 1, 1.5}, {a * t, 0, 0}));
-  }
+  const double a = 1.5;  // 1 s at +a, then 1 s at -a: x = 1 + a t^2 / 2, then symmetric
+  auto x_at = [&](double t) {
+    return t <= 1 ? 1 + 0.5 * a * t * t : 2.5 - 0.5 * a * (2 - t) * (2 - t);
+  };
+  auto v_at = [&](double t) { return t <= 1 ? a * t : a * (2 - t); };
+  for (int i = 0; i <= 2; ++i)
+    p.frontend.states.push_back(timed(i, {x_at(i), 1, 1.5}, {v_at(i), 0, 0}));
   p.frontend.duration_s = 2.0;
   const auto ref = build_altro_reference(p.frontend, p.corridor, RobotLimits{}, {});
   ASSERT_TRUE(ref.ok()) << ref.error().message;
@@ -152,9 +214,34 @@ TEST(AltroReference, SparseKinodynamicStatesAreInterpolatedExactlyForConstantAcc
   EXPECT_TRUE(ref->has_velocity);
   for (int k = 0; k < ref->knots(); ++k) {
     const double t = 0.1 * k;
-    EXPECT_NEAR(ref->p[k].x(), 1 + 0.5 * a * t * t, 1e-12) << k;
-    EXPECT_NEAR(ref->v[k].x(), a * t, 1e-12) << k;
+    EXPECT_NEAR(ref->p[k].x(), x_at(t), 1e-9) << k;
+    EXPECT_NEAR(ref->v[k].x(), v_at(t), 1e-9) << k;
   }
+}
+
+// MPL stops in the goal region at full speed: x = 1 + a t^2 / 2 ends at 3 m/s. The retimed
+// reference follows the same path, never beyond its end, and brakes to rest there at no more
+// than a_max; the horizon grows by about v_end / (2 a_max).
+TEST(AltroReference, PlanEndingAtSpeedBrakesToRestAlongItsPath) {
+  Problem1 p = straight_problem();
+  const double a = 1.5;
+  for (int i = 0; i <= 2; ++i)
+    p.frontend.states.push_back(timed(i, {1 + 0.5 * a * i * i, 1, 1.5}, {a * i, 0, 0}));
+  p.frontend.duration_s = 2.0;
+  const RobotLimits limits;
+  const auto ref = build_altro_reference(p.frontend, p.corridor, limits, {});
+  ASSERT_TRUE(ref.ok()) << ref.error().message;
+  EXPECT_NEAR(ref->duration(), 2.0 + 3.0 / (2 * limits.a_max), 0.15);
+  EXPECT_EQ(ref->v.back(), Eigen::Vector3d::Zero());
+  EXPECT_EQ(ref->p.back(), p.frontend.states.back().p);
+  for (int k = 1; k < ref->knots(); ++k) {
+    EXPECT_GE(ref->p[k].x(), ref->p[k - 1].x() - 1e-12) << k;
+    EXPECT_LE(ref->p[k].x(), 4.0 + 1e-12) << k;
+    EXPECT_LE(ref->v[k].norm(), limits.v_max + 1e-9) << k;
+    EXPECT_LE((ref->v[k] - ref->v[k - 1]).norm() / ref->dt, limits.a_max * 1.1) << k;
+  }
+  // Before the braking starts (s_left >= v^2 / (2 a_max)) the clock is the plan's.
+  EXPECT_NEAR(ref->p[5].x(), 1 + 0.5 * a * 0.25, 1e-9);
 }
 
 // Every knot inside its corridor (some polytope), below v_max, thrusts within the rotor bounds,
@@ -163,19 +250,17 @@ void expect_feasible_solution(const Problem1& p, const AltroSolution& s) {
   const QuadrotorParams P;
   const double tol = 1e-3;
   ASSERT_GT(s.states.size(), 10u);
-  ASSERT_EQ(s.thrusts.size() + 1, s.states.size());
+  ASSERT_EQ(s.thrust_rates.size() + 1, s.states.size());
   for (size_t k = 0; k < s.states.size(); ++k) {
-    const QuadrotorState& x = s.states[k];
+    const QuadrotorState& x = s.states[k].body;
     bool inside = false;
     for (const Polytope& poly : p.corridor.polytopes) inside = inside || poly.contains(x.p, tol);
     EXPECT_TRUE(inside) << "knot " << k << " at " << x.p.transpose();
     EXPECT_LE(x.v.norm(), RobotLimits{}.v_max + tol) << "knot " << k;
     EXPECT_NEAR(x.q.norm(), 1.0, 1e-12) << "knot " << k;
     EXPECT_LT((s.result.trajectory.position(k * s.dt) - x.p).norm(), 1e-9) << "knot " << k;
-  }
-  for (size_t k = 0; k < s.thrusts.size(); ++k) {
-    EXPECT_GE(s.thrusts[k].minCoeff(), -tol) << "interval " << k;
-    EXPECT_LE(s.thrusts[k].maxCoeff(), P.rotor_max_thrust() + tol) << "interval " << k;
+    EXPECT_GE(s.states[k].thrust.minCoeff(), -tol) << "knot " << k;
+    EXPECT_LE(s.states[k].thrust.maxCoeff(), P.rotor_max_thrust() + tol) << "knot " << k;
   }
 }
 
@@ -226,12 +311,14 @@ TEST(Altro, AugmentedLagrangianEnforcesTheCorridorAgainstTracking) {
   EXPECT_LT(s.result.max_violation, 1e-3);
   expect_feasible_solution(p, s);
   double top = 0;
-  for (const auto& x : s.states) top = std::max(top, x.p.z());
-  EXPECT_GT(top, 1.69) << "it should ride the ceiling, not avoid it";
+  for (const auto& x : s.states) top = std::max(top, x.body.p.z());
+  const double ceiling = 1.7 - AltroOptions{}.corridor_margin;  // the knots keep the margin
+  EXPECT_GT(top, ceiling - 0.01) << "it should ride the ceiling, not avoid it";
+  EXPECT_LT(top, ceiling + 1e-3);
 }
 
-// A kinodynamic plan whose velocity reference asks for 4 m/s on a 3 m/s robot: the horizon is
-// the plan's duration, and the speed bound wins over the velocity tracking.
+// A kinodynamic plan that asks for 5.25 m/s on a 3 m/s robot: the reference is retimed to the
+// speed limit (the horizon grows), and the speed bound holds at every knot.
 TEST(Altro, KinodynamicReferenceUsesItsDurationAndSpeedBoundHolds) {
   Problem1 p;
   p.frontend.status = FrontEndStatus::solved;
@@ -250,10 +337,11 @@ TEST(Altro, KinodynamicReferenceUsesItsDurationAndSpeedBoundHolds) {
   p.corridor.polytopes = {box({0.5, 0.5, 1.0}, {L + 1.5, 1.5, 2.0})};
   const AltroSolution s = AltroBackEnd{AltroOptions{}}.solve(p.request());
   ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
-  EXPECT_NEAR(s.result.trajectory.duration(), T, 1e-9);
+  // Retimed to v_max: 14 m cannot be flown in 5 s at 3 m/s.
+  EXPECT_GT(s.result.trajectory.duration(), L / RobotLimits{}.v_max);
   expect_feasible_solution(p, s);
   double top = 0;
-  for (const auto& x : s.states) top = std::max(top, x.v.norm());
+  for (const auto& x : s.states) top = std::max(top, x.body.v.norm());
   EXPECT_GT(top, 2.9) << "the speed bound should be active";
 }
 
@@ -270,12 +358,50 @@ TEST(Altro, ThrustBoundsHoldWhenTheReferenceAsksForMore) {
   p.frontend.path = {{1, 1, 1}, {1, 1, 6}};
   p.corridor.path = p.frontend.path;
   p.corridor.polytopes = {box({0.5, 0.5, 0.5}, {1.5, 1.5, 6.5})};
-  const AltroSolution s = AltroBackEnd{AltroOptions{}}.solve(p.request());
+  AltroOptions cheap_rates;  // thrust may change fast, so the bound is what stops it
+  cheap_rates.weights.thrust_rate = 1e-6;
+  const AltroSolution s = AltroBackEnd{cheap_rates}.solve(p.request());
   ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
   expect_feasible_solution(p, s);
   double top = 0;
-  for (const auto& u : s.thrusts) top = std::max(top, u.maxCoeff());
+  for (const auto& x : s.states) top = std::max(top, x.thrust.maxCoeff());
   EXPECT_GT(top, 0.95 * QuadrotorParams{}.rotor_max_thrust()) << "thrust bound should be active";
+}
+
+// The output is what the vehicle flies: between the knots it matches a fine integration of the
+// same dynamics (thrust ramps included) in position, velocity, acceleration and jerk, and
+// acceleration is continuous across knots (no thrust steps).
+TEST(AltroTrajectory, IsTheFlownDynamicsBetweenKnots) {
+  const Problem1 p = bend_problem();
+  const AltroSolution s = AltroBackEnd{AltroOptions{}}.solve(p.request());
+  ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
+  const Trajectory& traj = s.result.trajectory;
+  const QuadrotorParams P;
+  const int substeps = 50;
+  const AltroDynamics fine(P, s.dt / substeps);
+  double worst_p = 0, worst_v = 0, worst_a = 0, worst_j = 0, largest_rate = 0;
+  for (size_t k = 0; k < s.thrust_rates.size(); ++k) {
+    AltroState x = s.states[k];
+    const Eigen::Vector4d& rate = s.thrust_rates[k];
+    largest_rate = std::max(largest_rate, rate.cwiseAbs().maxCoeff());
+    for (int i = 0; i < substeps; ++i) {
+      const double t = (k + static_cast<double>(i) / substeps) * s.dt + 1e-12;
+      worst_p = std::max(worst_p, (traj.position(t) - x.body.p).norm());
+      worst_v = std::max(worst_v, (traj.velocity(t) - x.body.v).norm());
+      worst_a = std::max(worst_a, (traj.acceleration(t) - fine.acceleration(x)).norm());
+      worst_j = std::max(worst_j, (traj.jerk(t) - fine.jerk(x, rate)).norm());
+      x = fine.step(x, rate);
+    }
+    if (k > 0) {
+      const double tk = k * s.dt;
+      EXPECT_LT((traj.acceleration(tk - 1e-9) - traj.acceleration(tk + 1e-9)).norm(), 1e-6) << k;
+    }
+  }
+  EXPECT_GT(largest_rate, 1.0) << "the test needs ramping thrusts";
+  EXPECT_LT(worst_p, 1e-6);
+  EXPECT_LT(worst_v, 1e-5);
+  EXPECT_LT(worst_a, 1e-3);
+  EXPECT_LT(worst_j, 0.05);
 }
 
 TEST(Altro, SameInputSameResult) {
@@ -284,7 +410,7 @@ TEST(Altro, SameInputSameResult) {
   const AltroSolution a = altro.solve(p.request()), b = altro.solve(p.request());
   EXPECT_EQ(a.result.iterations, b.result.iterations);
   EXPECT_EQ(a.result.cost, b.result.cost);
-  for (size_t k = 0; k < a.states.size(); ++k) EXPECT_EQ(a.states[k].p, b.states[k].p);
+  for (size_t k = 0; k < a.states.size(); ++k) EXPECT_EQ(a.states[k].body.p, b.states[k].body.p);
 }
 
 TEST(Altro, InfeasibleInputsAreClearFailures) {

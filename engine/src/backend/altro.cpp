@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "mpbench/backend/altro_trajectory.hpp"
 #include "mpbench/core/stopwatch.hpp"
 #include "mpbench/dynamics/quadrotor.hpp"
 
@@ -12,12 +13,26 @@ ParamSpecs AltroBackEnd::param_specs() {
   const AltroOptions d;
   return {
       {"dt", d.horizon.dt, 0.02, 0.5, "s; fixed knot spacing (paper)", false, {}},
+      {"substeps",
+       static_cast<double>(d.substeps),
+       1,
+       16,
+       "RK4 steps per knot interval (accuracy of the flown trajectory)",
+       true,
+       {}},
       {"cruise_fraction",
        d.horizon.cruise_fraction,
        0.1,
        1.0,
        "share of v_max at which geometric paths are timed",
        false,
+       {}},
+      {"smooth_geometric",
+       d.horizon.smooth_geometric ? 1.0 : 0.0,
+       0,
+       1,
+       "1: geometric paths are tracked as a minimum-jerk spline through their waypoints",
+       true,
        {}},
       {"max_knots",
        static_cast<double>(d.horizon.max_knots),
@@ -36,12 +51,33 @@ ParamSpecs AltroBackEnd::param_specs() {
        {}},
       {"w_attitude", d.weights.attitude, 0, 1e5, "on 1 - |q . level|", false, {}},
       {"w_rate", d.weights.rate, 0, 1e5, "s^2/rad^2; body rates", false, {}},
-      {"w_thrust", d.weights.thrust, 1e-6, 1e5, "1/N^2; rotor thrust around hover", false, {}},
+      {"w_thrust", d.weights.thrust, 0, 1e5, "1/N^2; rotor thrust around hover", false, {}},
+      {"w_thrust_rate",
+       d.weights.thrust_rate,
+       1e-8,
+       1e5,
+       "s^2/N^2; rotor thrust rate (the smoothness term)",
+       false,
+       {}},
       {"w_terminal",
        d.weights.terminal_position,
        0,
        1e7,
-       "1/m^2; goal position (velocity gets a tenth, rates a hundredth)",
+       "1/m^2; goal position (velocity gets a tenth, rates and hover thrust a hundredth)",
+       false,
+       {}},
+      {"reassign_polytopes",
+       d.reassign_polytopes ? 1.0 : 0.0,
+       0,
+       1,
+       "1: knots may move to the neighbouring polytope that holds them after each update",
+       true,
+       {}},
+      {"corridor_margin",
+       d.corridor_margin,
+       0,
+       0.5,
+       "m; knots keep this far inside every corridor face",
        false,
        {}},
       {"constraint_tolerance",
@@ -87,15 +123,21 @@ ParamSpecs AltroBackEnd::param_specs() {
 AltroBackEnd::AltroBackEnd(const ParamValues& v) {
   options_.horizon.dt = v.get("dt");
   options_.horizon.cruise_fraction = v.get("cruise_fraction");
+  options_.substeps = v.get_int("substeps");
   options_.horizon.max_knots = v.get_int("max_knots");
+  options_.horizon.smooth_geometric = v.get_int("smooth_geometric") != 0;
   options_.weights.position = v.get("w_position");
   options_.weights.velocity = v.get("w_velocity");
   options_.weights.attitude = v.get("w_attitude");
   options_.weights.rate = v.get("w_rate");
   options_.weights.thrust = v.get("w_thrust");
+  options_.weights.thrust_rate = v.get("w_thrust_rate");
   options_.weights.terminal_position = v.get("w_terminal");
   options_.weights.terminal_velocity = v.get("w_terminal") / 10;
   options_.weights.terminal_rate = v.get("w_terminal") / 100;
+  options_.weights.terminal_thrust = v.get("w_terminal") / 100;
+  options_.corridor_margin = v.get("corridor_margin");
+  options_.reassign_polytopes = v.get_int("reassign_polytopes") != 0;
   options_.constraint_tolerance = v.get("constraint_tolerance");
   options_.goal_tolerance = v.get("goal_tolerance");
   options_.max_outer_iterations = v.get_int("max_outer");
@@ -124,61 +166,66 @@ AltroSolution AltroBackEnd::solve(const BackEndRequest& request) const {
 
   // Setup: everything the solve touches is allocated here.
   const QuadrotorParams params = QuadrotorParams::from_limits(request.limits);
-  const AltroDynamics dynamics(params, ref.dt);
+  const AltroDynamics dynamics(params, ref.dt, options_.substeps);
   const AltroCost cost(ref, options_.weights, params.hover_thrust());
   AltroBounds bounds;
   bounds.thrust_min = request.limits.min_thrust / 4;
   bounds.thrust_max = params.rotor_max_thrust();
   bounds.v_max = request.limits.v_max;
-  AltroConstraints constraints(request.corridor->polytopes, ref.polytope, bounds, options_.penalty);
+  bounds.corridor_margin = options_.corridor_margin;
+  AltroConstraints constraints(request.corridor->polytopes, ref.polytope, {ref.p.front(), ref.goal},
+                               bounds, options_.penalty);
   const int knots = ref.knots();
   IlqrSolver ilqr(knots);
-  std::vector<QuadrotorState> X(knots);
-  std::vector<Eigen::Vector4d> U(knots - 1, Eigen::Vector4d::Constant(params.hover_thrust()));
-  X[0].p = ref.p[0];
-  X[0].v = ref.has_velocity ? ref.v[0] : Eigen::Vector3d::Zero();
+  std::vector<AltroState> X(knots);
+  std::vector<Eigen::Vector4d> U(knots - 1, Eigen::Vector4d::Zero());
+  X[0].body.p = ref.p[0];
+  X[0].body.v = ref.has_velocity ? ref.v[0] : Eigen::Vector3d::Zero();
+  X[0].thrust.setConstant(params.hover_thrust());
   for (int k = 0; k + 1 < knots; ++k) X[k + 1] = dynamics.step(X[k], U[k]);
 
   int iterations = 0;
   bool solved = false, stalled = false;
-  double violation = constraints.max_violation(X, U);
+  double violation = constraints.max_violation(X);
   for (int outer = 0; outer < options_.max_outer_iterations; ++outer) {
     ++solution.outer_iterations;
     const IlqrStatus inner = ilqr.solve(dynamics, cost, constraints, X, U, options_.ilqr,
                                         options_.max_iterations - iterations, iterations);
-    violation = constraints.max_violation(X, U);
+    violation = constraints.max_violation(X);
     if (violation < options_.constraint_tolerance) {
       solved = true;
       break;
     }
     if (iterations >= options_.max_iterations) break;
-    constraints.update_multipliers(X, U);
+    if (options_.reassign_polytopes && constraints.reassign(X) > 0) {
+      violation = constraints.max_violation(X);
+      if (violation < options_.constraint_tolerance) {
+        solved = true;
+        break;
+      }
+    }
+    constraints.update_multipliers(X);
     if (!constraints.increase_penalty() && inner == IlqrStatus::stalled) {
       stalled = true;
       break;
     }
   }
 
-  // Output: knot states, with accelerations from the dynamics under each knot's thrusts.
-  std::vector<double> t(knots);
-  std::vector<Eigen::Vector3d> p(knots), v(knots), a(knots);
+  // Output: what the vehicle flies between the knots (altro_trajectory.hpp).
   bool finite = true;
   double objective = 0;
   for (int k = 0; k < knots; ++k) {
-    const Eigen::Vector4d& u = U[std::min(k, knots - 2)];
-    t[k] = k * ref.dt;
-    p[k] = X[k].p;
-    v[k] = X[k].v;
-    a[k] = quadrotor_dynamics(params, X[k], u).v_dot;
-    finite = finite && p[k].allFinite() && v[k].allFinite() && a[k].allFinite();
-    objective += k + 1 < knots ? cost.stage(k, X[k], u) : cost.terminal(X[k]);
+    finite = finite && X[k].body.p.allFinite() && X[k].body.v.allFinite() &&
+             X[k].body.q.coeffs().allFinite() && X[k].body.w.allFinite() &&
+             X[k].thrust.allFinite() && (k + 1 == knots || U[k].allFinite());
+    objective += k + 1 < knots ? cost.stage(k, X[k], U[k]) : cost.terminal(X[k]);
   }
   result.iterations = iterations;
   result.cost = objective;
   result.max_violation = violation;
   if (!finite) return fail(BackEndStatus::crash, "altro: the solve diverged to non-finite states");
-  result.trajectory = Trajectory::from_knots(t, p, v, a);
-  solution.goal_error = (X.back().p - ref.goal).norm();
+  result.trajectory = altro_trajectory(dynamics, X, U);
+  solution.goal_error = (X.back().body.p - ref.goal).norm();
   if (solved && solution.goal_error > options_.goal_tolerance) {
     result.status = BackEndStatus::infeasible;
     result.reason =
@@ -195,7 +242,8 @@ AltroSolution AltroBackEnd::solve(const BackEndRequest& request) const {
                     " reached with violation " + std::to_string(violation);
   }
   solution.states = std::move(X);
-  solution.thrusts = std::move(U);
+  solution.thrust_rates = std::move(U);
+  solution.knot_polytope = constraints.knot_polytope();
   solution.dt = ref.dt;
   solution.work = ilqr.work();
   result.time_ms = clock.elapsed_ms();

@@ -5,14 +5,36 @@
 namespace mpb {
 namespace {
 
-// The full state as 13 numbers (p, q as w x y z, v, w) and its sensitivity to (dx, du): 13 x 16.
+// The rigid body as 13 numbers (p, q as w x y z, v, w) and its sensitivity to (dx, du): the 16
+// error-state columns (body 12, thrusts 4), then the 4 thrust-rate columns.
 using Vec13 = Eigen::Matrix<double, 13, 1>;
-using Sens = Eigen::Matrix<double, 13, kAltroErrorDim + kAltroInputDim>;
+constexpr int kSensCols = kAltroErrorDim + kAltroInputDim;
+using Sens = Eigen::Matrix<double, 13, kSensCols>;
+constexpr int kThrustCol = kAltroBodyErrorDim;
+constexpr int kRateCol = kAltroErrorDim;
 
 Vec13 pack(const QuadrotorState& x) {
   Vec13 s;
   s << x.p, x.q.w(), x.q.x(), x.q.y(), x.q.z(), x.v, x.w;
   return s;
+}
+
+// Intermediate RK4 stages carry non-unit quaternions; Eigen's constructor keeps them as given.
+QuadrotorState unpack(const Vec13& s) {
+  QuadrotorState x;
+  x.p = s.segment<3>(0);
+  x.q = Eigen::Quaterniond(s[3], s[4], s[5], s[6]);
+  x.v = s.segment<3>(7);
+  x.w = s.segment<3>(10);
+  return x;
+}
+
+// The shared rigid-body model (quadrotor.cpp) on a packed state.
+Vec13 derivative(const QuadrotorParams& P, const Vec13& X, const Eigen::Vector4d& f) {
+  const QuadrotorStateDot d = quadrotor_dynamics(P, unpack(X), f);
+  Vec13 k;
+  k << d.p_dot, d.q_dot, d.v_dot, d.w_dot;
+  return k;
 }
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
@@ -21,28 +43,22 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
   return s;
 }
 
-// The continuous dynamics of quadrotor.cpp on a packed state, and its Jacobian applied to the
-// sensitivity S (dk = Fx S + [0 Fu]). The intermediate RK4 stages carry non-unit quaternions,
-// and rotation is Eigen's q * v = v + 2 s (u x v) + 2 u x (u x v), so it is differentiated as
-// that polynomial rather than as a rotation matrix.
-void stage(const QuadrotorParams& P, const Eigen::Matrix<double, 4, 4>& mixer, const Vec13& X,
-           const Eigen::Vector4d& f, const Sens& S, Vec13& k, Sens& dk) {
-  const Eigen::Vector3d v = X.segment<3>(7), w = X.segment<3>(10);
+// Sensitivity of one RK4 stage's derivative: dk = Fx S + Fu dF, where the stage's thrust is
+// F = f_k + ramp u_k (ramp = the stage's time into the interval), so dF/d(df) = I and
+// dF/du = ramp I. Rotation is Eigen's
+// q * v = v + 2 s (u x v) + 2 u x (u x v), valid for the non-unit quaternions of the stages, so it
+// is differentiated as that polynomial rather than as a rotation matrix.
+void stage_sensitivity(const QuadrotorParams& P, const Eigen::Matrix4d& mixer, const Vec13& X,
+                       const Eigen::Vector4d& f, double ramp, const Sens& S, Sens& dk) {
+  const Eigen::Vector3d w = X.segment<3>(10);
   const Eigen::Vector4d q = X.segment<4>(3);
   const double s = q[0];
   const Eigen::Vector3d u = q.tail<3>();
   const Eigen::Vector3d J = P.inertia;
-  const Eigen::Vector4d wrench = mixer * f;
-  const Eigen::Vector3d c(0, 0, wrench[0] / P.mass);
-
+  const Eigen::Vector3d c(0, 0, mixer.row(0).dot(f) / P.mass);
   const Eigen::Vector3d uc = u.cross(c);
-  const Eigen::Vector3d rc = c + 2 * s * uc + 2 * u.cross(uc);
   const Eigen::Vector3d Jw = J.cwiseProduct(w);
   const Eigen::Vector4d qw(0, w.x(), w.y(), w.z());
-  k.segment<3>(0) = v;
-  k.segment<4>(3) = 0.5 * quat_left(q) * qw;
-  k.segment<3>(7) = rc - Eigen::Vector3d(0, 0, P.gravity);
-  k.segment<3>(10) = (wrench.tail<3>() - w.cross(Jw)).cwiseQuotient(J);
 
   Eigen::Matrix<double, 3, 4> dv_dq;
   dv_dq.col(0) = 2 * uc;
@@ -57,67 +73,114 @@ void stage(const QuadrotorParams& P, const Eigen::Matrix<double, 4, 4>& mixer, c
   dk.middleRows<4>(3) = dq_dq * S.middleRows<4>(3) + dq_dw * S.middleRows<3>(10);
   dk.middleRows<3>(7) = dv_dq * S.middleRows<4>(3);
   dk.middleRows<3>(10) = dw_dw * S.middleRows<3>(10);
-  // Inputs: collective thrust along the (unnormalised) body z, torques through the mixer.
-  const Eigen::Vector3d rz = (Eigen::Vector3d::UnitZ() + 2 * s * u.cross(Eigen::Vector3d::UnitZ()) +
-                              2 * u.cross(u.cross(Eigen::Vector3d::UnitZ()))) /
-                             P.mass;
-  dk.block<3, 4>(7, kAltroErrorDim) += rz * mixer.row(0);
-  dk.block<3, 4>(10, kAltroErrorDim) += J.cwiseInverse().asDiagonal() * mixer.bottomRows<3>();
+  // Thrusts: collective thrust along the (unnormalised) body z, torques through the mixer.
+  const Eigen::Vector3d e3 = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d rz = (e3 + 2 * s * u.cross(e3) + 2 * u.cross(u.cross(e3))) / P.mass;
+  Eigen::Matrix<double, 13, 4> Fu = Eigen::Matrix<double, 13, 4>::Zero();
+  Fu.middleRows<3>(7) = rz * mixer.row(0);
+  Fu.middleRows<3>(10) = J.cwiseInverse().asDiagonal() * mixer.bottomRows<3>();
+  dk.middleCols<4>(kThrustCol) += Fu;
+  dk.middleCols<4>(kRateCol) += ramp * Fu;
 }
 
 }  // namespace
 
-AltroError state_error(const QuadrotorState& x, const QuadrotorState& x_ref) {
+AltroError state_error(const AltroState& x, const AltroState& x_ref) {
   AltroError e;
-  e << x.p - x_ref.p, attitude_error(x.q, x_ref.q), x.v - x_ref.v, x.w - x_ref.w;
+  e << x.body.p - x_ref.body.p, attitude_error(x.body.q, x_ref.body.q), x.body.v - x_ref.body.v,
+      x.body.w - x_ref.body.w, x.thrust - x_ref.thrust;
   return e;
 }
 
-QuadrotorState state_retract(const QuadrotorState& x_ref, const AltroError& dx) {
-  QuadrotorState x;
-  x.p = x_ref.p + dx.segment<3>(0);
-  x.q = attitude_retract(x_ref.q, dx.segment<3>(3));
-  x.v = x_ref.v + dx.segment<3>(6);
-  x.w = x_ref.w + dx.segment<3>(9);
+AltroState state_retract(const AltroState& x_ref, const AltroError& dx) {
+  AltroState x;
+  x.body.p = x_ref.body.p + dx.segment<3>(0);
+  x.body.q = attitude_retract(x_ref.body.q, dx.segment<3>(3));
+  x.body.v = x_ref.body.v + dx.segment<3>(6);
+  x.body.w = x_ref.body.w + dx.segment<3>(9);
+  x.thrust = x_ref.thrust + dx.segment<4>(12);
   return x;
 }
 
-void AltroDynamics::jacobians(const QuadrotorState& x, const Eigen::Vector4d& f,
-                              AltroStateMatrix& A, AltroInputMatrix& B) const {
+AltroState AltroDynamics::step(const AltroState& x, const Eigen::Vector4d& rate) const {
+  const double h = dt_ / substeps_;
+  Vec13 X = pack(x.body);
+  for (int i = 0; i < substeps_; ++i) {
+    const Eigen::Vector4d f = x.thrust + (i * h) * rate;  // the ramp at this substep's start
+    const Vec13 k1 = derivative(params_, X, f);
+    const Vec13 k2 = derivative(params_, X + 0.5 * h * k1, f + 0.5 * h * rate);
+    const Vec13 k3 = derivative(params_, X + 0.5 * h * k2, f + 0.5 * h * rate);
+    const Vec13 k4 = derivative(params_, X + h * k3, f + h * rate);
+    X += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    X.segment<4>(3).normalize();
+  }
+  AltroState y;
+  y.body = unpack(X);
+  y.thrust = x.thrust + dt_ * rate;
+  return y;
+}
+
+void AltroDynamics::jacobians(const AltroState& x, const Eigen::Vector4d& rate, AltroStateMatrix& A,
+                              AltroInputMatrix& B) const {
   // Mixer as a matrix: wrench = M f (rotor_wrench is linear in f).
   Eigen::Matrix4d mixer;
   for (int i = 0; i < 4; ++i) mixer.col(i) = rotor_wrench(params_, Eigen::Vector4d::Unit(i));
 
-  // Seed: d(packed x)/d(dx, du) = [E(x) 0], E = blockdiag(I, G(q), I, I).
-  const Vec13 x0 = pack(x);
-  Sens seed = Sens::Zero();
-  seed.block<3, 3>(0, 0).setIdentity();
-  seed.block<4, 3>(3, 3) = attitude_jacobian(x0.segment<4>(3));
-  seed.block<3, 3>(7, 6).setIdentity();
-  seed.block<3, 3>(10, 9).setIdentity();
-
-  const double h = dt_;
-  Vec13 k1, k2, k3, k4;
+  // Seed: d(packed body)/d(dx, du) = [E(x) 0 0], E = blockdiag(I, G(q), I, I); then the chain
+  // rule through every RK4 stage of every substep.
+  Vec13 X = pack(x.body);
+  Sens D = Sens::Zero();
+  D.block<3, 3>(0, 0).setIdentity();
+  D.block<4, 3>(3, 3) = attitude_jacobian(X.segment<4>(3));
+  D.block<3, 3>(7, 6).setIdentity();
+  D.block<3, 3>(10, 9).setIdentity();
+  const double h = dt_ / substeps_;
   Sens d1, d2, d3, d4;
-  stage(params_, mixer, x0, f, seed, k1, d1);
-  stage(params_, mixer, x0 + 0.5 * h * k1, f, seed + 0.5 * h * d1, k2, d2);
-  stage(params_, mixer, x0 + 0.5 * h * k2, f, seed + 0.5 * h * d2, k3, d3);
-  stage(params_, mixer, x0 + h * k3, f, seed + h * d3, k4, d4);
-  const Vec13 x1 = x0 + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-  const Sens D = seed + h / 6 * (d1 + 2 * d2 + 2 * d3 + d4);
+  for (int i = 0; i < substeps_; ++i) {
+    const double t0 = i * h;  // time into the interval: the stage thrust is f + t u
+    const Eigen::Vector4d f = x.thrust + t0 * rate;
+    const Eigen::Vector4d f_mid = f + 0.5 * h * rate, f_end = f + h * rate;
+    const Vec13 k1 = derivative(params_, X, f);
+    const Vec13 k2 = derivative(params_, X + 0.5 * h * k1, f_mid);
+    const Vec13 k3 = derivative(params_, X + 0.5 * h * k2, f_mid);
+    const Vec13 k4 = derivative(params_, X + h * k3, f_end);
+    stage_sensitivity(params_, mixer, X, f, t0, D, d1);
+    stage_sensitivity(params_, mixer, X + 0.5 * h * k1, f_mid, t0 + 0.5 * h, D + 0.5 * h * d1, d2);
+    stage_sensitivity(params_, mixer, X + 0.5 * h * k2, f_mid, t0 + 0.5 * h, D + 0.5 * h * d2, d3);
+    stage_sensitivity(params_, mixer, X + h * k3, f_end, t0 + h, D + h * d3, d4);
+    X += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    D += h / 6 * (d1 + 2 * d2 + 2 * d3 + d4);
+    // Each substep normalises q: d normalise(q)/dq = (I - qn qn^T) / |q|.
+    const double n = X.segment<4>(3).norm();
+    X.segment<4>(3) /= n;
+    const Eigen::Vector4d qn = X.segment<4>(3);
+    D.middleRows<4>(3) =
+        ((Eigen::Matrix4d::Identity() - qn * qn.transpose()) / n) * D.middleRows<4>(3).eval();
+  }
 
-  // rk4_step normalises q; d normalise(q)/dq = (I - qn qn^T) / |q|, and G(qn)^T qn = 0, so the
-  // attitude rows of the error-state Jacobian are G(qn)^T D_q / |q|.
-  const Eigen::Vector4d q1 = x1.segment<4>(3);
-  const double n = q1.norm();
-  const Eigen::Matrix<double, 3, 4> Gt = attitude_jacobian(q1 / n).transpose() / n;
-  Eigen::Matrix<double, kAltroErrorDim, kAltroErrorDim + kAltroInputDim> E;
+  // Into the error state at the next knot: the attitude rows through G(q)^T.
+  const Eigen::Matrix<double, 3, 4> Gt = attitude_jacobian(X.segment<4>(3)).transpose();
+  Eigen::Matrix<double, kAltroErrorDim, kSensCols> E =
+      Eigen::Matrix<double, kAltroErrorDim, kSensCols>::Zero();
   E.middleRows<3>(0) = D.middleRows<3>(0);
   E.middleRows<3>(3) = Gt * D.middleRows<4>(3);
   E.middleRows<3>(6) = D.middleRows<3>(7);
   E.middleRows<3>(9) = D.middleRows<3>(10);
+  // Thrusts: f_next = f + dt u.
+  E.block<4, 4>(kThrustCol, kThrustCol).setIdentity();
+  E.block<4, 4>(kThrustCol, kRateCol) = dt_ * Eigen::Matrix4d::Identity();
   A = E.leftCols<kAltroErrorDim>();
   B = E.rightCols<kAltroInputDim>();
+}
+
+Eigen::Vector3d AltroDynamics::acceleration(const AltroState& x) const {
+  return x.body.q * Eigen::Vector3d(0, 0, x.thrust.sum() / params_.mass) -
+         Eigen::Vector3d(0, 0, params_.gravity);
+}
+
+Eigen::Vector3d AltroDynamics::jerk(const AltroState& x, const Eigen::Vector4d& rate) const {
+  const Eigen::Vector3d e3 = Eigen::Vector3d::UnitZ();
+  return x.body.q * (x.body.w.cross(e3) * x.thrust.sum() + e3 * rate.sum()) / params_.mass;
 }
 
 }  // namespace mpb

@@ -17,16 +17,16 @@ IlqrSolver::IlqrSolver(int knots)
       U_try_(knots - 1) {}
 
 double IlqrSolver::objective(const AltroCost& cost, const AltroConstraints& constraints,
-                             const std::vector<QuadrotorState>& X,
+                             const std::vector<AltroState>& X,
                              const std::vector<Eigen::Vector4d>& U) {
   const int N = static_cast<int>(U.size());
   double J = 0;
-  for (int k = 0; k < N; ++k) J += cost.stage(k, X[k], U[k]) + constraints.value(k, X[k], U[k]);
-  return J + cost.terminal(X[N]) + constraints.value(N, X[N], U[N - 1]);
+  for (int k = 0; k < N; ++k) J += cost.stage(k, X[k], U[k]) + constraints.value(k, X[k]);
+  return J + cost.terminal(X[N]) + constraints.value(N, X[N]);
 }
 
 bool IlqrSolver::backward_pass(const AltroCost& cost, const AltroConstraints& constraints,
-                               const std::vector<QuadrotorState>& X,
+                               const std::vector<AltroState>& X,
                                const std::vector<Eigen::Vector4d>& U) {
   const int N = knots_ - 1;
   ++work_.backward_passes;
@@ -35,13 +35,11 @@ bool IlqrSolver::backward_pass(const AltroCost& cost, const AltroConstraints& co
   Eigen::Vector4d lu;
   Eigen::Matrix4d luu;
   cost.terminal_expansion(X[N], Vx, Vxx);
-  lu.setZero();
-  luu.setZero();
-  constraints.add_expansion(N, X[N], U[N - 1], Vx, lu, Vxx, luu);
+  constraints.add_expansion(N, X[N], Vx, Vxx);
   expected_linear_ = expected_quadratic_ = 0;
   for (int k = N - 1; k >= 0; --k) {
     cost.stage_expansion(k, X[k], U[k], lx, lu, lxx, luu);
-    constraints.add_expansion(k, X[k], U[k], lx, lu, lxx, luu);
+    constraints.add_expansion(k, X[k], lx, lxx);
     const AltroStateMatrix& A = A_[k];
     const AltroInputMatrix& B = B_[k];
     const AltroInputMatrix VB = Vxx * B;
@@ -67,7 +65,7 @@ bool IlqrSolver::backward_pass(const AltroCost& cost, const AltroConstraints& co
 }
 
 IlqrStatus IlqrSolver::solve(const AltroDynamics& dynamics, const AltroCost& cost,
-                             const AltroConstraints& constraints, std::vector<QuadrotorState>& X,
+                             const AltroConstraints& constraints, std::vector<AltroState>& X,
                              std::vector<Eigen::Vector4d>& U, const IlqrOptions& opt, int budget,
                              int& iterations) {
   const int N = knots_ - 1;

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <string>
 
+#include "mpbench/backend/altro_retiming.hpp"
+#include "mpbench/backend/minco.hpp"
+
 namespace mpb {
 namespace {
 
@@ -41,6 +44,45 @@ double trapezoid(double t, double L, double vc, double a, double total) {
   if (t <= total - ta) return 0.5 * a * ta * ta + vc * (t - ta);
   const double r = total - t;
   return std::max(0.0, L - 0.5 * a * r * r);
+}
+
+// Time at which the trapezoidal profile has covered arc length s (bisection: it is monotone).
+double profile_time(double s, double L, double vc, double a, double total) {
+  double lo = 0, hi = total;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (trapezoid(mid, L, vc, a, total) < s ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// The minimum-jerk spline (MINCO, s = 3), rest to rest, through points `spacing` apart in arc
+// length along the path, each reached when the timing `time_at(arc length)` says: a smooth
+// reference on the same clock as the trapezoid rule, without the polyline's corners. Through the
+// waypoints themselves it would not do: grid paths turn in 0.1 m zigzags, and an interpolating
+// spline through them swings metres wide.
+template <class TimeAt>
+Trajectory smoothed_path(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& cum,
+                         double spacing, TimeAt time_at) {
+  const double L = cum.back();
+  const int pieces = std::max(1, static_cast<int>(std::ceil(L / spacing - 1e-9)));
+  Eigen::Matrix3d head = Eigen::Matrix3d::Zero(), tail = Eigen::Matrix3d::Zero();
+  head.col(0) = path.front();
+  tail.col(0) = path.back();
+  Eigen::Matrix3Xd q(3, pieces - 1);
+  Eigen::VectorXd T(pieces);
+  double previous = 0;
+  for (int i = 1; i <= pieces; ++i) {
+    const double s = L * i / pieces;
+    const double t = time_at(s);
+    T[i - 1] = std::max(t - previous, 1e-3);
+    previous = t;
+    if (i < pieces) q.col(i - 1) = at_arc_length(path, cum, s);
+  }
+  MinJerkSpline spline;
+  spline.reset(head, tail, pieces);
+  spline.update(q, T);
+  return spline.trajectory();
 }
 
 // Corridor polytope for each knot: the knot's share of the reference arc length, mapped onto the
@@ -102,36 +144,28 @@ Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
     for (const TimedState& s : frontend.states)
       if (!std::isfinite(s.t) || !finite(s.p) || !finite(s.v))
         return invalid_argument("altro: front-end states contain NaN or inf");
-    const double N = std::ceil(T / options.dt - 1e-9);
+    for (size_t i = 1; i < frontend.states.size(); ++i)
+      if (frontend.states[i].t < frontend.states[i - 1].t)
+        return invalid_argument("altro: front-end states are not in time order");
+    const PlanCurve plan(frontend.states);
+    const PlanRetiming retiming(plan, limits.v_max, limits.a_max);
+    const double horizon = retiming.duration();
+    const double N = std::ceil(horizon / options.dt - 1e-9);
     if (N + 1 > options.max_knots)
       return invalid_argument("altro: horizon of " + std::to_string(static_cast<int>(N) + 1) +
                               " knots exceeds max_knots");
-    const auto& S = frontend.states;
-    const double t0 = S.front().t;
-    size_t i = 0;
+    Eigen::Vector3d p, v;
     for (int k = 0; k <= static_cast<int>(N); ++k) {
-      const double t = std::min(t0 + k * options.dt, t0 + T);
-      while (i + 1 < S.size() && S[i + 1].t <= t) ++i;
-      if (i + 1 >= S.size() || S[i + 1].t <= S[i].t) {
-        ref.p.push_back(S[i].p);
-        ref.v.push_back(S[i].v);
-      } else {
-        // Cubic Hermite through both states' p and v: exact for double-integrator primitives
-        // with piecewise-linear velocity, and sparse states (one per primitive) stay smooth.
-        const double h = S[i + 1].t - S[i].t;
-        const double f = std::clamp((t - S[i].t) / h, 0.0, 1.0);
-        const double f2 = f * f, f3 = f2 * f;
-        const Eigen::Vector3d &p0 = S[i].p, &p1 = S[i + 1].p;
-        const Eigen::Vector3d m0 = h * S[i].v, m1 = h * S[i + 1].v;
-        ref.p.push_back((2 * f3 - 3 * f2 + 1) * p0 + (f3 - 2 * f2 + f) * m0 +
-                        (-2 * f3 + 3 * f2) * p1 + (f3 - f2) * m1);
-        ref.v.push_back(((6 * f2 - 6 * f) * p0 + (3 * f2 - 4 * f + 1) * m0 +
-                         (-6 * f2 + 6 * f) * p1 + (3 * f2 - 2 * f) * m1) /
-                        h);
-      }
+      double tau, rate;
+      retiming.lookup(k * options.dt, tau, rate);
+      plan.evaluate(tau, p, v);
+      ref.p.push_back(p);
+      ref.v.push_back(rate * v);
     }
+    ref.p.back() = frontend.states.back().p;
+    ref.v.back().setZero();
     ref.has_velocity = true;
-    ref.goal = S.back().p;
+    ref.goal = frontend.states.back().p;
   } else {
     const std::vector<Eigen::Vector3d>& path = frontend.path;
     if (path.empty()) return invalid_argument("altro: front-end path is empty");
@@ -147,12 +181,24 @@ Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
       return invalid_argument("altro: horizon of " + std::to_string(N + 1) +
                               " knots exceeds max_knots");
     const double stretch = T / (N * options.dt);  // profile time per horizon time
-    for (int k = 0; k <= N; ++k) {
-      const double s = trapezoid(k * options.dt * stretch, L, vc, a, T);
-      ref.p.push_back(at_arc_length(path, cum, s));
-      ref.v.push_back(Eigen::Vector3d::Zero());
+    if (options.smooth_geometric) {
+      const Trajectory spline = smoothed_path(path, cum, options.smoothing_spacing, [&](double s) {
+        return profile_time(s, L, vc, a, T) / stretch;
+      });
+      for (int k = 0; k <= N; ++k) {
+        ref.p.push_back(spline.position(k * options.dt));
+        ref.v.push_back(spline.velocity(k * options.dt));
+      }
+      ref.has_velocity = true;
+    } else {
+      for (int k = 0; k <= N; ++k) {
+        const double s = trapezoid(k * options.dt * stretch, L, vc, a, T);
+        ref.p.push_back(at_arc_length(path, cum, s));
+        ref.v.push_back(Eigen::Vector3d::Zero());
+      }
     }
     ref.p.back() = path.back();
+    ref.v.back().setZero();
     ref.goal = path.back();
   }
   if (ref.p.size() < 2) return invalid_argument("altro: horizon shorter than one step");

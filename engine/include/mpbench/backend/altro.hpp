@@ -20,6 +20,14 @@ struct AltroOptions {
   AltroCostWeights weights;
   AltroPenalty penalty;
   IlqrOptions ilqr;
+  int substeps = 4;  // RK4 steps per knot interval (altro_dynamics.hpp: why more than one)
+  // m; the knots keep this far inside each corridor face, so the flight between knots (which
+  // can bulge a few centimetres past a face that a knot rides) stays inside the corridor.
+  double corridor_margin = 0.05;
+  // After each inner solve a knot outside its polytope may move to a neighbouring one that holds
+  // it (AltroConstraints::reassign): the solution, not the reference, picks when it passes from
+  // one polytope to the next, as a time allocation would.
+  bool reassign_polytopes = true;
   double constraint_tolerance = 1e-3;  // m, N, m/s: largest violation still counted as solved
   int max_outer_iterations = 15;       // augmented Lagrangian updates
   int max_iterations = 300;            // iLQR iterations in total (the deterministic cap)
@@ -28,11 +36,13 @@ struct AltroOptions {
   double goal_tolerance = 0.3;
 };
 
-// The solver's own view of a solve: the knot states and rotor thrusts behind the Trajectory.
+// The solver's own view of a solve: the knot states (with their rotor thrusts) and the thrust
+// rates behind the Trajectory.
 struct AltroSolution {
   BackEndResult result;
-  std::vector<QuadrotorState> states;    // one per knot, dt apart
-  std::vector<Eigen::Vector4d> thrusts;  // one per interval (knots - 1), N per rotor
+  std::vector<AltroState> states;             // one per knot, dt apart
+  std::vector<Eigen::Vector4d> thrust_rates;  // one per interval (knots - 1), N/s per rotor
+  std::vector<int> knot_polytope;             // the corridor polytope each knot was held in
   double dt = 0;
   IlqrWork work;
   int outer_iterations = 0;

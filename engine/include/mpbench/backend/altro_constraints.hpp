@@ -1,10 +1,10 @@
 #pragma once
 // The augmented Lagrangian of ALTRO (Howell, Jackson, Manchester, "ALTRO: A Fast Solver for
-// Constrained Trajectory Optimization", IROS 2019): per-knot inequality constraints c(x, u) <= 0
+// Constrained Trajectory Optimization", IROS 2019): per-knot inequality constraints c(x) <= 0
 // enter the iLQR cost as (max(0, lambda + mu c)^2 - lambda^2) / (2 mu); after each inner solve
 // the multipliers take lambda <- max(0, lambda + mu c) and the penalty grows by a fixed factor.
-// Constraints: the knot's corridor half-spaces A p <= b (knots 1..N; knot 0 is the fixed start),
-// per-rotor thrust bounds (knots 0..N-1) and the speed bound |v| <= v_max (knots 1..N).
+// Constraints, at knots 1..N (knot 0 is the fixed start): the knot's corridor half-spaces
+// A p <= b, the per-rotor thrust bounds (thrusts are part of the state) and |v| <= v_max.
 #include <vector>
 
 #include <Eigen/Core>
@@ -24,43 +24,52 @@ struct AltroBounds {
   double thrust_min = 0;  // N per rotor
   double thrust_max = 0;  // N per rotor
   double v_max = 0;       // m/s
+  // m; knots keep this far inside every face: A p <= b - margin. A face of a polytope that holds
+  // the start or the goal gets at most that point's own distance to it, so a start or goal close
+  // to a face stays feasible.
+  double corridor_margin = 0;
 };
 
 class AltroConstraints {
  public:
-  // knot_polytope[k] indexes `polytopes` for each knot; allocates every multiplier here.
+  // knot_polytope[k] indexes `polytopes` for each knot; `anchors` are the start and the goal
+  // (see AltroBounds::corridor_margin). Allocates every multiplier here.
   AltroConstraints(const std::vector<Polytope>& polytopes, const std::vector<int>& knot_polytope,
-                   const AltroBounds& bounds, const AltroPenalty& penalty);
+                   const std::vector<Eigen::Vector3d>& anchors, const AltroBounds& bounds,
+                   const AltroPenalty& penalty);
 
   int knots() const { return static_cast<int>(knot_polytope_.size()); }
-  // Augmented Lagrangian terms at knot k; u is ignored at the last knot.
-  double value(int k, const QuadrotorState& x, const Eigen::Vector4d& u) const;
-  // Adds gradient and Gauss-Newton Hessian of value() in (dx, du).
-  void add_expansion(int k, const QuadrotorState& x, const Eigen::Vector4d& u, AltroError& lx,
-                     Eigen::Vector4d& lu, AltroStateMatrix& lxx, Eigen::Matrix4d& luu) const;
+  // Augmented Lagrangian terms at knot k.
+  double value(int k, const AltroState& x) const;
+  // Adds gradient and Gauss-Newton Hessian of value() in dx.
+  void add_expansion(int k, const AltroState& x, AltroError& lx, AltroStateMatrix& lxx) const;
 
-  void update_multipliers(const std::vector<QuadrotorState>& X,
-                          const std::vector<Eigen::Vector4d>& U);
+  void update_multipliers(const std::vector<AltroState>& X);
+  // Lets the solution choose its timing through the corridor: a knot outside its polytope (with
+  // the margin) moves to a neighbouring one that holds it, keeping the sequence non-decreasing;
+  // the face multipliers of a moved knot restart at zero. Returns how many knots moved.
+  int reassign(const std::vector<AltroState>& X);
+  const std::vector<int>& knot_polytope() const { return knot_polytope_; }
   // Returns false when the penalty is already at its cap.
   bool increase_penalty();
   double penalty() const { return mu_; }
 
   // Largest violation max(0, c) over all knots, in the constraints' units (m, N, m/s).
-  double max_violation(const std::vector<QuadrotorState>& X,
-                       const std::vector<Eigen::Vector4d>& U) const;
+  double max_violation(const std::vector<AltroState>& X) const;
 
  private:
-  // c for the knot: corridor faces, then 8 thrust bounds, then speed. Fills c_ (no allocation).
-  void evaluate(int k, const QuadrotorState& x, const Eigen::Vector4d& u, Eigen::VectorXd& c) const;
-  bool has_state_constraints(int k) const { return k > 0; }
-  bool has_input_constraints(int k) const { return k + 1 < knots(); }
+  // c for the knot: 8 thrust bounds, the speed, then the corridor faces. Fills the first rows(k)
+  // entries of c (no allocation).
+  void evaluate(int k, const AltroState& x, Eigen::VectorXd& c) const;
+  int rows(int k) const;
 
   const std::vector<Polytope>* polytopes_;
   std::vector<int> knot_polytope_;
   AltroBounds bounds_;
   AltroPenalty options_;
   double mu_;
-  std::vector<Eigen::VectorXd> lambda_;  // per knot, same layout as evaluate()
+  std::vector<Eigen::VectorXd> margin_;  // per polytope, per face
+  std::vector<Eigen::VectorXd> lambda_;  // per knot, same layout as evaluate(), largest size
   mutable Eigen::VectorXd c_;            // scratch sized for the largest knot
 };
 

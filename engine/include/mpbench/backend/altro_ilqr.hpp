@@ -42,7 +42,7 @@ class IlqrSolver {
   // Improves (X, U) in place; X[0] is fixed. `iterations` is incremented once per backward pass
   // that led to an accepted step or to giving up; `budget` caps them.
   IlqrStatus solve(const AltroDynamics& dynamics, const AltroCost& cost,
-                   const AltroConstraints& constraints, std::vector<QuadrotorState>& X,
+                   const AltroConstraints& constraints, std::vector<AltroState>& X,
                    std::vector<Eigen::Vector4d>& U, const IlqrOptions& options, int budget,
                    int& iterations);
 
@@ -50,12 +50,11 @@ class IlqrSolver {
 
   // Augmented objective of a trajectory.
   static double objective(const AltroCost& cost, const AltroConstraints& constraints,
-                          const std::vector<QuadrotorState>& X,
-                          const std::vector<Eigen::Vector4d>& U);
+                          const std::vector<AltroState>& X, const std::vector<Eigen::Vector4d>& U);
 
  private:
   bool backward_pass(const AltroCost& cost, const AltroConstraints& constraints,
-                     const std::vector<QuadrotorState>& X, const std::vector<Eigen::Vector4d>& U);
+                     const std::vector<AltroState>& X, const std::vector<Eigen::Vector4d>& U);
   int knots_;
   double rho_ = 0;
   IlqrWork work_;
@@ -64,7 +63,7 @@ class IlqrSolver {
   std::vector<AltroInputMatrix> B_;
   std::vector<Eigen::Matrix<double, kAltroInputDim, kAltroErrorDim>> K_;
   std::vector<Eigen::Vector4d> d_;
-  std::vector<QuadrotorState> X_try_;
+  std::vector<AltroState> X_try_;
   std::vector<Eigen::Vector4d> U_try_;
 };
 

@@ -18,6 +18,10 @@ struct AltroHorizonOptions {
   double dt = 0.1;               // s; fixed knot spacing (paper)
   double cruise_fraction = 0.6;  // geometric paths are flown at this share of v_max
   int max_knots = 1000;          // longer horizons are rejected as invalid input
+  // Geometric paths: true gives the minimum-jerk spline through the waypoints on the trapezoid
+  // clock (positions and velocities); false the polyline itself (positions only).
+  bool smooth_geometric = false;   // measured: more jerk than the polyline (docs/altro.md)
+  double smoothing_spacing = 1.0;  // m of arc length between the spline's points
 };
 
 struct AltroReference {
@@ -35,8 +39,10 @@ struct AltroReference {
 // Geometric rule: cruise speed v_c = cruise_fraction * v_max reached and left at a_max, so
 // T = L / v_c + v_c / a_max (or 2 sqrt(L / a_max) when the path is too short to reach v_c); the
 // path is resampled along that trapezoidal arc-length profile, stretched to a whole number of
-// knots. Kinodynamic rule: T = duration_s, the states interpolated at the knots (cubic Hermite
-// in p and v).
+// knots. Kinodynamic rule: the plan's states, interpolated by cubic Hermite in p and v, on the
+// plan's own clock slowed where the speed exceeds v_max and braking to rest at a_max over its
+// end (altro_retiming.hpp); T is that retimed duration (the plan's duration_s when it already
+// keeps both limits).
 // Errors (invalid_argument) name the bad input: empty corridor, NaN, zero duration, ...
 Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
                                              const Corridor& corridor, const RobotLimits& limits,
