@@ -1,9 +1,8 @@
 #include "cli/args.hpp"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
+#include <cstdint>
 
+#include "mpbench/core/limits.hpp"
 #include "mpbench/core/number_list.hpp"
 
 namespace mpb::cli {
@@ -75,12 +74,9 @@ double Args::number(const std::string& name, double fallback) {
 long long Args::integer(const std::string& name, long long fallback) {
   auto v = option(name);
   if (!v) return fallback;
-  char* end = nullptr;
-  errno = 0;
-  long long x = std::strtoll(v->c_str(), &end, 10);
-  if (v->empty() || *end != '\0' || errno != 0)
-    throw UsageError("--" + name + " must be an integer, got '" + *v + "'");
-  return x;
+  const auto x = parse_integer(*v, INT64_MIN, INT64_MAX);
+  if (!x) throw UsageError("--" + name + " must be an integer, got '" + *v + "'");
+  return *x;
 }
 
 std::vector<double> Args::numbers(const std::string& name, size_t count) {
@@ -107,12 +103,10 @@ Eigen::Vector3d Args::required_vec3(const std::string& name) {
 uint64_t Args::seed(const std::string& name, uint64_t fallback) {
   auto text = option(name);
   if (!text) return fallback;
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long long v = std::strtoull(text->c_str(), &end, 10);
-  if (text->empty() || (*text)[0] == '-' || *end != '\0' || errno != 0)
-    throw UsageError("--" + name + " must be a non-negative integer, got '" + *text + "'");
-  return v;
+  const auto v = parse_unsigned(*text, kMaxSeed);
+  if (!v)
+    throw UsageError("--" + name + " must be an integer in [0, 2^53 - 1], got '" + *text + "'");
+  return *v;
 }
 
 nlohmann::json Args::key_values(const std::string& name) {
@@ -122,10 +116,8 @@ nlohmann::json Args::key_values(const std::string& name) {
     if (eq == std::string::npos || eq == 0)
       throw UsageError("--" + name + " takes key=value, got '" + kv + "'");
     const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
-    char* end = nullptr;
-    const double number = std::strtod(value.c_str(), &end);
-    if (!value.empty() && *end == '\0' && std::isfinite(number))
-      out[key] = number;
+    if (const auto number = parse_number(value))
+      out[key] = *number;
     else
       out[key] = value;
   }
