@@ -208,6 +208,31 @@ TEST(Hardening, SlowAndIdleClientsDoNotStallHealth) {
   EXPECT_LT(server.rss_mb(), kMaxRssMb);
 }
 
+TEST(Hardening, HealthAnswersWhileEveryRequestThreadIsBusy) {
+  TempDir dir;
+  ServerProcess server(dir.file("busy.db"), {"--http-threads", "2", "--body-timeout-s", "3600"});
+  std::vector<std::unique_ptr<RawSocket>> uploads;
+  for (int i = 0; i < 2; ++i) {  // bodies that never finish: both request threads wait in reads
+    uploads.push_back(std::make_unique<RawSocket>(server.port()));
+    ASSERT_TRUE(uploads.back()->send(
+        post_head("/api/maps/upload?format=xyz", "Content-Length: 100000\r\n") + "0 0 0\n"));
+  }
+  auto c = server.client();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  json h;
+  while (std::chrono::steady_clock::now() < deadline) {
+    h = testing_support::body_json(c.Get("/api/health"));
+    if (h["requests"] == 2) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(h["requests"], 2) << h.dump();
+  for (int i = 0; i < 30; ++i) {
+    auto r = c.Get("/api/health");
+    ASSERT_TRUE(r) << "probe " << i << " with every request thread busy";
+    EXPECT_EQ(r->status, 200);
+  }
+}
+
 TEST(Hardening, AHeadThatNeverCompletesGets408AndIsClosed) {
   TempDir dir;
   ServerProcess server(dir.file("h.db"), {"--head-timeout-s", "1"});
@@ -325,6 +350,32 @@ TEST(Hardening, ExperimentSizesAreCountedIn64Bits) {
     expect_healthy(server, std::to_string(sets) + " map sets");
   }
   EXPECT_EQ(testing_support::body_json(c.Get("/api/experiments"))["experiments"].size(), 0u);
+}
+
+TEST(Hardening, SigtermEndsAServerWhoseHandlerIsStuck) {
+  TempDir dir;
+  ServerProcess server(dir.file("g.db"), {"--stop-grace-s", "1"});
+  // Issue 14 item 7: this PLY header made the upload handler loop forever. Whether it still
+  // does (the parser's fix is another engineer's) or is refused, SIGTERM must end the server.
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement face 1000000000000000000\nelement vertex 1\n"
+      "property float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n";
+  RawSocket upload(server.port());
+  ASSERT_TRUE(upload.send(post_head("/api/maps/upload?format=ply",
+                                    "Content-Length: " + std::to_string(ply.size()) + "\r\n") +
+                          ply));
+  // Until the upload is either answered or being handled (health is answered by the poller,
+  // so it does not count itself).
+  auto c = server.client();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (testing_support::body_json(c.Get("/api/health"))["requests"] >= 1) break;
+    pollfd p{upload.fd(), POLLIN, 0};
+    if (::poll(&p, 1, 20) > 0) break;
+  }
+  ::kill(server.pid(), SIGTERM);
+  const int status = server.wait_exit(120);
+  EXPECT_TRUE(status == 0 || status == 1) << "exit status " << status;
 }
 
 }  // namespace

@@ -257,7 +257,7 @@ inline nlohmann::json small_spec(const std::string& name, int maps, int problems
           {"min_problem_distance", 4},
           {"frontends", {"jps"}},
           {"backends", backends},
-          {"budget_iters", 5000}};
+          {"budget_iters", 100000}};  // JPS expansions: one-cell jumps need more than 5,000
 }
 
 }  // namespace mpb::testing_support

@@ -45,6 +45,9 @@ std::string query_str(const httplib::Request& req, const std::string& name);
 // A finite number, or `fallback` when absent; 400 naming the parameter otherwise.
 double query_number(const httplib::Request& req, const std::string& name, double fallback);
 
+// GET /api/health's body: counters only, cheap enough for the poller thread.
+std::string health_body(App& app);
+
 // Handlers, one per route (routes.cpp holds the table).
 void get_health(App&, const httplib::Request&, httplib::Response&);
 void get_planners(App&, const httplib::Request&, httplib::Response&);

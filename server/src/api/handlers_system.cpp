@@ -8,23 +8,29 @@
 #include "app.hpp"
 #include "http_server.hpp"
 #include "mpbench/backend/registry.hpp"
-#include "mpbench/db/tasks.hpp"
 #include "mpbench/frontend/registry.hpp"
 #include "mpbench/map/environment.hpp"
 #include "mpbench/server/static_files.hpp"
 
 namespace mpb::server {
 
+std::string health_body(App& app) {
+  // No file paths here: /api/health stays open under --private (for probes). No query either:
+  // the poller thread answers it (server.cpp), from counters.
+  const auto n = app.queue.counts();
+  return nlohmann::json{{"status", "ok"},
+                        {"version", "0.1.0"},
+                        {"workers", app.queue.workers()},
+                        {"busy_workers", app.queue.busy()},
+                        {"queue", {{"queued", n.queued}, {"running", n.running}}},
+                        {"connections", app.http.connections()},
+                        {"requests", app.http.requests_in_flight()},
+                        {"event_streams", app.events.streams()}}
+      .dump();
+}
+
 void get_health(App& app, const httplib::Request&, httplib::Response& res) {
-  // No file paths here: /api/health stays open under --private (for probes).
-  const auto n = app.db.read([](db::Connection& c) { return db::count_all_tasks(c); });
-  send_json(res, {{"status", "ok"},
-                  {"version", "0.1.0"},
-                  {"workers", app.queue.workers()},
-                  {"busy_workers", app.queue.busy()},
-                  {"queue", {{"queued", n.queued}, {"running", n.running}}},
-                  {"connections", app.http.connections()},
-                  {"event_streams", app.events.streams()}});
+  res.set_content(health_body(app), "application/json");
 }
 
 namespace {

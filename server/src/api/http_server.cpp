@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstring>
 #include <deque>
+#include <functional>
 #include <mutex>
 #include <string_view>
 #include <thread>
@@ -25,6 +26,7 @@
 #include <vector>
 
 #include "mpbench/server/api_error.hpp"
+#include "request_head.hpp"
 
 namespace mpb::server {
 
@@ -77,32 +79,6 @@ void send_error(int fd, int status, const char* reason, const std::string& messa
       "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
       "\r\nConnection: close\r\n\r\n" + body;
   (void)::send(fd, text.data(), text.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
-}
-
-// The body framing a request head declares: its Content-Length (0 without one), or chunked.
-struct BodyFraming {
-  uint64_t length = 0;
-  bool chunked = false;
-};
-
-BodyFraming body_framing(std::string_view head) {
-  BodyFraming f;
-  size_t at = head.find("\r\n");
-  while (at != std::string_view::npos && at + 2 < head.size()) {
-    const size_t end = head.find("\r\n", at + 2);
-    const std::string_view line = head.substr(at + 2, end - at - 2);
-    const size_t colon = line.find(':');
-    if (colon != std::string_view::npos) {
-      const std::string_view name = line.substr(0, colon);
-      const std::string value(line.substr(colon + 1));
-      if (::strncasecmp(name.data(), "content-length", name.size()) == 0 && name.size() == 14)
-        f.length = std::strtoull(value.c_str(), nullptr, 10);
-      if (::strncasecmp(name.data(), "transfer-encoding", name.size()) == 0 && name.size() == 17)
-        f.chunked = true;
-    }
-    at = end;
-  }
-  return f;
 }
 
 // How long a closing connection is drained (see HttpServer::Impl::linger) and how much of it.
@@ -232,6 +208,9 @@ struct HttpServer::Impl {
   int epoll_fd = -1;
   int wake_fd = -1;
   std::atomic<bool> stopping{false};
+  std::atomic<size_t> in_flight{0};
+  std::string fast_path;  // answer_on_poller; set before bind()
+  std::function<std::string()> fast_body;
   std::thread poller;
   std::vector<std::thread> pool;
 
@@ -363,16 +342,61 @@ struct HttpServer::Impl {
       drop(c);  // EOF or a socket error
       return;
     }
-    if (c.head_end()) {
-      dispatch(c);
-    } else if (c.buffered() > limits.max_head_bytes) {
+    while (const size_t end = c.head_end()) {
+      switch (answer_here(c, end)) {
+        case Answered::no:
+          dispatch(c);
+          return;
+        case Answered::closed:
+          return;
+        case Answered::yes:
+          continue;  // a pipelined request may follow
+      }
+    }
+    if (c.buffered() > limits.max_head_bytes) {
       send_error(c.fd, 431, "Request Header Fields Too Large",
                  "the request line and headers exceed " + std::to_string(limits.max_head_bytes) +
                      " bytes");
       linger(c);
     } else {
+      if (c.buffered() == 0) {
+        c.head_started = false;
+        c.deadline = Clock::now() + seconds(limits.idle_timeout_s);
+      }
       arm(c, EPOLL_CTL_MOD);
     }
+  }
+
+  enum class Answered { no, yes, closed };
+  // The fast path (answer_on_poller): a plain GET of that path is answered right here.
+  Answered answer_here(Connection& c, size_t head_end) {
+    if (!fast_body) return Answered::no;
+    const RequestHead head = scan_head(std::string_view(c.in).substr(c.in_pos, head_end));
+    if (head.method != "GET" || head.path != fast_path || head.chunked || head.content_length ||
+        head.has_range)
+      return Answered::no;
+    const std::string body = fast_body();
+    const std::string response =
+        "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nCache-Control: no-store\r\n"
+        "Content-Length: " +
+        std::to_string(body.size()) + "\r\n" +
+        (head.keep_alive ? "Keep-Alive: timeout=5, max=1000\r\n" : "Connection: close\r\n") +
+        "\r\n" + body;
+    c.in_pos += head_end;
+    c.compact();
+    ++c.served;
+    const ssize_t n = ::send(c.fd, response.data(), response.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+    if (n != static_cast<ssize_t>(response.size())) {  // a full socket buffer: give up on it
+      drop(c);
+      return Answered::closed;
+    }
+    if (!head.keep_alive || c.served >= limits.keep_alive_requests) {
+      linger(c);
+      return Answered::closed;
+    }
+    c.head_started = c.buffered() > 0;
+    c.deadline = Clock::now() + seconds(limits.head_timeout_s);
+    return Answered::yes;
   }
 
   // Closes connections whose head or keep-alive deadline passed (poller thread).
@@ -426,7 +450,7 @@ struct HttpServer::Impl {
   // One request on a pool thread, then back to the poller (keep-alive) or closed.
   void serve(Connection& c) {
     c.head_bytes = c.head_end();
-    const BodyFraming framing = body_framing(std::string_view(c.in).substr(c.in_pos, c.head_bytes));
+    const RequestHead head = scan_head(std::string_view(c.in).substr(c.in_pos, c.head_bytes));
     c.delivered = 0;
     c.body_deadline = Clock::now() + seconds(limits.body_timeout_s);
     c.close_after = c.body_over = false;
@@ -436,11 +460,13 @@ struct HttpServer::Impl {
     {
       ConnectionStream stream(c, limits);
       tl_current = &c;
+      ++in_flight;
       try {
         ok = server.process_request(stream, last, closed, nullptr);
       } catch (...) {
         ok = false;  // httplib catches handler exceptions; this is a failure of its own
       }
+      --in_flight;
       tl_current = nullptr;
     }
     ++c.served;
@@ -450,7 +476,7 @@ struct HttpServer::Impl {
     }
     // A body the request was answered without reading (a 401 before routing, say) would be read
     // as the next request: such a connection, and any chunked one, is closed instead.
-    const bool body_unread = framing.chunked || c.delivered < c.head_bytes + framing.length;
+    const bool body_unread = head.chunked || c.delivered < c.head_bytes + head.content_length;
     if (closed || last || c.close_after || c.body_over || body_unread) {
       linger(c);
       return;
@@ -564,6 +590,15 @@ void HttpServer::stop() {
 size_t HttpServer::connections() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->connections.size();
+}
+
+void HttpServer::answer_on_poller(const std::string& path, std::function<std::string()> body) {
+  impl_->fast_path = path;
+  impl_->fast_body = std::move(body);
+}
+
+size_t HttpServer::requests_in_flight() const {
+  return impl_->in_flight;
 }
 
 bool HttpServer::process_and_close_socket(socket_t sock) {

@@ -11,6 +11,7 @@
 #include <httplib.h>
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -33,8 +34,14 @@ class HttpServer : public httplib::Server {
   // Stops accepting, shuts every connection down and joins the threads (a handler still
   // computing is waited for: the caller bounds that, see serve.cpp).
   void stop();
-  // Open connections (poller and pool), for /api/health.
+  // A plain GET of `path` (no body, no Range; any query) is answered by the poller thread
+  // itself with body() as JSON, without waiting for a request thread: a liveness probe then
+  // says whether the server is up, not how busy its handlers are. body() must be cheap and
+  // must not block. Call before bind().
+  void answer_on_poller(const std::string& path, std::function<std::string()> body);
+  // Open connections (poller and pool), and requests being served now, for /api/health.
   size_t connections() const;
+  size_t requests_in_flight() const;
 
   // Called on a pool thread while it serves a request (from a handler or a content provider):
   // Hands the connection's socket to the caller, who then owns it; httplib must not write to

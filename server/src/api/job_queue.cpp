@@ -101,6 +101,7 @@ void JobQueue::start() {
   // A worker process that died makes a write to its pipe fail with EPIPE, not kill the server.
   ::signal(SIGPIPE, SIG_IGN);
   db_.write([](db::Connection& c) { return db::requeue_running(c); });
+  recount(true);
   stop_ = false;
   for (int i = 0; i < options_.workers; ++i)
     workers_.push_back(std::make_unique<Worker>(options_.worker_command));
@@ -125,6 +126,18 @@ int JobQueue::busy() const {
     n += w->experiment != 0;
   }
   return n;
+}
+
+void JobQueue::recount(bool now) {
+  const int64_t ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                         std::chrono::steady_clock::now().time_since_epoch())
+                         .count();
+  int64_t last = counted_at_ms_.load();
+  if (!now && ms - last < 1000) return;
+  if (!counted_at_ms_.compare_exchange_strong(last, ms) && !now) return;  // another thread does
+  const auto n = db_.read([](db::Connection& c) { return db::count_all_tasks(c); });
+  queued_ = n.queued;
+  running_ = n.running;
 }
 
 void JobQueue::kill_running(int64_t experiment_id) {
@@ -167,6 +180,7 @@ int64_t JobQueue::submit(const nlohmann::json& body, const std::string& owner) {
     db::insert_tasks(c, new_id, tasks);
     return new_id;
   });
+  recount(true);
   publish_experiment(id);
   wake_.notify_all();
   return id;
@@ -185,6 +199,7 @@ void JobQueue::cancel(int64_t experiment_id) {
   // After the tasks are marked: a worker that leased one earlier either sees it cancelled when
   // it checks, or is listed here and killed (run_one).
   kill_running(experiment_id);
+  recount(true);
   publish_experiment(experiment_id);
   forget(experiment_id);
 }
@@ -194,6 +209,7 @@ void JobQueue::remove(int64_t experiment_id) {
       db_.write([&](db::Connection& c) { return db::delete_experiment(c, experiment_id); });
   if (!gone) throw ApiError(ErrorCode::not_found, "no experiment " + std::to_string(experiment_id));
   kill_running(experiment_id);
+  recount(true);
   forget(experiment_id);
 }
 
@@ -203,6 +219,7 @@ void JobQueue::worker_loop(Worker& worker, int index) {
     bool worked = false;
     try {
       worked = run_one(worker, owner);
+      recount(false);
     } catch (const std::exception& e) {
       // A database error outside a task (e.g. the disk is full): back off and retry.
       std::fprintf(stderr, "mpbench serve: job queue: %s\n", e.what());

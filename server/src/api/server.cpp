@@ -53,6 +53,8 @@ struct Server::Impl {
 
 Server::Server(ServerConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {
   register_routes(impl_->http, impl_->app);
+  // Probes are answered by the poller, so a busy request pool never makes the server look dead.
+  impl_->http.answer_on_poller("/api/health", [app = &impl_->app] { return health_body(*app); });
 }
 
 Server::~Server() {

@@ -61,6 +61,12 @@ class JobQueue {
   int workers() const { return options_.workers; }
   // Workers running a task now (for /api/health).
   int busy() const;
+  // Queued and running tasks of every experiment, as last counted (for /api/health, which must
+  // not query): recounted when the queue changes here, and at most every second by idle workers.
+  struct Counts {
+    int64_t queued = 0, running = 0;
+  };
+  Counts counts() const { return {queued_.load(), running_.load()}; }
 
  private:
   struct Worker;
@@ -81,6 +87,7 @@ class JobQueue {
   void publish_progress(int64_t experiment_id, bool force);
   void publish_experiment(int64_t experiment_id);
   void forget(int64_t experiment_id);
+  void recount(bool now);
 
   db::Database& db_;
   EventHub& events_;
@@ -95,6 +102,8 @@ class JobQueue {
   std::map<int64_t, std::shared_ptr<const Job>> jobs_;
   std::map<std::pair<int64_t, int>, std::pair<int, std::string>> map_deaths_;  // count, reason
   std::map<int64_t, std::chrono::steady_clock::time_point> last_progress_;
+  std::atomic<int64_t> queued_{0}, running_{0};
+  std::atomic<int64_t> counted_at_ms_{0};
 };
 
 }  // namespace mpb::server
