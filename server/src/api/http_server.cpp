@@ -100,7 +100,7 @@ struct Connection {
   // Per request, on the pool thread.
   size_t head_bytes = 0;  // bytes of `in` (from in_pos) that are the request head
   size_t delivered = 0;   // bytes handed to httplib in this request
-  Clock::time_point body_deadline;
+  Clock::time_point body_deadline, response_deadline;
   bool taken = false, close_after = false, body_over = false;
 
   size_t buffered() const { return in.size() - in_pos; }
@@ -158,8 +158,7 @@ class ConnectionStream final : public httplib::Stream {
   bool wait(short events) const {
     const bool reading = events == POLLIN;
     const auto io = seconds(limits_.io_timeout_s);
-    const int ms =
-        reading ? wait_ms(c_.body_deadline, io) : static_cast<int>(limits_.io_timeout_s * 1000);
+    const int ms = wait_ms(reading ? c_.body_deadline : c_.response_deadline, io);
     pollfd p{c_.fd, events, 0};
     int rc = 0;
     do {
@@ -453,6 +452,8 @@ struct HttpServer::Impl {
     const RequestHead head = scan_head(std::string_view(c.in).substr(c.in_pos, c.head_bytes));
     c.delivered = 0;
     c.body_deadline = Clock::now() + seconds(limits.body_timeout_s);
+    // A client reading a byte now and then would otherwise hold its request thread for ever.
+    c.response_deadline = c.body_deadline + seconds(limits.response_timeout_s);
     c.close_after = c.body_over = false;
     const bool last = c.served + 1 >= limits.keep_alive_requests || stopping;
     bool closed = false;

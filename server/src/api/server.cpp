@@ -1,5 +1,9 @@
 #include "mpbench/server/server.hpp"
 
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 #include "app.hpp"
@@ -8,6 +12,19 @@
 namespace mpb::server {
 
 namespace {
+
+void raise_descriptor_limit(rlim_t wanted) {
+  rlimit r{};
+  if (::getrlimit(RLIMIT_NOFILE, &r) != 0 || r.rlim_cur >= wanted) return;
+  r.rlim_cur = r.rlim_max == RLIM_INFINITY ? wanted : std::min(wanted, r.rlim_max);
+  ::setrlimit(RLIMIT_NOFILE, &r);
+  if (r.rlim_cur < wanted)
+    std::fprintf(stderr,
+                 "mpbench serve: only %llu file descriptors allowed (ulimit -n); %llu would "
+                 "cover every connection and stream\n",
+                 static_cast<unsigned long long>(r.rlim_cur),
+                 static_cast<unsigned long long>(wanted));
+}
 
 QueueOptions queue_options(const ServerConfig& c) {
   QueueOptions q;
@@ -63,6 +80,10 @@ Server::~Server() {
 
 int Server::bind() {
   const auto& c = impl_->app.config;
+  // Every connection, event stream and worker pipe is a descriptor; Debian's default soft limit
+  // (1024) is below --max-connections, so take what the hard limit allows.
+  raise_descriptor_limit(static_cast<rlim_t>(c.http.max_connections) + c.max_event_streams +
+                         4 * static_cast<rlim_t>(std::max(1, c.workers)) + 256);
   const int port = impl_->http.bind(c.host, c.port);
   if (port < 0)
     throw std::runtime_error("cannot listen on " + c.host + ":" + std::to_string(c.port) +

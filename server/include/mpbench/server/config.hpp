@@ -15,6 +15,7 @@ struct HttpLimits {
   double idle_timeout_s = 5;          // a keep-alive connection without a new request is closed
   double body_timeout_s = 120;        // a request body must arrive within this
   double io_timeout_s = 5;            // one read or write of a request may wait this long
+  double response_timeout_s = 600;    // writing a response (after the body) may take this long
   size_t max_head_bytes = 64u << 10;  // request line + headers (431)
   size_t max_body_bytes = 64u << 20;  // per request, after chunked/gzip decoding (413)
   int keep_alive_requests = 1000;     // requests per connection
