@@ -56,19 +56,44 @@ VoxelMap column_map() {
   return map;
 }
 
-void BM_Simulate10s500Hz(benchmark::State& state) {
+// One 10 s flight; "flight s/s" is simulated seconds per CPU second.
+void fly_10s(benchmark::State& state, const SimOptions& options) {
   const Trajectory t = weave_10s();
   const QuadrotorParams params;
-  SimOptions options;
-  options.sample_stride = 10;
   for (auto _ : state) {
     SimResult r = simulate(t, params, options);
     benchmark::DoNotOptimize(r.mean_tracking_error_m);
   }
-  state.counters["steps/s"] =
-      benchmark::Counter(5000.0 * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["steps/s"] = benchmark::Counter(
+      10.0 * options.physics_rate_hz * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["flight s/s"] =
+      benchmark::Counter(10.0 * state.iterations(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Simulate10s500Hz)->Unit(benchmark::kMillisecond);
+
+// The paper's set-up: 1000 Hz body, 100 Hz position loop, rotor lag (the trial's options).
+void BM_Simulate10sPaperSetUp(benchmark::State& state) {
+  fly_10s(state, SimOptions{});
+}
+BENCHMARK(BM_Simulate10sPaperSetUp)->Unit(benchmark::kMillisecond);
+
+// The same with the seeded noise and gusts on.
+void BM_Simulate10sNoiseAndGusts(benchmark::State& state) {
+  SimOptions options;
+  options.position_noise_m = 0.01;
+  options.velocity_noise_mps = 0.02;
+  options.gust_force_n = 1.5;
+  options.seed = 3;
+  fly_10s(state, options);
+}
+BENCHMARK(BM_Simulate10sNoiseAndGusts)->Unit(benchmark::kMillisecond);
+
+// The earlier ideal simulator (500 Hz, controller every step, instant rotors).
+void BM_Simulate10sIdeal500Hz(benchmark::State& state) {
+  SimOptions options = SimOptions::ideal();
+  options.sample_stride = 10;
+  fly_10s(state, options);
+}
+BENCHMARK(BM_Simulate10sIdeal500Hz)->Unit(benchmark::kMillisecond);
 
 void BM_JerkSquaredIntegral100Pieces(benchmark::State& state) {
   const Trajectory t = weave_10s();
@@ -114,9 +139,7 @@ BENCHMARK(BM_CollisionCheckOneShot)->Unit(benchmark::kMillisecond);
 
 void BM_CheckFlownPath10s(benchmark::State& state) {
   const ClearanceMap cm(column_map());
-  SimOptions options;
-  options.sample_stride = 10;
-  const SimResult flight = simulate(weave_10s(), QuadrotorParams{}, options);
+  const SimResult flight = simulate(weave_10s(), QuadrotorParams{}, SimOptions{});
   for (auto _ : state) benchmark::DoNotOptimize(check_flown(cm, flight, 0.2).collision);
 }
 BENCHMARK(BM_CheckFlownPath10s)->Unit(benchmark::kMicrosecond);

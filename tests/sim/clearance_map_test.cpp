@@ -124,7 +124,8 @@ TEST(ClearanceMap, PolylinesAreSubdividedToTheStep) {
 
 TEST(ClearanceMap, TheFlownPathOfATrackedLineKeepsThePlannedClearance) {
   const ClearanceMap cm(wall_map());
-  // Along the wall at 0.25 m from its face; the simulator tracks to well under a millimetre.
+  // Along the wall at 0.25 m from its face. Clearance is 1-Lipschitz in position, so the flown
+  // path's differs from the plan's by at most the tracking error (about 2 cm here).
   const Trajectory line =
       rest_to_rest_quintic(Eigen::Vector3d(1.35, 0.3, 1), Eigen::Vector3d::UnitY(), 1.4, 2);
   SimOptions options;
@@ -133,7 +134,8 @@ TEST(ClearanceMap, TheFlownPathOfATrackedLineKeepsThePlannedClearance) {
   ASSERT_FALSE(flight.diverged);
   const CollisionReport planned = cm.check(line, 0.2), flown = check_flown(cm, flight, 0.2);
   EXPECT_FALSE(flown.collision);
-  EXPECT_NEAR(flown.min_clearance_m, planned.min_clearance_m, 1e-3);
+  EXPECT_NEAR(flown.min_clearance_m, planned.min_clearance_m, flight.max_tracking_error_m + 1e-3);
+  EXPECT_GT(flight.max_tracking_error_m, 0.005);
   EXPECT_NEAR(planned.min_clearance_m, 0.25, 1e-9);
   // A radius above the clearance makes both collide from the start.
   EXPECT_EQ(check_flown(cm, flight, 0.3).t_first, 0);

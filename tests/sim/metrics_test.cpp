@@ -22,6 +22,15 @@ TEST(JerkSquaredIntegral, MatchesTheClosedFormOfTheRestToRestQuintic) {
   EXPECT_NEAR(jerk_squared_integral(fast), 720.0 * 9 / std::pow(1.5, 5), 1e-9);
 }
 
+// The published script's variant: sqrt(720 L^2 / T^5) / T = sqrt(720) L / T^3.5.
+TEST(JerkRootIntegralPerDuration, IsTheRootOfTheIntegralOverTheDuration) {
+  const Trajectory t =
+      rest_to_rest_quintic(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(0, 0.6, 0.8), 10, 5);
+  EXPECT_NEAR(jerk_root_integral_per_duration(t), std::sqrt(720.0) * 10 / std::pow(5, 3.5), 1e-12);
+  EXPECT_NEAR(jerk_root_integral_per_duration(t), 0.9600, 1e-4);  // vs 23.04 m^2/s^5
+  EXPECT_EQ(jerk_root_integral_per_duration(Trajectory{}), 0);
+}
+
 TEST(JerkSquaredIntegral, DoesNotDependOnHowThePolynomialIsSplit) {
   // Quintic Hermite pieces through exact knots of a quintic reproduce it exactly.
   const Trajectory one =

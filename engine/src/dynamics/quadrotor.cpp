@@ -26,6 +26,19 @@ Eigen::Vector4d rotor_thrusts(const QuadrotorParams& params, const Eigen::Vector
 }
 
 QuadrotorStateDot quadrotor_dynamics(const QuadrotorParams& params, const QuadrotorState& x,
+                                     const Eigen::Vector4d& thrusts, const ExternalLoads& loads) {
+  QuadrotorStateDot d = quadrotor_dynamics(params, x, thrusts);
+  d.v_dot += loads.force / params.mass;
+  if (loads.drag_coefficient != 0) {
+    // Drag opposes the velocity's body-horizontal part (no drag along the thrust axis).
+    Eigen::Vector3d v_body = x.q.conjugate() * x.v;
+    v_body.z() = 0;
+    d.v_dot -= loads.drag_coefficient / params.mass * (x.q * v_body);
+  }
+  return d;
+}
+
+QuadrotorStateDot quadrotor_dynamics(const QuadrotorParams& params, const QuadrotorState& x,
                                      const Eigen::Vector4d& thrusts) {
   const Eigen::Vector4d u = rotor_wrench(params, thrusts);
   const Eigen::Vector3d J = params.inertia;
@@ -51,14 +64,9 @@ QuadrotorState advance(const QuadrotorState& x, const QuadrotorStateDot& d, doub
   return y;
 }
 
-}  // namespace
-
-QuadrotorState rk4_step(const QuadrotorParams& params, const QuadrotorState& x,
-                        const Eigen::Vector4d& thrusts, double dt) {
-  const QuadrotorStateDot k1 = quadrotor_dynamics(params, x, thrusts);
-  const QuadrotorStateDot k2 = quadrotor_dynamics(params, advance(x, k1, dt / 2), thrusts);
-  const QuadrotorStateDot k3 = quadrotor_dynamics(params, advance(x, k2, dt / 2), thrusts);
-  const QuadrotorStateDot k4 = quadrotor_dynamics(params, advance(x, k3, dt), thrusts);
+QuadrotorState rk4_combine(const QuadrotorState& x, const QuadrotorStateDot& k1,
+                           const QuadrotorStateDot& k2, const QuadrotorStateDot& k3,
+                           const QuadrotorStateDot& k4, double dt) {
   QuadrotorStateDot sum;
   sum.p_dot = (k1.p_dot + 2 * k2.p_dot + 2 * k3.p_dot + k4.p_dot) / 6;
   sum.v_dot = (k1.v_dot + 2 * k2.v_dot + 2 * k3.v_dot + k4.v_dot) / 6;
@@ -67,6 +75,26 @@ QuadrotorState rk4_step(const QuadrotorParams& params, const QuadrotorState& x,
   QuadrotorState y = advance(x, sum, dt);
   y.q.normalize();
   return y;
+}
+
+}  // namespace
+
+QuadrotorState rk4_step(const QuadrotorParams& params, const QuadrotorState& x,
+                        const Eigen::Vector4d& thrusts, double dt) {
+  const QuadrotorStateDot k1 = quadrotor_dynamics(params, x, thrusts);
+  const QuadrotorStateDot k2 = quadrotor_dynamics(params, advance(x, k1, dt / 2), thrusts);
+  const QuadrotorStateDot k3 = quadrotor_dynamics(params, advance(x, k2, dt / 2), thrusts);
+  const QuadrotorStateDot k4 = quadrotor_dynamics(params, advance(x, k3, dt), thrusts);
+  return rk4_combine(x, k1, k2, k3, k4, dt);
+}
+
+QuadrotorState rk4_step(const QuadrotorParams& params, const QuadrotorState& x,
+                        const StepThrusts& f, const ExternalLoads& loads, double dt) {
+  const QuadrotorStateDot k1 = quadrotor_dynamics(params, x, f.start, loads);
+  const QuadrotorStateDot k2 = quadrotor_dynamics(params, advance(x, k1, dt / 2), f.middle, loads);
+  const QuadrotorStateDot k3 = quadrotor_dynamics(params, advance(x, k2, dt / 2), f.middle, loads);
+  const QuadrotorStateDot k4 = quadrotor_dynamics(params, advance(x, k3, dt), f.end, loads);
+  return rk4_combine(x, k1, k2, k3, k4, dt);
 }
 
 }  // namespace mpb

@@ -7,6 +7,7 @@
 #include "mpbench/backend/registry.hpp"
 #include "mpbench/frontend/registry.hpp"
 #include "mpbench/map/environment.hpp"
+#include "mpbench/sim/sim_settings.hpp"
 
 namespace mpb {
 namespace {
@@ -254,6 +255,7 @@ nlohmann::json ExperimentSpec::to_json() const {
          {"goal_threshold", goal_threshold},
          {"min_problem_distance", min_problem_distance},
          {"simulate", simulate},
+         {"simulation", sim_options_to_json(simulation)},
          {"threads", threads}};
   if (budget.iterations)
     j["budget_iters"] = *budget.iterations;
@@ -272,7 +274,7 @@ Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j) {
   if (auto e = r.check_keys({"name", "seed", "maps", "problems_per_map", "frontends", "backends",
                              "frontend_params", "backend_params", "robot", "resolution",
                              "inflation", "goal_threshold", "min_problem_distance", "budget_ms",
-                             "budget_iters", "simulate", "threads"}))
+                             "budget_iters", "simulate", "simulation", "threads"}))
     return fail(*e);
   if (auto e = r.string("name", spec.name)) return fail(*e);
   if (spec.name.empty() || spec.name.size() > 200)
@@ -319,6 +321,11 @@ Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j) {
   if (j.contains("simulate")) {
     if (!j["simulate"].is_boolean()) return fail("'simulate' must be true or false");
     spec.simulate = j["simulate"].get<bool>();
+  }
+  if (j.contains("simulation")) {
+    auto simulation = parse_sim_options(j["simulation"]);
+    if (!simulation) return fail(simulation.error().message);
+    spec.simulation = *simulation;
   }
   if (auto e = r.integer("threads", 0, 256, spec.threads)) return fail(*e);
   const long long trials = static_cast<long long>(spec.map_count()) * spec.problems_per_map *

@@ -67,7 +67,7 @@ nlohmann::json summarize_lines(const std::vector<nlohmann::json>& lines) {
   std::map<std::tuple<std::string, std::string, std::string>, Rate> total_rate;
   // Table II: per front-end; per back-end over successful trials.
   struct Perf {
-    Mean total_ms, duration, jerk, tracking, rpm3;
+    Mean total_ms, duration, jerk, tracking, energy, rpm3;
     size_t runs = 0;
   };
   std::map<std::string, Mean> front_ms;
@@ -91,6 +91,7 @@ nlohmann::json summarize_lines(const std::vector<nlohmann::json>& lines) {
       p.duration.add(l.value("duration_s", json(nullptr)));
       p.jerk.add(l.value("jerk_integral", json(nullptr)));
       p.tracking.add(l.value("tracking_error_m", json(nullptr)));
+      p.energy.add(l.value("rotor_cubed_integral", json(nullptr)));
       p.rpm3.add(l.value("rpm3_mean", json(nullptr)));
     } else {
       std::string reason = text(l, "failure_reason");
@@ -132,6 +133,7 @@ nlohmann::json summarize_lines(const std::vector<nlohmann::json>& lines) {
                            {"duration_s", nullptr},
                            {"jerk_integral", nullptr},
                            {"tracking_error_m", nullptr},
+                           {"rotor_cubed_integral", nullptr},
                            {"rpm3_mean", nullptr}};
         continue;
       }
@@ -141,6 +143,7 @@ nlohmann::json summarize_lines(const std::vector<nlohmann::json>& lines) {
                          {"duration_s", p.duration.value()},
                          {"jerk_integral", p.jerk.value()},
                          {"tracking_error_m", p.tracking.value()},
+                         {"rotor_cubed_integral", p.energy.value()},
                          {"rpm3_mean", p.rpm3.value()}};
     }
     auto fm = front_ms.find(fe);
@@ -212,10 +215,13 @@ std::string format_summary_text(const nlohmann::json& summary) {
     for (const auto& be : backends) cell(os, percent(row["total_success"].value(be, json())), 11);
     os << "\n";
   }
-  os << "\nTable II: performance over successful runs (means)\n";
+  // The paper's definitions (docs/simulator.md): jerk^2 = int |j|^2 dt (m^2/s^5), track = time
+  // mean of |p - p_ref| (cm), RPM3 = int sum w^3 dt with w in rad/s (x 1e10).
+  os << "\nTable II: performance over successful runs (means; jerk^2 = int |j|^2 dt, track = mean "
+        "|p - p_ref|, RPM3 = int sum w^3 dt in rad/s)\n";
   cell(os, "front-end", 12);
   cell(os, "fe ms", 9);
-  for (const char* metric : {"total ms", "traj s", "jerk^2", "track cm", "rpm3 1e10"})
+  for (const char* metric : {"total ms", "traj s", "jerk^2", "track cm", "RPM3 1e10"})
     for (const auto& be : backends) cell(os, std::string(metric) + " " + be.substr(0, 3), 16);
   os << "\n";
   for (const auto& row : summary["performance"]) {
@@ -233,7 +239,7 @@ std::string format_summary_text(const nlohmann::json& summary) {
     metric("duration_s", "%.2f", 1);
     metric("jerk_integral", "%.2f", 1);
     metric("tracking_error_m", "%.2f", 100);
-    metric("rpm3_mean", "%.2f", 1e-10);
+    metric("rotor_cubed_integral", "%.2f", 1e-10);
     os << "\n";
   }
   if (!summary["failures"].empty()) {

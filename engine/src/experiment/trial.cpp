@@ -15,6 +15,7 @@
 #include "mpbench/frontend/registry.hpp"
 #include "mpbench/sim/clearance_map.hpp"
 #include "mpbench/sim/metrics.hpp"
+#include "mpbench/sim/sim_settings.hpp"
 #include "mpbench/sim/simulator.hpp"
 
 namespace mpb {
@@ -37,32 +38,33 @@ json resolved_params(const Result<ParamSpecs>& specs, const json& given, const s
   return values ? values->to_json() : json(nullptr);
 }
 
-// The simulator's settings and vehicle as trials fly them.
-json sim_settings(const SimOptions& o, const QuadrotorParams& q) {
+// The simulator's settings (every spec key, sim/sim_settings.hpp) and the vehicle it flies.
+json sim_settings(const SimOptions& o, const QuadrotorParams& robot_vehicle) {
+  const QuadrotorParams q = airframe_params(o.airframe, robot_vehicle);
+  const Se3Gains g = o.resolved_gains(q);
   auto vec = [](const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); };
-  return {{"rate_hz", o.rate_hz},
-          {"settle_s", o.settle_s},
-          {"divergence_error_m", o.divergence_error_m},
-          {"motor_time_constant_s", o.motor_time_constant_s},
-          {"gains",
-           {{"k_position", o.gains.k_position},
-            {"k_velocity", o.gains.k_velocity},
-            {"k_attitude", vec(o.gains.k_attitude)},
-            {"k_rate", vec(o.gains.k_rate)}}},
-          {"vehicle",
-           {{"mass", q.mass},
-            {"gravity", q.gravity},
-            {"inertia", vec(q.inertia)},
-            {"arm_length", q.arm_length},
-            {"torque_coefficient", q.torque_coefficient},
-            {"max_thrust", q.max_thrust},
-            {"min_rotor_speed", q.min_rotor_speed},
-            {"max_rotor_speed", q.max_rotor_speed}}}};
+  json j = sim_options_to_json(o);
+  j["gains"] = {{"k_position", vec(g.k_position)},
+                {"k_velocity", vec(g.k_velocity)},
+                {"k_attitude", vec(g.k_attitude)},
+                {"k_rate", vec(g.k_rate)}};
+  j["vehicle"] = {{"mass", q.mass},
+                  {"gravity", q.gravity},
+                  {"inertia", vec(q.inertia)},
+                  {"arm_length", q.arm_length},
+                  {"torque_coefficient", q.torque_coefficient},
+                  {"max_thrust", q.max_thrust},
+                  {"thrust_coefficient", o.thrust_coefficient(q)}};
+  return j;
 }
 
-SimOptions trial_sim_options() {
-  SimOptions options;
-  options.sample_stride = 10;  // 50 Hz is plenty for the viewer; metrics use every step
+// The spec's simulation settings as a trial flies them: 100 Hz samples for the viewer and the
+// flown-path check (metrics use every step), and the trial seed for the initial heading, the
+// noise and the gusts (both back-ends meet the same ones, so pairs compare on equal terms).
+SimOptions trial_sim_options(const ExperimentSpec& spec, uint64_t seed) {
+  SimOptions options = spec.simulation;
+  options.sample_stride = std::max(1, static_cast<int>(std::lround(options.physics_rate_hz / 100)));
+  options.seed = seed;
   return options;
 }
 
@@ -93,7 +95,8 @@ TrialRecord record_header(const ExperimentSpec& spec, const MapInstance& map, co
   r.backend_params = resolved_params(
       backend_params(r.backend), spec.backend_params.value(r.backend, json(nullptr)), r.backend);
   if (spec.simulate)
-    r.sim_params = sim_settings(trial_sim_options(), QuadrotorParams::from_limits(spec.robot));
+    r.sim_params =
+        sim_settings(trial_sim_options(spec, seed), QuadrotorParams::from_limits(spec.robot));
   r.robot = to_json(spec.robot);
   if (spec.budget.iterations)
     r.budget_iters = *spec.budget.iterations;
@@ -190,9 +193,10 @@ json flown_samples(const SimResult& sim) {
   return out;
 }
 
-// Metrics of a trajectory the back-end reported as solved; decides total success.
+// Metrics of a trajectory the back-end reported as solved; decides total success. The
+// simulated flight must neither diverge nor touch an obstacle: the paper checks the odometry.
 void evaluate(const ExperimentSpec& spec, const MapInstance& map, const Trajectory& trajectory,
-              TrialRecord& r, TrialArtifacts& artifacts) {
+              uint64_t seed, TrialRecord& r, TrialArtifacts& artifacts) {
   r.duration_s = trajectory.duration();
   r.jerk_integral = jerk_squared_integral(trajectory);
   const LimitReport limits = check_limits(trajectory, spec.robot);
@@ -201,13 +205,19 @@ void evaluate(const ExperimentSpec& spec, const MapInstance& map, const Trajecto
   const CollisionReport collision = map.clearance->check(trajectory, spec.robot.radius);
   r.min_clearance_m = collision.min_clearance_m;
   r.collision = collision.collision;
+  std::optional<SimResult> sim;
+  CollisionReport flown;
   if (spec.simulate) {
-    const SimResult sim =
-        simulate(trajectory, QuadrotorParams::from_limits(spec.robot), trial_sim_options());
-    r.tracking_error_m = sim.mean_tracking_error_m;
-    r.rpm3_mean = sim.mean_rotor_speed_cubed;
-    r.sim_diverged = sim.diverged;
-    artifacts.flown = flown_samples(sim);
+    sim = simulate(trajectory, QuadrotorParams::from_limits(spec.robot),
+                   trial_sim_options(spec, seed));
+    r.tracking_error_m = sim->mean_tracking_error_m;
+    r.max_tracking_error_m = sim->max_tracking_error_m;
+    r.rotor_cubed_integral = sim->rotor_speed_cubed_integral;
+    r.rpm3_mean = sim->mean_rotor_speed_cubed;
+    r.saturated_fraction = sim->saturated_fraction;
+    r.sim_diverged = sim->diverged;
+    if (!sim->diverged) flown = check_flown(*map.clearance, *sim, spec.robot.radius);
+    artifacts.flown = flown_samples(*sim);
   }
   if (collision.collision) {
     char where[64];
@@ -218,6 +228,12 @@ void evaluate(const ExperimentSpec& spec, const MapInstance& map, const Trajecto
     std::snprintf(what, sizeof what, "limits: max speed %.2f m/s, thrust [%.1f, %.1f] N",
                   limits.max_speed, limits.min_thrust, limits.max_thrust);
     fail(r, "limits", what);
+  } else if (sim && sim->diverged) {
+    fail(r, "flight", "diverged: " + sim->reason);
+  } else if (flown.collision) {
+    char where[64];
+    std::snprintf(where, sizeof where, "collision: flown path at t = %.2f s", flown.t_first);
+    fail(r, "flight", where);
   } else {
     r.success = true;
   }
@@ -327,7 +343,7 @@ std::vector<TrialResult> run_trial(const ExperimentSpec& spec, const MapInstance
       continue;
     }
     try {
-      evaluate(spec, map, back.trajectory, r, results[b].artifacts);
+      evaluate(spec, map, back.trajectory, trial, r, results[b].artifacts);
     } catch (const std::exception& e) {
       fail(r, "backend", std::string("evaluation failed: ") + e.what());
     }

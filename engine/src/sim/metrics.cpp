@@ -31,6 +31,11 @@ double jerk_squared_integral(const Trajectory& t) {
   return total;
 }
 
+double jerk_root_integral_per_duration(const Trajectory& t) {
+  if (t.empty() || !(t.duration() > 0)) return 0;
+  return std::sqrt(jerk_squared_integral(t)) / t.duration();
+}
+
 CollisionReport check_collision(const Trajectory& t, const VoxelMap& uninflated,
                                 double robot_radius, double max_step_m) {
   return ClearanceMap(uninflated).check(t, robot_radius, max_step_m);

@@ -44,31 +44,61 @@ DesiredAttitude desired_attitude(const Eigen::Vector3d& force, const Eigen::Vect
   return out;
 }
 
-Se3Command Se3Controller::compute(const QuadrotorState& x, const Se3Reference& ref) const {
+Se3Gains Se3Gains::kr_mav_control(const Eigen::Vector3d& inertia) {
+  // The F250 of ljarin/kr_autonomous_flight run_in_sim.launch: Ixx 6.7e-3, Iyy 7.0e-3, Izz 6.3e-3.
+  const Eigen::Vector3d f250(6.7e-3, 7.0e-3, 6.3e-3);
+  Se3Gains g;
+  const Eigen::Vector3d scale = inertia.cwiseQuotient(f250);
+  g.k_attitude = g.k_attitude.cwiseProduct(scale);
+  g.k_rate = g.k_rate.cwiseProduct(scale);
+  return g;
+}
+
+Se3Gains Se3Gains::lee_tuned() {
+  Se3Gains g;
+  g.k_position = Eigen::Vector3d::Constant(16.0);  // 24 N/m at 1.5 kg
+  g.k_velocity = Eigen::Vector3d::Constant(8.0);   // 12 N s/m at 1.5 kg
+  g.k_attitude = {13.3, 13.3, 2.45};
+  g.k_rate = {0.96, 0.96, 0.61};
+  g.style = ControllerStyle::lee;
+  return g;
+}
+
+AttitudeCommand Se3Controller::position_loop(const QuadrotorState& x,
+                                             const Se3Reference& ref) const {
   const double m = params_.mass;
   const Eigen::Vector3d e3 = Eigen::Vector3d::UnitZ();
-  const Eigen::Matrix3d R = x.q.toRotationMatrix();
-  const Eigen::Vector3d b3 = R.col(2);
-
   const Eigen::Vector3d e_p = x.p - ref.p;
   const Eigen::Vector3d e_v = x.v - ref.v;
-  const Eigen::Vector3d force =
-      -gains_.k_position * e_p - gains_.k_velocity * e_v + m * (ref.a + params_.gravity * e3);
+  AttitudeCommand out;
+  out.force = m * (-gains_.k_position.cwiseProduct(e_p) - gains_.k_velocity.cwiseProduct(e_v) +
+                   ref.a + params_.gravity * e3);
+  Eigen::Vector3d force_dot = m * (-gains_.k_position.cwiseProduct(e_v) + ref.j);
+  if (gains_.style == ControllerStyle::lee) {
+    // The velocity error's derivative is the acceleration error; the acceleration is what the
+    // commanded thrust gives at the current attitude.
+    const Eigen::Vector3d b3 = x.q * e3;
+    const Eigen::Vector3d accel = out.force.dot(b3) / m * b3 - params_.gravity * e3;
+    force_dot -= m * gains_.k_velocity.cwiseProduct(accel - ref.a);
+  }
+  out.desired = desired_attitude(out.force, force_dot, ref.yaw, ref.yaw_rate);
+  return out;
+}
 
+Se3Command Se3Controller::attitude_loop(const QuadrotorState& x,
+                                        const AttitudeCommand& command) const {
+  const Eigen::Matrix3d R = x.q.toRotationMatrix();
   Se3Command cmd;
-  cmd.thrust = force.dot(b3);
-  const Eigen::Vector3d accel = cmd.thrust / m * b3 - params_.gravity * e3;
-  const Eigen::Vector3d force_dot =
-      -gains_.k_position * e_v - gains_.k_velocity * (accel - ref.a) + m * ref.j;
-  cmd.desired = desired_attitude(force, force_dot, ref.yaw, ref.yaw_rate);
-
-  const Eigen::Matrix3d& Rd = cmd.desired.R;
+  cmd.desired = command.desired;
+  cmd.thrust = command.force.dot(R.col(2));
+  const Eigen::Matrix3d& Rd = command.desired.R;
   const Eigen::Vector3d e_R = 0.5 * vee(Rd.transpose() * R - R.transpose() * Rd);
-  const Eigen::Vector3d omega_ref = R.transpose() * (Rd * cmd.desired.omega);  // in body frame
+  const Eigen::Vector3d omega_ref = R.transpose() * (Rd * command.desired.omega);  // body frame
   const Eigen::Vector3d e_w = x.w - omega_ref;
   const Eigen::Vector3d& J = params_.inertia;
   cmd.torque = -gains_.k_attitude.cwiseProduct(e_R) - gains_.k_rate.cwiseProduct(e_w) +
-               x.w.cross(J.cwiseProduct(x.w)) - J.cwiseProduct(x.w.cross(omega_ref));
+               x.w.cross(J.cwiseProduct(x.w));
+  if (gains_.style == ControllerStyle::lee) cmd.torque -= J.cwiseProduct(x.w.cross(omega_ref));
   return cmd;
 }
 

@@ -4,45 +4,88 @@
 #include <cmath>
 #include <sstream>
 
+#include "mpbench/sim/disturbances.hpp"
+#include "mpbench/sim/rotors.hpp"
+#include "mpbench/sim/sim_settings.hpp"
+
 namespace mpb {
 namespace {
-
-std::optional<std::string> out_of_range(const char* name, double v, double lo, double hi) {
-  if (std::isfinite(v) && v >= lo && v <= hi) return std::nullopt;
-  std::ostringstream os;
-  os << name << " must be in [" << lo << ", " << hi << "], got " << v;
-  return os.str();
-}
 
 bool finite(const QuadrotorState& x) {
   return x.p.allFinite() && x.v.allFinite() && x.w.allFinite() && x.q.coeffs().allFinite();
 }
 
+// Physics steps per position-loop update.
+long control_period(const SimOptions& o) {
+  return std::max(1L, std::lround(o.physics_rate_hz / o.control_rate_hz));
+}
+
 }  // namespace
 
+QuadrotorParams airframe_params(Airframe airframe, QuadrotorParams params) {
+  if (airframe == Airframe::f250) {
+    params.inertia = Eigen::Vector3d(6.7e-3, 7.0e-3, 6.3e-3);
+    params.arm_length = 0.125;
+    params.torque_coefficient = 0.07 * 2 * 0.0762;
+  }
+  return params;
+}
+
+SimOptions SimOptions::ideal() {
+  SimOptions o;
+  o.physics_rate_hz = 500;
+  o.control_rate_hz = 500;
+  o.motor_time_constant_s = 0;
+  o.min_rotor_speed_rpm = 0;
+  o.max_rotor_speed_rpm = 2500 / kRpm;
+  o.controller = ControllerStyle::lee;
+  o.jerk_feedforward = true;
+  o.yaw = YawMode::zero;
+  o.random_initial_yaw = false;
+  o.airframe = Airframe::planner_model;
+  o.sample_stride = 1;
+  return o;
+}
+
+Se3Gains SimOptions::resolved_gains(const QuadrotorParams& params) const {
+  Se3Gains g =
+      gains ? *gains
+            : (controller == ControllerStyle::lee ? Se3Gains::lee_tuned()
+                                                  : Se3Gains::kr_mav_control(params.inertia));
+  g.style = controller;
+  return g;
+}
+
 std::optional<std::string> SimOptions::invalid() const {
-  if (auto e = out_of_range("rate_hz", rate_hz, 500, 100000)) return e;
-  if (auto e = out_of_range("settle_s", settle_s, 0, 3600)) return e;
-  if (auto e = out_of_range("sample_stride", sample_stride, 0, 1e9)) return e;
-  if (auto e = out_of_range("divergence_error_m", divergence_error_m, 1e-6, 1e6)) return e;
-  if (auto e = out_of_range("motor_time_constant_s", motor_time_constant_s, 0, 1)) return e;
+  if (auto e = sim_option_out_of_range(*this)) return e;
+  if (control_rate_hz > physics_rate_hz) {
+    std::ostringstream os;
+    os << "control_rate_hz (" << control_rate_hz << ") must not exceed physics_rate_hz ("
+       << physics_rate_hz << ")";
+    return os.str();
+  }
+  const double ratio = physics_rate_hz / control_rate_hz;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+    std::ostringstream os;
+    os << "control_rate_hz must divide physics_rate_hz (" << physics_rate_hz << " / "
+       << control_rate_hz << " = " << ratio << ")";
+    return os.str();
+  }
+  if (min_rotor_speed_rpm >= max_rotor_speed_rpm) {
+    std::ostringstream os;
+    os << "min_rotor_speed_rpm (" << min_rotor_speed_rpm << ") must be below max_rotor_speed_rpm ("
+       << max_rotor_speed_rpm << ")";
+    return os.str();
+  }
+  if (!(sample_stride >= 0))
+    return "sample_stride must be >= 0, got " + std::to_string(sample_stride);
   return std::nullopt;
 }
 
-Se3Reference reference_at(const Trajectory& reference, double t) {
-  Se3Reference ref;
-  if (reference.empty()) return ref;
-  ref.p = reference.position(t);
-  if (t > reference.duration()) return ref;  // holding the end point
-  ref.v = reference.velocity(t);
-  ref.a = reference.acceleration(t);
-  ref.j = reference.jerk(t);
-  return ref;
-}
-
-SimResult simulate(const Trajectory& reference, const QuadrotorParams& params,
+SimResult simulate(const Trajectory& reference, const QuadrotorParams& given,
                    const SimOptions& options) {
   SimResult result;
+  const QuadrotorParams params = airframe_params(options.airframe, given);
   if (auto e = options.invalid()) {
     result.diverged = true;
     result.reason = "invalid options: " + *e;
@@ -55,17 +98,24 @@ SimResult simulate(const Trajectory& reference, const QuadrotorParams& params,
   }
 
   const double total = reference.duration() + options.settle_s;
-  const long steps = std::max(1L, static_cast<long>(std::ceil(total * options.rate_hz - 1e-9)));
+  const long steps =
+      std::max(1L, static_cast<long>(std::ceil(total * options.physics_rate_hz - 1e-9)));
   const double dt = total / static_cast<double>(steps);
-  const Se3Controller controller(params, options.gains);
-  const double k = params.k_thrust();
-  const double f_min = k * params.min_rotor_speed * params.min_rotor_speed;
-  const double f_max = params.rotor_max_thrust();
+  const long period = control_period(options);
+  const Se3Controller controller(params, options.resolved_gains(params));
+  const double k = options.thrust_coefficient(params);
+  const double w_min = options.min_rotor_speed(), w_max = options.max_rotor_speed();
   const long stride = options.sample_stride;
   result.samples.reserve(static_cast<size_t>(stride > 0 ? steps / stride + 2 : 2));
 
   // Initial state: on the reference, at the attitude and rate the controller asks for there.
-  Se3Reference ref = reference_at(reference, 0);
+  ReferenceFeedOptions feed_options;
+  feed_options.jerk_feedforward = options.jerk_feedforward;
+  feed_options.yaw = options.yaw;
+  if (options.random_initial_yaw)
+    feed_options.initial_yaw = Rng(derive_seed(options.seed, 3)).uniform(-M_PI, M_PI);
+  ReferenceFeed feed(reference, feed_options);
+  Se3Reference ref = feed.at(0, 0);
   QuadrotorState x;
   x.p = ref.p;
   x.v = ref.v;
@@ -77,21 +127,36 @@ SimResult simulate(const Trajectory& reference, const QuadrotorParams& params,
     x.w = c0.desired.omega;
   }
 
-  // Motor lag state: the rotors start at the speeds of the first command (steady state).
-  const bool lagged = options.motor_time_constant_s > 0;
-  const double decay = lagged ? std::exp(-dt / options.motor_time_constant_s) : 0;
-  const double decay_half = lagged ? std::exp(-0.5 * dt / options.motor_time_constant_s) : 0;
-  auto clamp = [&](const Eigen::Vector4d& f) { return f.cwiseMax(f_min).cwiseMin(f_max).eval(); };
-  Eigen::Vector4d rotor =
-      (clamp(rotor_thrusts(params, controller.compute(x, ref).wrench())) / k).cwiseSqrt();
+  // Rotor speed commands: the inverse mixer's thrusts as speeds, clipped to the vehicle's range
+  // (quadrotor_simulator_so3 clips w^2 at 0, Quadrotor::setInput clips to [min_rpm, max_rpm]).
+  bool clipped = false;
+  auto speed_command = [&](const Se3Command& c) {
+    const Eigen::Vector4d f = rotor_thrusts(params, c.wrench());
+    const Eigen::Vector4d raw = (f.cwiseMax(0.0) / k).cwiseSqrt();
+    const Eigen::Vector4d w = raw.cwiseMax(w_min).cwiseMin(w_max);
+    clipped = (w.array() != raw.array()).any() || (f.array() < 0).any();
+    return w;
+  };
 
-  double error_sum = 0, cubed_sum = 0;
+  OdometryNoise odometry(options.position_noise_m, options.velocity_noise_mps,
+                         derive_seed(options.seed, 1));
+  GustForce gust(options.gust_force_n, options.gust_time_constant_s, dt,
+                 derive_seed(options.seed, 2));
+  ExternalLoads loads;
+  loads.drag_coefficient = options.drag_coefficient;
+  RotorLag rotors(options.motor_time_constant_s, dt);
+  AttitudeCommand held = controller.position_loop(odometry.measure(x), ref);
+  rotors.reset(speed_command(controller.attitude_loop(x, held)));
+
+  double error_sum = 0;
   long saturated_steps = 0, states = 0;
-  Eigen::Vector4d omega = Eigen::Vector4d::Zero();
-  auto record = [&](double t) { result.samples.push_back({t, x.p, x.v, ref.p, x.q, omega}); };
-  // Tracking error of the current state against ref; false once the flight has diverged.
+  Eigen::Vector3d p_ref = ref.p;
+  auto record = [&](double t, const Eigen::Vector4d& speeds) {
+    result.samples.push_back({t, x.p, x.v, p_ref, x.q, speeds});
+  };
+  // Tracking error of the current state; false once the flight has diverged.
   auto measure = [&](double t) {
-    const double e = (x.p - ref.p).norm();
+    const double e = (x.p - p_ref).norm();
     if (!finite(x) || !std::isfinite(e)) {
       result.diverged = true;
       result.reason = "state not finite at t = " + std::to_string(t);
@@ -112,33 +177,30 @@ SimResult simulate(const Trajectory& reference, const QuadrotorParams& params,
   bool ok = measure(0);
   for (; ok && step < steps; ++step) {
     const double t = static_cast<double>(step) * dt;
-    const Se3Command cmd = controller.compute(x, ref);
-    Eigen::Vector4d f = rotor_thrusts(params, cmd.wrench());
-    const Eigen::Vector4d clamped = clamp(f);
-    if (clamped != f) ++saturated_steps;
-    const Eigen::Vector4d omega_cmd = (clamped / k).cwiseSqrt();
-    if (lagged) {
-      // Exact first-order response over the step; the thrust uses the midpoint speed.
-      omega = omega_cmd + (rotor - omega_cmd) * decay_half;
-      rotor = omega_cmd + (rotor - omega_cmd) * decay;
-      f = k * omega.cwiseAbs2();
-    } else {
-      f = clamped;
-      omega = omega_cmd;
+    if (step % period == 0) {
+      if (step > 0) ref = feed.at(t, static_cast<double>(period) * dt);
+      held = controller.position_loop(odometry.measure(x), ref);
     }
-    cubed_sum += omega.array().cube().sum();
-    if (stride > 0 ? step % stride == 0 : step == 0) record(t);
+    const Eigen::Vector4d command = speed_command(controller.attitude_loop(x, held));
+    saturated_steps += clipped;
+    const RotorStep w = rotors.advance(command);
+    if (stride > 0 ? step % stride == 0 : step == 0) record(t, w.start);
+    result.rotor_speed_cubed_integral += w.speed_cubed_integral.sum();
+    loads.force = gust.force();
+    const StepThrusts thrusts{k * w.start.cwiseAbs2(), k * w.middle.cwiseAbs2(),
+                              k * w.end.cwiseAbs2()};
+    x = rk4_step(params, x, thrusts, loads, dt);
+    gust.advance();
 
-    x = rk4_step(params, x, f, dt);
     const double t_next = static_cast<double>(step + 1) * dt;
-    ref = reference_at(reference, t_next);
+    p_ref = reference.position(t_next);
     ok = measure(t_next);
   }
 
   result.flown_s = static_cast<double>(step) * dt;
   if (step > 0) {
-    record(result.flown_s);
-    result.mean_rotor_speed_cubed = cubed_sum / static_cast<double>(step);
+    record(result.flown_s, rotors.speeds());
+    result.mean_rotor_speed_cubed = result.rotor_speed_cubed_integral / result.flown_s;
     result.saturated_fraction = static_cast<double>(saturated_steps) / static_cast<double>(step);
   }
   if (states > 0) result.mean_tracking_error_m = error_sum / static_cast<double>(states);

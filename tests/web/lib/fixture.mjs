@@ -53,7 +53,8 @@ export async function writeResultLines(path, { maps = 2000, name = 'perf-fixture
           failure_stage: feOk ? (beOk ? '' : 'backend') : 'frontend',
           failure_reason: feOk ? (beOk ? '' : 'infeasible') : 'timeout',
           duration_s: beOk ? 8 + 4 * rand() : null, jerk_integral: beOk ? 2 + 4 * rand() : null,
-          tracking_error_m: beOk ? 0.01 + 0.02 * rand() : null, rpm3_mean: beOk ? (5 + 10 * rand()) * 1e10 : null,
+          tracking_error_m: beOk ? 0.01 + 0.02 * rand() : null, rpm3_mean: beOk ? (0.7 + 0.3 * rand()) * 1e10 : null,
+          rotor_cubed_integral: beOk ? (5 + 10 * rand()) * 1e10 : null,
           max_speed: beOk ? 2 + rand() : null, max_thrust: beOk ? 15 + 10 * rand() : null,
         };
         out.write(JSON.stringify(line) + '\n');

@@ -4,13 +4,15 @@
 import { displayName, formatCm, formatJerk, formatMs, formatRpm3, formatSeconds } from '../format.js';
 import { markBest } from './success-table.js';
 
-// [metric key, header, formatter] in the paper's column order.
+// [metric key, header, formatter] in the paper's column order. The headers name the definition
+// each column shows (docs/simulator.md derives them from the paper): jerk ∫‖j‖²dt per
+// trajectory, the time mean of the tracking error, and ∫Σω³dt with ω in rad/s.
 export const performanceMetrics = [
   ['total_ms', 'Total comp. time (ms)', formatMs],
   ['duration_s', 'Avg. traj. time (s)', formatSeconds],
-  ['jerk_integral', 'Avg. traj. jerk sq. (m²/s⁵)', formatJerk],
-  ['tracking_error_m', 'Avg. tracking error (cm)', formatCm],
-  ['rpm3_mean', 'Avg. RPM³ ×10¹⁰', formatRpm3],
+  ['jerk_integral', 'Avg. traj. jerk sq. ∫‖j‖²dt (m²/s⁵)', formatJerk],
+  ['tracking_error_m', 'Avg. tracking error, time mean of ‖p − p_ref‖ (cm)', formatCm],
+  ['rotor_cubed_integral', 'Avg. RPM³ ∫Σω³dt, ω in rad/s (×10¹⁰)', formatRpm3],
 ];
 
 export function performanceBackends(performance) {

@@ -7,7 +7,7 @@
 // 2 on -x, 3 on -y; rotors 0 and 2 spin counter-clockwise seen from above, 1 and 3 clockwise,
 // so the yaw torque is c * (-f0 + f1 - f2 + f3) with c = torque_coefficient.
 //   p' = v,  q' = q * (0, w) / 2,  v' = R(q) (0, 0, sum f) / m - g e3,  J w' = tau - w x J w
-// Rotor thrust is k_thrust * omega^2 with omega in rad/s.
+// The rotors' speeds (thrust = k omega^2) and their limits are the simulator's (sim/simulator.hpp).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -23,9 +23,6 @@ struct QuadrotorParams {
   double arm_length = 0.17;           // m, rotor centre to body centre
   double torque_coefficient = 0.016;  // m, yaw torque per newton of rotor thrust
   double max_thrust = 31.0;           // N in total: 7.75 N per rotor (paper)
-  double min_rotor_speed = 0.0;       // rad/s
-  double max_rotor_speed = 2500.0;    // rad/s at which a rotor gives max_thrust / 4
-  double k_thrust() const { return max_thrust / 4.0 / (max_rotor_speed * max_rotor_speed); }
   double rotor_max_thrust() const { return max_thrust / 4.0; }
   double hover_thrust() const { return mass * gravity / 4.0; }  // per rotor
 
@@ -56,5 +53,27 @@ QuadrotorStateDot quadrotor_dynamics(const QuadrotorParams& params, const Quadro
 // One classical Runge-Kutta step of length dt, inputs held constant; renormalises q.
 QuadrotorState rk4_step(const QuadrotorParams& params, const QuadrotorState& x,
                         const Eigen::Vector4d& thrusts, double dt);
+
+// Loads on the body besides the rotors (the simulator's disturbances; ALTRO never uses them).
+// kr_mav_control's Quadrotor.cpp models the same two: an external force and a linear drag on
+// the body-horizontal velocity, v' -= (c / m) R P R^T v with P = diag(1, 1, 0).
+struct ExternalLoads {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  // N, world frame
+  double drag_coefficient = 0;                      // kg/s
+};
+
+// Rotor thrusts at the start, the middle and the end of a step: the rotors of the simulator lag
+// their command, so the thrust changes within a step and RK4 evaluates it at each stage's time.
+struct StepThrusts {
+  Eigen::Vector4d start, middle, end;  // N
+};
+
+QuadrotorStateDot quadrotor_dynamics(const QuadrotorParams& params, const QuadrotorState& x,
+                                     const Eigen::Vector4d& thrusts, const ExternalLoads& loads);
+
+// RK4 with the stage thrusts of `thrusts` and constant loads; with start = middle = end and no
+// loads it equals the step above.
+QuadrotorState rk4_step(const QuadrotorParams& params, const QuadrotorState& x,
+                        const StepThrusts& thrusts, const ExternalLoads& loads, double dt);
 
 }  // namespace mpb

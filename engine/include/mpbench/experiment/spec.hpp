@@ -17,6 +17,7 @@
 #include "mpbench/core/robot.hpp"
 #include "mpbench/experiment/real_map_set.hpp"
 #include "mpbench/frontend/frontend.hpp"
+#include "mpbench/sim/simulator.hpp"
 
 namespace mpb {
 
@@ -49,7 +50,9 @@ struct ExperimentSpec {
   double min_problem_distance = 14.0;  // m between start and goal of sampled problems
   Budget budget;                       // {"budget_ms":200} or {"budget_iters":N}
   bool simulate = true;                // fly each trajectory in the simulator
-  int threads = 0;                     // 0: one per core
+  // "simulation": {...}: the simulator's effects (sim/sim_settings.hpp; defaults: the paper's).
+  SimOptions simulation;
+  int threads = 0;  // 0: one per core
 
   int map_count() const;
   int trial_count() const;         // maps x problems x front-ends x back-ends

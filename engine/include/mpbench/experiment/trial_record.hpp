@@ -78,17 +78,20 @@ enum class FieldRole { none, mean, timing };
   X(backend_iterations,   OptInt,   "",          none,   "back-end solver iterations") \
   X(backend_cost,         OptReal,  "",          none,   "back-end objective at the solution") \
   X(backend_violation,    OptReal,  "",          none,   "largest constraint violation the back-end reports") \
-  X(success,              Bool,     "",          none,   "back-end solved, collision-free against the un-inflated map with the robot radius, and within v_max and thrust limits") \
+  X(success,              Bool,     "",          none,   "back-end solved, collision-free against the un-inflated map with the robot radius, within v_max and thrust limits, and flown without diverging or touching an obstacle") \
   X(collision,            Bool,     "",          none,   "the optimised trajectory touches an obstacle (robot radius)") \
-  X(failure_stage,        Text,     "",          none,   "first stage that failed: map, problem, frontend, corridor, backend, collision or limits; empty on success") \
+  X(failure_stage,        Text,     "",          none,   "first stage that failed: map, problem, frontend, corridor, backend, collision, limits or flight (the simulated flight diverged or its path touches an obstacle); empty on success") \
   X(failure_reason,       Text,     "",          none,   "why that stage failed") \
   X(duration_s,           OptReal,  "s",         mean,   "trajectory duration") \
   X(jerk_integral,        OptReal,  "m^2/s^5",   mean,   "integral of the squared jerk over the trajectory") \
   X(max_speed,            OptReal,  "m/s",       none,   "largest speed along the trajectory") \
   X(max_thrust,           OptReal,  "N",         none,   "largest total thrust along the trajectory") \
   X(min_clearance_m,      OptReal,  "m",         none,   "smallest distance from the trajectory to an obstacle cell") \
-  X(tracking_error_m,     OptReal,  "m",         mean,   "simulator: mean distance from the flown to the planned position") \
-  X(rpm3_mean,            OptReal,  "(rad/s)^3", mean,   "simulator: mean over time of the sum of the four rotor speeds cubed (the paper's RPM^3)") \
+  X(tracking_error_m,     OptReal,  "m",         mean,   "simulator: time mean of the distance from the flown to the planned position (the paper's tracking error, docs/simulator.md)") \
+  X(max_tracking_error_m, OptReal,  "m",         none,   "simulator: largest distance from the flown to the planned position") \
+  X(rotor_cubed_integral, OptReal,  "(rad/s)^3 s", mean, "simulator: integral over the flight of the sum of the four rotor speeds cubed, rad/s (the paper's RPM^3 column, docs/simulator.md)") \
+  X(rpm3_mean,            OptReal,  "(rad/s)^3", mean,   "simulator: the same divided by the flight time") \
+  X(saturated_fraction,   OptReal,  "",          none,   "simulator: share of physics steps with a rotor command clipped to the speed range") \
   X(sim_diverged,         OptBool,  "",          none,   "simulator: the flight diverged from the reference")
 // clang-format on
 

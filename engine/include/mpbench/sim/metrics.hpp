@@ -13,8 +13,15 @@
 namespace mpb {
 
 // Integral over the whole trajectory of ||jerk||^2 dt, in m^2/s^5. Exact: each piece's jerk is
-// a polynomial, integrated in closed form (sum_kl J_k . J_l T^(k+l+1) / (k+l+1)).
+// a polynomial, integrated in closed form (sum_kl J_k . J_l T^(k+l+1) / (k+l+1)). This is the
+// paper's "Avg. Traj. Jerk Sq. (m^2/s^5)" per trajectory (Table II averages it over successful
+// trials); docs/simulator.md derives that from the paper's numbers.
 double jerk_squared_integral(const Trajectory& t);
+
+// sqrt(int ||jerk||^2 dt) / duration, in m/s^3.5: what the authors' published evaluation script
+// computes (ljarin/kr_autonomous_flight action_planner/scripts/evaluate_traj_exp.py,
+// computeJerk, a trapezoid at 0.01 s), kept to show that it is not what Table II reports.
+double jerk_root_integral_per_duration(const Trajectory& t);
 
 // One-shot check: builds a ClearanceMap (one distance transform) for this call only. A runner
 // checking many trajectories on one map should keep a ClearanceMap and call its check().

@@ -1,10 +1,11 @@
 #pragma once
-// Geometric tracking controller on SE(3) (T. Lee, M. Leok, N. H. McClamroch, "Geometric
-// Tracking Control of a Quadrotor UAV on SE(3)", CDC 2010), written for this project's frame:
-// world z up, thrust along +b3 (Lee et al. use z down). The controller turns position and
-// velocity errors into a desired force, takes the desired attitude from the force direction and
-// a yaw reference, and turns attitude and body-rate errors into torques. The reference's
-// acceleration feeds the force forward and its jerk gives the desired body rate.
+// Geometric tracking controller on SO(3) x R^3 (T. Lee, M. Leok, N. H. McClamroch, "Geometric
+// Tracking Control of a Quadrotor UAV on SE(3)", CDC 2010), in the two stages in which the
+// paper's stack runs it (kr_mav_control): a position loop (so3_control, on every odometry
+// message) turns position and velocity errors into a world force, a desired attitude and a
+// desired body rate; an attitude loop (inside quadrotor_simulator_so3, at the physics rate, on
+// the true state) turns the held command into collective thrust and body torques. World z is
+// up, thrust acts along +b3. docs/simulator.md has the derivations and the differences.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -12,19 +13,39 @@
 
 namespace mpb {
 
-// Gains tuned for the QuadrotorParams defaults (1.5 kg, J = diag(0.0213, 0.0213, 0.0382)).
-// Each loop is a second-order system; the comments give its natural frequency and damping,
-// so that the gains can be rescaled for another vehicle (k_p = m w^2, k_d = 2 zeta w m, and
-// the same with J per axis for the attitude loop).
+// How closely the two stages follow kr_mav_control.
+enum class ControllerStyle {
+  // kr_mav_control SO3Control + quadrotor_simulator_so3: the desired body rate feeds forward
+  // d/dt F = m (-k_x e_v + j_d) (the k_v term is dropped), and the torque has no
+  // -J (w^ R^T R_d w_d) term.
+  kr_so3,
+  // The exact controller of Lee et al.: d/dt F also has -k_v (a - a_d) with a the acceleration
+  // the commanded thrust gives at the current attitude, and the torque keeps the
+  // -J (w^ R^T R_d w_d) term. This project's earlier simulator used it.
+  lee,
+};
+
+// Gains. Position gains are per unit mass as in kr_mav_control (acceleration per metre of
+// error): F = m (-k_x e_p - k_v e_v + a_d + g e3).
 struct Se3Gains {
-  // Position loop: w = 4 rad/s, zeta = 1 with m = 1.5 kg. Feed-forward carries the reference,
-  // so this loop only rejects the attitude loop's lag and the initial error.
-  double k_position = 24.0;  // N/m
-  double k_velocity = 12.0;  // N s/m
-  // Attitude loop: roll/pitch w = 25 rad/s, zeta = 0.9; yaw w = 8 rad/s, zeta = 1 (its torque
-  // comes from rotor drag only, c * 2 * max rotor thrust ~ 0.25 N m, so it is kept gentle).
-  Eigen::Vector3d k_attitude{13.3, 13.3, 2.45};  // N m / rad
-  Eigen::Vector3d k_rate{0.96, 0.96, 0.61};      // N m s / rad
+  Eigen::Vector3d k_position{7.4, 7.4, 10.4};  // 1/s^2 (kr_mav_launch/config/gains.yaml)
+  Eigen::Vector3d k_velocity{4.8, 4.8, 6.0};   // 1/s
+  // N m/rad and N m s/rad; the defaults are gains.yaml's. Use kr_mav_control() for a vehicle.
+  Eigen::Vector3d k_attitude{1.5, 1.5, 1.0};
+  Eigen::Vector3d k_rate{0.13, 0.13, 0.1};
+  ControllerStyle style = ControllerStyle::kr_so3;
+
+  // The paper's simulator flew gains.yaml unchanged on the authors' F250 (run_in_sim.launch
+  // loads kr_mav_launch's example_control.launch, which reads config/gains.yaml, and passes only
+  // the mass), J = diag(6.7e-3, 7.0e-3, 6.3e-3) kg m^2. The attitude loop J w' = -k_R e_R -
+  // k_w e_w is a second-order system per axis with w_n = sqrt(k_R / J) and zeta = k_w /
+  // (2 sqrt(k_R J)); scaling both gains by J / J_F250 per axis gives a vehicle of inertia J the
+  // paper's attitude dynamics: w_n 15.0 / 14.6 / 12.6 rad/s, zeta 0.65 / 0.64 / 0.63 (roll /
+  // pitch / yaw). Position gains are per unit mass and need no scaling.
+  static Se3Gains kr_mav_control(const Eigen::Vector3d& inertia);
+  // This project's earlier gains for the default vehicle (position w = 4 rad/s, zeta = 1;
+  // roll/pitch w = 25 rad/s, zeta = 0.9; yaw w = 8 rad/s, zeta = 1), with style lee.
+  static Se3Gains lee_tuned();
 };
 
 // What the controller tracks at one instant: the flat outputs and their derivatives.
@@ -49,6 +70,13 @@ struct DesiredAttitude {
 DesiredAttitude desired_attitude(const Eigen::Vector3d& force, const Eigen::Vector3d& force_dot,
                                  double yaw, double yaw_rate);
 
+// The position loop's output, held by the attitude loop until the next update (kr_mav_msgs
+// SO3Command: force, orientation, angular_velocity).
+struct AttitudeCommand {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  // N, world frame
+  DesiredAttitude desired;
+};
+
 struct Se3Command {
   double thrust = 0;                                 // N, collective
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();  // N m, body frame
@@ -61,14 +89,19 @@ class Se3Controller {
   explicit Se3Controller(const QuadrotorParams& params, const Se3Gains& gains = {})
       : params_(params), gains_(gains) {}
 
-  // The commanded wrench for state x. Stateless and allocation-free.
-  //   F = -k_x e_p - k_v e_v + m (a_d + g e3),  thrust = F . R e3,
-  //   M = -k_R e_R - k_w e_w + w x J w - J (w^ R^T R_d w_d),
-  // with e_R = vee(R_d^T R - R^T R_d) / 2 and e_w = w - R^T R_d w_d. The desired body rate w_d
-  // comes from dF/dt = -k_x e_v - k_v (a - a_d) + m j_d, where a is the acceleration the
-  // commanded thrust gives at the current attitude, so w_d is exact along the flown path. The
-  // desired angular acceleration (which needs the reference's snap) is taken as zero.
-  Se3Command compute(const QuadrotorState& x, const Se3Reference& ref) const;
+  // F = m (-k_x e_p - k_v e_v + a_d + g e3) from the (estimated) state, R_d and w_d from F and
+  // its derivative (see ControllerStyle). Stateless and allocation-free.
+  AttitudeCommand position_loop(const QuadrotorState& estimate, const Se3Reference& ref) const;
+
+  // thrust = F . R e3 at the current attitude, and
+  //   M = -k_R e_R - k_w e_w + w x J w [- J (w^ R^T R_d w_d) with style lee],
+  // e_R = vee(R_d^T R - R^T R_d) / 2, e_w = w - R^T R_d w_d.
+  Se3Command attitude_loop(const QuadrotorState& x, const AttitudeCommand& command) const;
+
+  // Both stages on the same state.
+  Se3Command compute(const QuadrotorState& x, const Se3Reference& ref) const {
+    return attitude_loop(x, position_loop(x, ref));
+  }
 
   const QuadrotorParams& params() const { return params_; }
   const Se3Gains& gains() const { return gains_; }
