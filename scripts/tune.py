@@ -56,12 +56,16 @@ def parse_request(text):
         raise ValueError(f"parameter request '{text}' has no name")
     if not rest:
         return name, {}
-    if "|" in rest:
-        return name, {"choices": rest.split("|")}
     parts = rest.split(":")
+    try:
+        numbers = [float(x) for x in parts[:2]]
+    except ValueError:
+        numbers = None
+    if "|" in rest or numbers is None:
+        return name, {"choices": rest.split("|")}
     if len(parts) not in (2, 3) or (len(parts) == 3 and parts[2] != "log"):
         raise ValueError(f"parameter request '{text}': expected name=lo:hi or name=lo:hi:log")
-    low, high = float(parts[0]), float(parts[1])
+    low, high = numbers
     if not low < high:
         raise ValueError(f"parameter request '{text}': low must be below high")
     return name, {"low": low, "high": high, "log": len(parts) == 3}

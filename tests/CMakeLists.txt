@@ -49,3 +49,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/web/unit)
   add_test(NAME web.unit COMMAND node --test ${CMAKE_CURRENT_SOURCE_DIR}/web/unit/
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+
+# The tuning script's core (scripts/tune.py; Debian's python3-optuna, from scripts/setup.sh).
+add_test(NAME scripts.tune COMMAND /usr/bin/python3 -m unittest tune_test
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/scripts)

@@ -1,0 +1,114 @@
+#!/usr/bin/python3
+"""Tests of scripts/tune.py's core: search spaces from ParamSpecs, the lexicographic objective,
+scoring result lines, trial specs, and a seeded TPE study that is reproducible and improves a
+deliberately bad start. Run: python3 -m unittest scripts/tune_test.py (ctest: scripts.tune)."""
+
+import os
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import tune  # noqa: E402
+
+SPECS = [
+    {"name": "range", "default": 1.5, "min": 0.1, "max": 20.0, "integer": False, "help": ""},
+    {"name": "max_steps", "default": 40, "min": 1, "max": 1000, "integer": True, "help": ""},
+    {"name": "input", "default": "acceleration", "choices": ["acceleration", "jerk"],
+     "integer": True, "help": ""},
+]
+
+
+class SearchSpace(unittest.TestCase):
+    def test_ranges_default_to_the_declared_ones_and_may_narrow_them(self):
+        space = tune.search_space(SPECS, ["range", "max_steps=10:80:log", "input"])
+        r, m, i = space
+        self.assertEqual((r.low, r.high, r.integer, r.log), (0.1, 20.0, False, False))
+        self.assertEqual((m.low, m.high, m.integer, m.log), (10, 80, True, True))
+        self.assertEqual(i.choices, ["acceleration", "jerk"])
+        self.assertEqual(tune.defaults_of(space),
+                         {"range": 1.5, "max_steps": 40, "input": "acceleration"})
+
+    def test_bad_requests_are_refused_with_the_reason(self):
+        for bad, words in [("rang", "unknown parameter"), ("range=0:30", "leaves"),
+                           ("range=5:1", "below"), ("input=snap", "unknown choice"),
+                           ("range=a|b", "numeric"), ("range=0:1:log", "leaves"),
+                           ("range=0.1:1:log2", "expected")]:
+            with self.assertRaises(ValueError) as e:
+                tune.search_space(SPECS, [bad])
+            self.assertIn(words.split()[0], str(e.exception), bad)
+
+    def test_defaults_are_clipped_into_a_narrowed_range(self):
+        space = tune.search_space(SPECS, ["range=3:6"])
+        self.assertEqual(tune.defaults_of(space), {"range": 3.0})
+
+
+class Objective(unittest.TestCase):
+    def test_one_more_success_beats_any_time_saving(self):
+        slow_more = tune.objective(tune.Score(100, 51, 199.0), 200.0)
+        fast_fewer = tune.objective(tune.Score(100, 50, 0.0), 200.0)
+        self.assertGreater(slow_more, fast_fewer)
+        self.assertGreater(tune.objective(tune.Score(100, 50, 10.0), 200.0),
+                           tune.objective(tune.Score(100, 50, 20.0), 200.0))
+        self.assertEqual(tune.objective(tune.Score(), 200.0), 0.0)
+
+    def test_score_lines_counts_front_end_once_per_task_or_a_back_end_pair(self):
+        lines = [
+            {"frontend": "sst", "backend": "gcopter", "backend_index": 0,
+             "frontend_success": True, "frontend_ms": 10, "success": True, "corridor_ms": 1,
+             "backend_ms": 2},
+            {"frontend": "sst", "backend": "altro", "backend_index": 1,
+             "frontend_success": True, "frontend_ms": 10, "success": False, "corridor_ms": 1,
+             "backend_ms": 5},
+            {"frontend": "sst", "backend": "gcopter", "backend_index": 0,
+             "frontend_success": False, "frontend_ms": 30, "success": False,
+             "corridor_ms": None, "backend_ms": None},
+            {"frontend": "jps", "backend": "gcopter", "backend_index": 0,
+             "frontend_success": True, "frontend_ms": 1, "success": True},
+        ]
+        fe = tune.score_lines(lines, "sst", "frontend")
+        self.assertEqual((fe.trials, fe.successes, fe.mean_ms), (2, 1, 20.0))
+        al = tune.score_lines(lines, "sst", "altro")
+        self.assertEqual((al.trials, al.successes, al.mean_ms), (1, 0, 16.0))
+
+    def test_trial_spec_sets_only_the_tuned_planner_and_keeps_the_maps(self):
+        base = {"maps": [{"kind": "maze", "count": 3}], "frontends": ["jps", "sst"],
+                "backends": ["gcopter", "altro"], "frontend_params": {"sst": {"goal_bias": 0.2}}}
+        spec = tune.trial_spec(base, "sst", {"max_steps": 30}, "altro")
+        self.assertEqual(spec["frontends"], ["sst"])
+        self.assertEqual(spec["backends"], ["altro"])
+        self.assertEqual(spec["frontend_params"]["sst"], {"goal_bias": 0.2, "max_steps": 30})
+        self.assertEqual(spec["maps"], base["maps"])
+        self.assertFalse(spec["simulate"])
+        self.assertEqual(base["frontends"], ["jps", "sst"])  # the base is not modified
+
+    def test_wilson_interval(self):
+        lo, hi = tune.wilson(297, 300)
+        self.assertAlmostEqual(lo, 0.9710, places=3)
+        self.assertAlmostEqual(hi, 0.9966, places=3)
+
+
+class Study(unittest.TestCase):
+    """A synthetic planner whose success rate peaks at range 6 (and is poor at the default 1.5)."""
+
+    @staticmethod
+    def evaluate(params):
+        n = 100
+        successes = max(0, n - int(round(8 * abs(params["range"] - 6.0))))
+        s = tune.Score(n, successes, 100.0)
+        return tune.objective(s, 200.0), {"successes": successes, "trials": n}
+
+    def test_a_seeded_study_is_reproducible_and_improves_the_bad_default(self):
+        space = tune.search_space(SPECS, ["range"])
+        defaults = tune.defaults_of(space)
+        a = tune.run_study(self.evaluate, space, defaults, 25, seed=3)
+        b = tune.run_study(self.evaluate, space, defaults, 25, seed=3)
+        self.assertEqual([t.params for t in a.trials], [t.params for t in b.trials])
+        self.assertEqual(a.trials[0].params, defaults)  # trial 0: the defaults
+        self.assertGreater(a.best_trial.user_attrs["successes"],
+                           a.trials[0].user_attrs["successes"] + 20)
+        c = tune.run_study(self.evaluate, space, defaults, 25, seed=4)
+        self.assertNotEqual([t.params for t in a.trials], [t.params for t in c.trials])
+
+
+if __name__ == "__main__":
+    unittest.main()
