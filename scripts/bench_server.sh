@@ -36,7 +36,9 @@ trap cleanup EXIT
 
 db=$work/bench.db
 MPBENCH=$bin scripts/make_fixture_db.sh "$db" 2000 20000 >/dev/null
-"$bin" serve --db "$db" --port 0 --workers 1 --web "$work" >"$work/serve.log" 2>&1 &
+# Its own session, as a service runs (with autogroup scheduling the load generators below then
+# do not share its CPU share).
+setsid "$bin" serve --db "$db" --port 0 --workers 1 --web "$work" >"$work/serve.log" 2>&1 &
 server_pid=$!
 for _ in $(seq 100); do
   grep -q "serving http" "$work/serve.log" 2>/dev/null && break
@@ -88,15 +90,17 @@ for path in /api/experiments/1/summary /api/ecs "/api/experiments/1/trials?limit
   curl -sf -o /dev/null "$base$path"  # warm the caches: the steady state is measured
 done
 
-probe() {
-  local end=$((SECONDS + duration))
-  while [ $SECONDS -lt $end ]; do
-    curl -s -o /dev/null -w '%{http_code} %{time_total}\n' --max-time 10 "$base/api/health" || echo "000 10"
-    sleep 0.1
-  done >"$work/health.txt"
-}
+# The probe runs in a session of its own too, so its own latency is not that of waiting for CPU
+# behind wrk's threads (autogroup scheduling shares CPU per session).
+cat >"$work/probe.sh" <<'EOF'
+end=$((SECONDS + $2))
+while [ $SECONDS -lt $end ]; do
+  curl -s -o /dev/null -w '%{http_code} %{time_total}\n' --max-time 10 "$1/api/health" || echo "000 10"
+  sleep 0.1
+done
+EOF
 cpu_before=$(awk '{print $14 + $15}' "/proc/$server_pid/stat")
-probe &
+setsid bash "$work/probe.sh" "$base" "$duration" >"$work/health.txt" &
 probe_pid=$!
 echo "== wrk -t2 -c$connections -d${duration}s --latency (summary, ecs, trials in turn)" \
   "while job $job runs, $streams event streams, $dribblers header dribblers; load $(cut -d' ' -f1-3 /proc/loadavg)"

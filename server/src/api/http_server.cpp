@@ -7,6 +7,7 @@
 #include <strings.h>
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -80,6 +81,8 @@ void send_error(int fd, int status, const char* reason, const std::string& messa
       "\r\nConnection: close\r\n\r\n" + body;
   (void)::send(fd, text.data(), text.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
 }
+
+constexpr int kRequestThreadNice = 5;
 
 // How long a closing connection is drained (see HttpServer::Impl::linger) and how much of it.
 constexpr double kLingerSeconds = 2;
@@ -498,6 +501,9 @@ struct HttpServer::Impl {
   }
 
   void pool_loop() {
+    // Below the poller's priority (Linux nice values are per thread): when the request threads
+    // keep every core busy, the poller still accepts and answers probes at once.
+    ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), kRequestThreadNice);
     for (;;) {
       Connection* c = nullptr;
       {
