@@ -78,15 +78,21 @@ for _ in $(seq "$dribblers"); do
 done
 sleep 1
 
-cat >"$work/mix.lua" <<'EOF'
-local paths = {"/api/experiments/1/summary", "/api/ecs", "/api/experiments/1/trials?limit=100"}
+# BENCH_PATHS="/api/ecs /api/health" measures other mixes (one endpoint at a time, say).
+paths=${BENCH_PATHS:-/api/experiments/1/summary /api/ecs /api/experiments/1/trials?limit=100}
+{
+  printf 'local paths = {'
+  for p in $paths; do printf '"%s", ' "$p"; done
+  printf '}\n'
+} >"$work/mix.lua"
+cat >>"$work/mix.lua" <<'EOF'
 local n = 0
 request = function()
   n = n + 1
   return wrk.format("GET", paths[(n % #paths) + 1])
 end
 EOF
-for path in /api/experiments/1/summary /api/ecs "/api/experiments/1/trials?limit=100"; do
+for path in $paths; do
   curl -sf -o /dev/null "$base$path"  # warm the caches: the steady state is measured
 done
 
@@ -102,7 +108,7 @@ EOF
 cpu_before=$(awk '{print $14 + $15}' "/proc/$server_pid/stat")
 setsid bash "$work/probe.sh" "$base" "$duration" >"$work/health.txt" &
 probe_pid=$!
-echo "== wrk -t2 -c$connections -d${duration}s --latency (summary, ecs, trials in turn)" \
+echo "== wrk -t2 -c$connections -d${duration}s --latency ($paths, in turn)" \
   "while job $job runs, $streams event streams, $dribblers header dribblers; load $(cut -d' ' -f1-3 /proc/loadavg)"
 wrk -t2 -c"$connections" -d"${duration}s" --timeout 10s --latency -s "$work/mix.lua" "$base" |
   tee "$work/wrk.txt" | grep -E "Requests/sec|Latency|50%|90%|99%|requests in|Socket errors|Non-2xx" || true
@@ -119,8 +125,9 @@ sort -k2 -g "$work/health.txt" | awk -v ok=0 '
     printf "== /api/health probes: %d, %d answered 200, p50 %.1f ms, p99 %.1f ms, max %.1f ms\n",
       n, ok, 1000 * t[int(0.5 * n + 0.5)], 1000 * t[p], 1000 * t[n]
   }' | tee "$work/health_summary.txt"
-echo "== server CPU $(((cpu_after - cpu_before) / ticks)) s in ${duration} s; job progress $job_state;" \
-  "load $(cut -d' ' -f1-3 /proc/loadavg)"
+peak=$(awk '/VmHWM/ {print int($2 / 1024)}' "/proc/$server_pid/status")
+echo "== server CPU $(((cpu_after - cpu_before) / ticks)) s in ${duration} s, peak RSS $peak MB;" \
+  "job progress $job_state; load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "== health at the end: $health"
 
 errors=0
