@@ -65,8 +65,8 @@ void expect_valid_path(const FrontEndRequest& request, const FrontEndResult& res
             (request.problem.goal - request.problem.start).norm() - request.goal_threshold - 1e-9);
 }
 
-std::unique_ptr<FrontEnd> make_rrtstar() {
-  auto made = make_frontend("rrtstar");
+std::unique_ptr<FrontEnd> make_rrtstar(const nlohmann::json& params = nullptr) {
+  auto made = make_frontend("rrtstar", params);
   EXPECT_TRUE(made.ok()) << made.error().message;
   return std::move(*made);
 }
@@ -166,6 +166,23 @@ TEST(RrtStar, SolvesAGeneratedMazeAndObstacleMap) {
     SCOPED_TRACE(kind);
     expect_valid_path(request, make_rrtstar()->plan(request));
   }
+}
+
+// Informed samples keep the paths valid, and on generated mazes they find a first path within
+// fewer iterations than uniform samples (same seeds, same budget, more problems solved).
+TEST(RrtStar, InformedSamplingSolvesMoreMazesWithinASmallBudget) {
+  int informed = 0, uniform = 0;
+  for (uint64_t seed = 40; seed < 50; ++seed) {
+    const GeneratedCase c = generated_case("maze", seed, {{"p", 0.1}});
+    const auto request = request_on(c.map, c.problem.start, c.problem.goal, 600);
+    const auto a = make_rrtstar({{"informed_share", 0.7}})->plan(request);
+    if (a.success()) {
+      ++informed;
+      expect_valid_path(request, a);
+    }
+    uniform += make_rrtstar({{"informed_share", 0.0}})->plan(request).success();
+  }
+  EXPECT_GT(informed, uniform) << informed << " vs " << uniform;
 }
 
 }  // namespace

@@ -86,7 +86,8 @@ TEST(Sst, RespectsTighterLimitsAndAnotherStepSize) {
   auto request = request_on(map, {1, 2, 1.5}, {7, 2, 1.5}, 20000);
   request.limits.v_max = 1.5;
   request.limits.a_max = 1.0;
-  const auto result = make_sst({{"step_size", 0.1}, {"max_steps", 10}})->plan(request);
+  const auto result =
+      make_sst({{"step_size", 0.1}, {"min_steps", 2}, {"max_steps", 10}})->plan(request);
   expect_feasible_plan(request, result, 0.1);
 }
 
@@ -149,6 +150,40 @@ TEST(Sst, SolvesAGeneratedMazeAndObstacleMap) {
     SCOPED_TRACE(kind);
     expect_feasible_plan(request, make_sst()->plan(request), 0.05);
   }
+}
+
+// Steering controls and informed samples change what SST tries, not what a plan is: the same
+// double-integrator invariants hold (exact integration per step, ||v|| <= v_max, ||a|| <= a_max,
+// checked chords), on the window map and on generated maps.
+TEST(Sst, SteeringAndInformedSamplingKeepThePlanFeasible) {
+  const nlohmann::json variants[] = {{{"control", "steer"}},
+                                     {{"control", "acceleration"}, {"informed_share", 0.7}},
+                                     {{"control", "steer"}, {"informed_share", 0.7}}};
+  const VoxelMap map = wall_with_window();
+  for (const auto& params : variants) {
+    SCOPED_TRACE(params.dump());
+    const auto request = request_on(map, {1, 2, 1.5}, {7, 2, 1.5}, 10000);
+    expect_feasible_plan(request, make_sst(params)->plan(request), 0.05);
+  }
+  for (const auto& [kind, seed] : {std::pair<std::string, int>{"maze", 21}, {"obstacle", 24}}) {
+    const GeneratedCase c = generated_case(kind, seed);
+    const auto generated = request_on(c.map, c.problem.start, c.problem.goal, 20000);
+    SCOPED_TRACE(kind);
+    expect_feasible_plan(generated, make_sst(variants[2])->plan(generated), 0.05);
+  }
+}
+
+// Steering heads for the samples: on the same 10 generated obstacle problems and iteration
+// budget it solves more of them than random accelerations.
+TEST(Sst, SteeringSolvesMoreGeneratedProblemsThanRandomAccelerations) {
+  int steer = 0, random = 0;
+  for (int seed = 30; seed < 40; ++seed) {
+    const GeneratedCase c = generated_case("obstacle", static_cast<uint64_t>(seed));
+    const auto request = request_on(c.map, c.problem.start, c.problem.goal, 8000);
+    steer += make_sst({{"control", "steer"}})->plan(request).success();
+    random += make_sst({{"control", "acceleration"}})->plan(request).success();
+  }
+  EXPECT_GT(steer, random) << steer << " vs " << random;
 }
 
 }  // namespace

@@ -22,6 +22,14 @@ std::uint_fast32_t local_seed(uint64_t seed, uint64_t stream) {
   return s == 0 ? 1 : s;  // OMPL treats 0 as "no seed set"
 }
 
+std::shared_ptr<const GeodesicInformedSet> informed_set(const FrontEndRequest& request,
+                                                        double share, double factor) {
+  if (!(share > 0)) return nullptr;
+  return std::make_shared<const GeodesicInformedSet>(*request.map, request.problem.start,
+                                                     request.problem.goal, request.goal_threshold,
+                                                     GeodesicInformedSet::kCell, factor);
+}
+
 ompl::base::PlannerTerminationCondition make_termination(const Budget& budget,
                                                          std::function<int64_t()> iterations) {
   if (budget.iterations) {

@@ -14,11 +14,13 @@
 // once (std::call_once) to "no output", which OMPL guards with a mutex.
 #include <cstdint>
 #include <functional>
+#include <memory>
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
 #include "mpbench/frontend/frontend.hpp"
+#include "mpbench/frontend/geodesic_informed_set.hpp"
 
 namespace mpb::ompl_support {
 
@@ -40,6 +42,33 @@ class SeededRealVectorSampler : public ompl::base::RealVectorStateSampler {
       : RealVectorStateSampler(space) {
     rng_.setLocalSeed(seed);
   }
+};
+
+// The geodesic informed set of the request (its cubes GeodesicInformedSet::kCell), or nothing
+// when no sample is drawn from it (share 0), so that uniform sampling pays nothing for it.
+std::shared_ptr<const GeodesicInformedSet> informed_set(const FrontEndRequest& request,
+                                                        double share, double factor);
+
+// Uniform samples, except that with probability `share` the first three coordinates (the
+// position) are redrawn from the geodesic informed set (docs/frontends-sampling.md). A set that
+// yields no point in its tries leaves the uniform sample.
+class InformedRealVectorSampler : public SeededRealVectorSampler {
+ public:
+  InformedRealVectorSampler(const ompl::base::StateSpace* space, std::uint_fast32_t seed,
+                            std::shared_ptr<const GeodesicInformedSet> set, double share)
+      : SeededRealVectorSampler(space, seed), set_(std::move(set)), share_(share) {}
+  void sampleUniform(ompl::base::State* state) override {
+    SeededRealVectorSampler::sampleUniform(state);
+    if (!set_ || rng_.uniform01() >= share_) return;
+    if (auto p = set_->sample([this] { return rng_.uniform01(); })) {
+      double* v = state->as<ompl::base::RealVectorStateSpace::StateType>()->values;
+      for (int k = 0; k < 3; ++k) v[k] = (*p)[k];
+    }
+  }
+
+ private:
+  std::shared_ptr<const GeodesicInformedSet> set_;
+  double share_;
 };
 
 }  // namespace mpb::ompl_support

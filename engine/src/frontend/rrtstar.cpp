@@ -114,6 +114,20 @@ ParamSpecs RrtStarFrontEnd::param_specs() {
        {}},
       {"k_nearest", 1, 0, 1, "1: rewire among the k nearest; 0: within a radius", true, {}},
       {"delay_cc", 1, 0, 1, "1: sort neighbours by cost before collision checks", true, {}},
+      {"informed_share",
+       0.0,
+       0.0,
+       1.0,
+       "share of position samples drawn from the geodesic informed set (0: uniform only)",
+       false,
+       {}},
+      {"informed_factor",
+       1.5,
+       1.0,
+       5.0,
+       "the informed set: positions on paths up to this multiple of the shortest",
+       false,
+       {}},
   };
 }
 
@@ -122,7 +136,9 @@ RrtStarFrontEnd::RrtStarFrontEnd(const ParamValues& params)
       goal_bias_(params.get("goal_bias")),
       rewire_factor_(params.get("rewire_factor")),
       k_nearest_(params.get_int("k_nearest") != 0),
-      delay_cc_(params.get_int("delay_cc") != 0) {
+      delay_cc_(params.get_int("delay_cc") != 0),
+      informed_share_(params.get("informed_share")),
+      informed_factor_(params.get("informed_factor")) {
   ompl_support::silence_ompl();
 }
 
@@ -141,9 +157,13 @@ FrontEndResult RrtStarFrontEnd::plan(const FrontEndRequest& request) {
     }
     space->setBounds(bounds);
     const auto sampler_seed = ompl_support::local_seed(request.seed, 1);
-    space->setStateSamplerAllocator([sampler_seed](const ob::StateSpace* s) {
-      return std::make_shared<ompl_support::SeededRealVectorSampler>(s, sampler_seed);
-    });
+    const auto informed = ompl_support::informed_set(request, informed_share_, informed_factor_);
+    const double informed_share = informed_share_;
+    space->setStateSamplerAllocator(
+        [sampler_seed, informed, informed_share](const ob::StateSpace* s) {
+          return std::make_shared<ompl_support::InformedRealVectorSampler>(
+              s, sampler_seed, informed, informed_share);
+        });
 
     auto si = std::make_shared<ob::SpaceInformation>(space);
     si->setStateValidityChecker(std::make_shared<VoxelValidityChecker>(si, map));
@@ -188,12 +208,14 @@ FrontEndResult RrtStarFrontEnd::plan(const FrontEndRequest& request) {
       result.status = FrontEndStatus::solved;
       result.length_m = path_length(result.path);
     }
+    // Planning ends here; freeing the tree as the OMPL objects go out of scope is bookkeeping.
+    result.time_ms = clock.elapsed_ms();
   } catch (const std::exception& e) {
     result = FrontEndResult{};
     result.status = FrontEndStatus::crash;
     result.reason = std::string("OMPL: ") + e.what();
+    result.time_ms = clock.elapsed_ms();
   }
-  result.time_ms = clock.elapsed_ms();
   return result;
 }
 

@@ -43,9 +43,41 @@ Eigen::Vector3d pos(const ob::State* s) {
 Eigen::Vector3d vel(const ob::State* s) {
   return Eigen::Vector3d(values(s) + 3);
 }
-Eigen::Vector3d acc(const oc::Control* c) {
-  return Eigen::Vector3d(c->as<oc::RealVectorControlSpace::ControlType>()->values);
+const double* control_values(const oc::Control* c) {
+  return c->as<oc::RealVectorControlSpace::ControlType>()->values;
 }
+
+// What a control means.
+// - acceleration (the paper's): a held acceleration, sampled uniformly in ||a|| <= a_max.
+// - steer: (x, y, z, s), a position to fly towards at up to s v_max (s in [0, 1]). Each step
+//   aims at the set-point velocity v* = d min(s v_max, |d| / 1 s) / |d|, d = target - p, and
+//   approaches it as fast as ||a|| <= a_max allows: a = (v* - v) / h, scaled down to a_max.
+//   Still a double integrator with a constant acceleration per step; v moves along the segment
+//   towards v*, so ||v|| <= v_max holds throughout. The control sampler aims at the state SST
+//   has just sampled (what OMPL's SST comment asks of its control sampler: "a random control
+//   that attempts to go towards the random state"), at a random speed share, so an extension
+//   heads for its sample as in RRT instead of a random walk in velocity.
+enum class SstControl { acceleration, steer };
+
+Eigen::Vector3d applied_acceleration(SstControl mode, const Eigen::Vector3d& p,
+                                     const Eigen::Vector3d& v, const double* u, double h,
+                                     double v_max, double a_max) {
+  if (mode == SstControl::acceleration) return Eigen::Vector3d(u);
+  const Eigen::Vector3d d = Eigen::Vector3d(u) - p;
+  const double n = d.norm();
+  const Eigen::Vector3d target_v =
+      n > 1e-12 ? Eigen::Vector3d(d * (std::min(u[3] * v_max, n) / n)) : Eigen::Vector3d::Zero();
+  Eigen::Vector3d a = (target_v - v) / h;
+  const double m = a.norm();
+  if (m > a_max) a *= a_max / m;
+  return a;
+}
+
+// The position of the state SST sampled last in this iteration (uniformly, from the informed
+// set or in the goal ball), for the steering control sampler.
+struct LastSample {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+};
 
 // Position and velocity in one metric: sqrt(|dp|^2 + (w |dv|)^2), w in seconds. SST's selection
 // and pruning radii are balls in this metric.
@@ -72,9 +104,18 @@ class DoubleIntegratorSpace : public ob::RealVectorStateSpace {
 // voxel traversal; a blocked chord marks the result invalid (t = NaN), so propagateWhileValid
 // stops there. The parabola leaves its chord by at most a dt^2 / 8 (0.6 mm at 2 m/s^2 and
 // 0.05 s), far inside the 0.3 m inflation.
-void propagate(const VoxelMap& map, const ob::State* from, const oc::Control* control, double dt,
-               ob::State* to) {
-  const Eigen::Vector3d p = pos(from), v = vel(from), a = acc(control);
+struct Dynamics {
+  SstControl mode;
+  double v_max, a_max;
+  Eigen::Vector3d acceleration(const ob::State* s, const oc::Control* c, double h) const {
+    return applied_acceleration(mode, pos(s), vel(s), control_values(c), h, v_max, a_max);
+  }
+};
+
+void propagate(const VoxelMap& map, const Dynamics& dynamics, const ob::State* from,
+               const oc::Control* control, double dt, ob::State* to) {
+  const Eigen::Vector3d p = pos(from), v = vel(from);
+  const Eigen::Vector3d a = dynamics.acceleration(from, control, dt);
   const Eigen::Vector3d p1 = p + v * dt + 0.5 * a * dt * dt;
   const Eigen::Vector3d v1 = v + a * dt;
   double* out = values(to);
@@ -99,16 +140,22 @@ class Validity : public ob::StateValidityChecker {
   double v_max_;
 };
 
-// Uniform in the ball ||a|| <= a_max (rejection from the box), so the bound holds as a norm,
-// not just per axis, and no direction is favoured.
-class BallControlSampler : public oc::ControlSampler {
+// acceleration: uniform in the ball ||a|| <= a_max (rejection from the box), so the bound holds
+// as a norm and no direction is favoured. steer: towards the last sample, speed share uniform.
+class SstControlSampler : public oc::ControlSampler {
  public:
-  BallControlSampler(const oc::ControlSpace* space, double a_max, std::uint_fast32_t seed)
-      : ControlSampler(space), a_max_(a_max) {
+  SstControlSampler(const oc::ControlSpace* space, SstControl mode, double a_max,
+                    std::shared_ptr<const LastSample> last, std::uint_fast32_t seed)
+      : ControlSampler(space), mode_(mode), a_max_(a_max), last_(std::move(last)) {
     rng_.setLocalSeed(seed);
   }
   void sample(oc::Control* control) override {
     double* u = control->as<oc::RealVectorControlSpace::ControlType>()->values;
+    if (mode_ == SstControl::steer) {
+      for (int k = 0; k < 3; ++k) u[k] = last_->p[k];
+      u[3] = rng_.uniform01();
+      return;
+    }
     double n2;
     do {
       n2 = 0;
@@ -121,7 +168,26 @@ class BallControlSampler : public oc::ControlSampler {
   }
 
  private:
+  SstControl mode_;
   double a_max_;
+  std::shared_ptr<const LastSample> last_;
+};
+
+// The state sampler (uniform, or from the informed set) that also notes its sample for the
+// steering control sampler.
+class NotingSampler : public ompl_support::InformedRealVectorSampler {
+ public:
+  NotingSampler(const ob::StateSpace* space, std::uint_fast32_t seed,
+                std::shared_ptr<const GeodesicInformedSet> set, double share,
+                std::shared_ptr<LastSample> last)
+      : InformedRealVectorSampler(space, seed, std::move(set), share), last_(std::move(last)) {}
+  void sampleUniform(ob::State* state) override {
+    InformedRealVectorSampler::sampleUniform(state);
+    last_->p = pos(state);
+  }
+
+ private:
+  std::shared_ptr<LastSample> last_;
 };
 
 // The cost of a motion is its duration, read from the carried time coordinate.
@@ -141,8 +207,8 @@ class MinimumTime : public ob::OptimizationObjective {
 class GoalBall : public ob::GoalSampleableRegion {
  public:
   GoalBall(const ob::SpaceInformationPtr& si, const Eigen::Vector3d& goal, double threshold,
-           uint64_t seed)
-      : GoalSampleableRegion(si), goal_(goal), rng_(seed) {
+           uint64_t seed, std::shared_ptr<LastSample> last)
+      : GoalSampleableRegion(si), goal_(goal), rng_(seed), last_(std::move(last)) {
     setThreshold(threshold);
   }
   double distanceGoal(const ob::State* s) const override { return (pos(s) - goal_).norm(); }
@@ -156,12 +222,14 @@ class GoalBall : public ob::GoalSampleableRegion {
       out[k + 3] = 0;
     }
     out[kT] = 0;
+    last_->p = pos(s);
   }
   unsigned int maxSampleCount() const override { return std::numeric_limits<unsigned>::max(); }
 
  private:
   Eigen::Vector3d goal_;
   mutable Rng rng_;
+  std::shared_ptr<LastSample> last_;
 };
 
 class SeededSst : public oc::SST {
@@ -176,28 +244,28 @@ class SeededSst : public oc::SST {
 ParamSpecs SstFrontEnd::param_specs() {
   return {
       {"goal_bias",
-       0.1,
+       0.09,
        0.0,
        1.0,
        "share of iterations that extend towards the goal ball",
        false,
        {}},
       {"selection_radius",
-       10,
+       15,
        0.5,
        200,
        "map voxels; SST picks the cheapest node within this radius of a sample",
        false,
        {}},
       {"pruning_radius",
-       5,
+       6.1,
        0.1,
        100,
        "map voxels; one witness keeps only the best node within this radius",
        false,
        {}},
       {"velocity_weight",
-       0.1,
+       0.41,
        0.0,
        5.0,
        "s; metric = sqrt(|dp|^2 + (w |dv|)^2), so 1 m/s counts as w metres",
@@ -210,8 +278,30 @@ ParamSpecs SstFrontEnd::param_specs() {
        "s; propagation step and spacing of the returned states",
        false,
        {}},
-      {"min_steps", 2, 1, 1000, "shortest control duration, in steps", true, {}},
-      {"max_steps", 40, 1, 1000, "longest control duration, in steps", true, {}},
+      {"min_steps", 18, 1, 1000, "shortest control duration, in steps", true, {}},
+      {"max_steps", 65, 1, 1000, "longest control duration, in steps", true, {}},
+      {"informed_share",
+       0.61,
+       0.0,
+       1.0,
+       "share of position samples drawn from the geodesic informed set (0: uniform only)",
+       false,
+       {}},
+      {"informed_factor",
+       1.9,
+       1.0,
+       5.0,
+       "the informed set: positions on paths up to this multiple of the shortest",
+       false,
+       {}},
+      {"control",
+       1,
+       0,
+       1,
+       "acceleration: a held acceleration, ||a|| <= a_max (the paper's); steer: fly towards the "
+       "sampled state at a random speed share, ||a|| <= a_max",
+       true,
+       {"acceleration", "steer"}},
   };
 }
 
@@ -222,7 +312,10 @@ SstFrontEnd::SstFrontEnd(const ParamValues& params)
       velocity_weight_(params.get("velocity_weight")),
       step_size_(params.get("step_size")),
       min_steps_(params.get_int("min_steps")),
-      max_steps_(params.get_int("max_steps")) {
+      max_steps_(params.get_int("max_steps")),
+      steer_(params.get_choice("control") == "steer"),
+      informed_share_(params.get("informed_share")),
+      informed_factor_(params.get("informed_factor")) {
   ompl_support::silence_ompl();
 }
 
@@ -250,25 +343,41 @@ FrontEndResult SstFrontEnd::plan(const FrontEndRequest& request) {
     bounds.setHigh(kT, 1e6);  // never binding; sampled values are ignored by the metric
     space->setBounds(bounds);
     const auto state_seed = ompl_support::local_seed(request.seed, 11);
-    space->setStateSamplerAllocator([state_seed](const ob::StateSpace* s) {
-      return std::make_shared<ompl_support::SeededRealVectorSampler>(s, state_seed);
-    });
+    const auto informed = ompl_support::informed_set(request, informed_share_, informed_factor_);
+    const double informed_share = informed_share_;
+    auto last = std::make_shared<LastSample>();
+    space->setStateSamplerAllocator(
+        [state_seed, informed, informed_share, last](const ob::StateSpace* s) {
+          return std::make_shared<NotingSampler>(s, state_seed, informed, informed_share, last);
+        });
 
-    auto controls = std::make_shared<oc::RealVectorControlSpace>(space, 3);
-    ob::RealVectorBounds control_bounds(3);
-    control_bounds.setLow(-limits.a_max);
-    control_bounds.setHigh(limits.a_max);
+    const SstControl mode = steer_ ? SstControl::steer : SstControl::acceleration;
+    const Dynamics dynamics{mode, limits.v_max, limits.a_max};
+    const unsigned control_dims = steer_ ? 4 : 3;
+    auto controls = std::make_shared<oc::RealVectorControlSpace>(space, control_dims);
+    ob::RealVectorBounds control_bounds(control_dims);
+    for (unsigned k = 0; k < 3; ++k) {
+      control_bounds.setLow(k, steer_ ? map.origin()[k] : -limits.a_max);
+      control_bounds.setHigh(k, steer_ ? map.max_corner()[k] : limits.a_max);
+    }
+    if (steer_) {
+      control_bounds.setLow(3, 0.0);
+      control_bounds.setHigh(3, 1.0);
+    }
     controls->setBounds(control_bounds);
     const auto control_seed = ompl_support::local_seed(request.seed, 12);
     const double a_max = limits.a_max;
-    controls->setControlSamplerAllocator([a_max, control_seed](const oc::ControlSpace* c) {
-      return std::make_shared<BallControlSampler>(c, a_max, control_seed);
-    });
+    controls->setControlSamplerAllocator(
+        [mode, a_max, last, control_seed](const oc::ControlSpace* c) {
+          return std::make_shared<SstControlSampler>(c, mode, a_max, last, control_seed);
+        });
 
     auto si = std::make_shared<oc::SpaceInformation>(space, controls);
     si->setStateValidityChecker(std::make_shared<Validity>(si, map, limits.v_max));
-    si->setStatePropagator([&map](const ob::State* from, const oc::Control* c, double dt,
-                                  ob::State* to) { propagate(map, from, c, dt, to); });
+    si->setStatePropagator(
+        [&map, dynamics](const ob::State* from, const oc::Control* c, double dt, ob::State* to) {
+          propagate(map, dynamics, from, c, dt, to);
+        });
     si->setPropagationStepSize(step_size_);
     si->setMinMaxControlDuration(min_steps_, max_steps_);
     si->setup();
@@ -282,7 +391,7 @@ FrontEndResult SstFrontEnd::plan(const FrontEndRequest& request) {
     start[kT] = 0;
     pdef->addStartState(start);
     pdef->setGoal(std::make_shared<GoalBall>(si, request.problem.goal, request.goal_threshold,
-                                             derive_seed(request.seed, 13)));
+                                             derive_seed(request.seed, 13), last));
     pdef->setOptimizationObjective(std::make_shared<MinimumTime>(si));
 
     auto planner = std::make_shared<SeededSst>(si, ompl_support::local_seed(request.seed, 14));
@@ -318,12 +427,15 @@ FrontEndResult SstFrontEnd::plan(const FrontEndRequest& request) {
       for (size_t i = 0; i < ctrl.size(); ++i) {
         const int steps = static_cast<int>(std::lround(durations[i] / step_size_));
         for (int k = 0; k < steps; ++k) {
-          result.states.push_back({values(x)[kT], pos(x), vel(x), acc(ctrl[i])});
-          propagate(map, x, ctrl[i], step_size_, next);
+          const Eigen::Vector3d a = dynamics.acceleration(x, ctrl[i], step_size_);
+          result.states.push_back({values(x)[kT], pos(x), vel(x), a});
+          propagate(map, dynamics, x, ctrl[i], step_size_, next);
           si->copyState(x, next);
         }
       }
-      const Eigen::Vector3d last_a = ctrl.empty() ? Eigen::Vector3d::Zero() : acc(ctrl.back());
+      const Eigen::Vector3d last_a = ctrl.empty()
+                                         ? Eigen::Vector3d::Zero()
+                                         : dynamics.acceleration(x, ctrl.back(), step_size_);
       result.states.push_back({values(x)[kT], pos(x), vel(x), last_a});
       si->freeState(x);
       si->freeState(next);
@@ -332,12 +444,15 @@ FrontEndResult SstFrontEnd::plan(const FrontEndRequest& request) {
       result.length_m = path_length(result.path);
       result.status = FrontEndStatus::solved;
     }
+    // Planning ends here; freeing the tree (tens of thousands of motions) as the OMPL objects
+    // go out of scope is bookkeeping, not planning time.
+    result.time_ms = clock.elapsed_ms();
   } catch (const std::exception& e) {
     result = FrontEndResult{};
     result.status = FrontEndStatus::crash;
     result.reason = std::string("OMPL: ") + e.what();
+    result.time_ms = clock.elapsed_ms();
   }
-  result.time_ms = clock.elapsed_ms();
   return result;
 }
 

@@ -17,11 +17,13 @@ class RrtStarFrontEnd : public FrontEnd {
   FrontEndResult plan(const FrontEndRequest& request) override;
 
  private:
-  double range_;          // m; longest edge added in one step
-  double goal_bias_;      // share of samples drawn in the goal ball
-  double rewire_factor_;  // scales the k-nearest (or radius) rewiring neighbourhood
-  bool k_nearest_;        // rewire among k nearest (true) or within a radius
-  bool delay_cc_;         // sort neighbours by cost before collision checks
+  double range_;            // m; longest edge added in one step
+  double goal_bias_;        // share of samples drawn in the goal ball
+  double rewire_factor_;    // scales the k-nearest (or radius) rewiring neighbourhood
+  bool k_nearest_;          // rewire among k nearest (true) or within a radius
+  bool delay_cc_;           // sort neighbours by cost before collision checks
+  double informed_share_;   // share of position samples from the geodesic informed set
+  double informed_factor_;  // that set: paths up to this multiple of the shortest
 };
 
 }  // namespace mpb

@@ -25,6 +25,9 @@ class SstFrontEnd : public FrontEnd {
   double step_size_;        // s; propagation step, also the spacing of returned states
   int min_steps_;
   int max_steps_;
+  bool steer_;              // controls steer towards the sampled state (else accelerations)
+  double informed_share_;   // share of position samples from the geodesic informed set
+  double informed_factor_;  // that set: paths up to this multiple of the shortest
 };
 
 }  // namespace mpb
