@@ -1,0 +1,113 @@
+#include "mpbench/db/distributions.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <utility>
+
+#include "mpbench/db/plot_metrics.hpp"
+#include "mpbench/db/trial_filter_sql.hpp"
+
+namespace mpb::db {
+
+double quantile_sorted(const std::vector<double>& sorted, double p) {
+  const double h = static_cast<double>(sorted.size() - 1) * std::clamp(p, 0.0, 1.0);
+  const auto lo = static_cast<size_t>(std::floor(h));
+  if (lo + 1 >= sorted.size()) return sorted.back();
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo]);
+}
+
+QuantileSketch sketch_of(std::vector<double> values, size_t size) {
+  QuantileSketch s;
+  s.n = static_cast<int64_t>(values.size());
+  if (values.empty()) return s;
+  long double sum = 0;
+  for (double v : values) sum += v;
+  s.mean = static_cast<double>(sum / static_cast<long double>(values.size()));
+  std::sort(values.begin(), values.end());
+  if (values.size() <= size || size < 2) {
+    s.values = std::move(values);
+    return s;
+  }
+  s.exact = false;
+  s.values.reserve(size);
+  for (size_t i = 0; i < size; ++i)
+    s.values.push_back(
+        quantile_sorted(values, static_cast<double>(i) / static_cast<double>(size - 1)));
+  return s;
+}
+
+nlohmann::json to_json(const QuantileSketch& s) {
+  return {{"n", s.n},
+          {"mean", s.n ? nlohmann::json(s.mean) : nlohmann::json(nullptr)},
+          {"exact", s.exact},
+          {"values", s.values}};
+}
+
+namespace {
+
+struct PairValues {
+  std::string frontend, backend;
+  int64_t trials = 0, successes = 0;
+  // Per metric: the successful and the failed trials' values.
+  std::vector<std::vector<double>> ok, failed;
+};
+
+}  // namespace
+
+nlohmann::json metric_distributions(Connection& c, int64_t experiment_id, const TrialFilter& f) {
+  const auto& metrics = plot_metrics();
+  std::string sql = "SELECT frontend, backend, success";
+  for (const auto& m : metrics) sql += ", " + m.sql;
+  sql += " FROM trials" + trial_filter_where() + " ORDER BY id";
+  Statement st(c, sql);
+  bind_trial_filter(st, experiment_id, f);
+
+  std::vector<PairValues> pairs;  // in order of first appearance
+  std::map<std::pair<std::string, std::string>, size_t> index;
+  while (st.step()) {
+    auto key = std::make_pair(st.text(0), st.text(1));
+    auto [it, fresh] = index.emplace(key, pairs.size());
+    if (fresh) {
+      PairValues p;
+      p.frontend = key.first;
+      p.backend = key.second;
+      p.ok.resize(metrics.size());
+      p.failed.resize(metrics.size());
+      pairs.push_back(std::move(p));
+    }
+    PairValues& p = pairs[it->second];
+    const bool success = st.int64(2) != 0;
+    ++p.trials;
+    p.successes += success ? 1 : 0;
+    for (size_t k = 0; k < metrics.size(); ++k) {
+      const int col = 3 + static_cast<int>(k);
+      if (st.is_null(col)) continue;
+      const double v = st.real(col);
+      if (std::isfinite(v)) (success ? p.ok : p.failed)[k].push_back(v);
+    }
+  }
+
+  const nlohmann::json choices = plot_metrics_json();  // for the page's selector
+  nlohmann::json out = nlohmann::json::object();
+  for (size_t k = 0; k < metrics.size(); ++k) {
+    nlohmann::json groups = nlohmann::json::array();
+    for (auto& p : pairs)
+      groups.push_back({{"frontend", p.frontend},
+                        {"backend", p.backend},
+                        {"trials", p.trials},
+                        {"successes", p.successes},
+                        {"ok", to_json(sketch_of(std::move(p.ok[k])))},
+                        {"failed", to_json(sketch_of(std::move(p.failed[k])))}});
+    out[metrics[k].name] = {{"metric", metrics[k].name},
+                            {"unit", metrics[k].unit},
+                            {"description", metrics[k].description},
+                            {"sketch_size", kSketchSize},
+                            {"metrics", choices},
+                            {"groups", std::move(groups)}};
+  }
+  return out;
+}
+
+}  // namespace mpb::db
