@@ -43,6 +43,22 @@ nlohmann::json query_params(const std::string& method, const std::string& path) 
       out.push_back(q("limit", "integer", "page size, 1-10000 (100)"));
       out.push_back(q("offset", "integer", "rows to skip"));
     }
+  } else if (path == "/api/experiments/{id}/distributions" ||
+             path == "/api/experiments/{id}/success-by-ecs") {
+    out.push_back(q("map_kind", "string", "only this map kind"));
+    out.push_back(q("frontend", "string", "only this front-end"));
+    out.push_back(q("backend", "string", "only this back-end"));
+    if (path == "/api/experiments/{id}/distributions")
+      out.push_back(q("metric", "string", "a plot metric (total_ms)"));
+    else
+      out.push_back(q("bins", "integer", "bins per ECS component, 1-50 (8)"));
+  } else if (path == "/api/experiments/{id}/paired") {
+    out.push_back(q("a", "string", "first pair, frontend/backend"));
+    out.push_back(q("b", "string", "second pair, frontend/backend"));
+    out.push_back(q("metric", "string", "a plot metric (total_ms); lower is better"));
+    out.push_back(q("map_kind", "string", "only this map kind"));
+    out.push_back(q("tie", "number", "relative tie tolerance, 0-0.5 (0.01)"));
+    out.push_back(q("points", "integer", "scatter points at most, 0-20000 (2000)"));
   } else if (path == "/api/ecs") {
     out.push_back(q("experiment_id", "integer", "count successes over this experiment only"));
   } else if (path == "/api/recommend") {

@@ -3,6 +3,7 @@
 #include <regex>
 
 #include "app.hpp"
+#include "handlers_plots.hpp"
 #include "http_server.hpp"
 
 namespace mpb::server {
@@ -26,6 +27,9 @@ const std::vector<Route>& routes() {
     {"GET",    "/api/experiments/{id}/trials",           list_trials,       "Trials, paged and filtered",             200},
     {"GET",    "/api/experiments/{id}/summary",          get_summary,       "Tables I and II of the paper",           200},
     {"GET",    "/api/experiments/{id}/paper",            get_paper_comparison, "Tables I and II beside the paper's (Wilson 95 %)", 200},
+    {"GET",    "/api/experiments/{id}/distributions",    get_distributions, "A metric's distribution per pair (quantile sketches)", 200},
+    {"GET",    "/api/experiments/{id}/success-by-ecs",   get_success_by_ecs, "Success counts per ECS bin, pair and front-end", 200},
+    {"GET",    "/api/experiments/{id}/paired",           get_paired_comparison, "Two pairs on their common problems", 200},
     {"GET",    "/api/experiments/{id}/results.csv",      get_results_csv,   "One CSV row per trial",                  200},
     {"GET",    "/api/experiments/{id}/export/ompl",      get_ompl_export,   "SQLite file in OMPL's benchmark schema", 200},
     {"GET",    "/api/trials/{id}",                       get_trial,         "One trial with its trajectories",        200},
