@@ -50,18 +50,15 @@ namespace {
 struct PairValues {
   std::string frontend, backend;
   int64_t trials = 0, successes = 0;
-  // Per metric: the successful and the failed trials' values.
-  std::vector<std::vector<double>> ok, failed;
+  std::vector<double> ok, failed;  // the successful and the failed trials' values
 };
 
 }  // namespace
 
-nlohmann::json metric_distributions(Connection& c, int64_t experiment_id, const TrialFilter& f) {
-  const auto& metrics = plot_metrics();
-  std::string sql = "SELECT frontend, backend, success";
-  for (const auto& m : metrics) sql += ", " + m.sql;
-  sql += " FROM trials" + trial_filter_where() + " ORDER BY id";
-  Statement st(c, sql);
+nlohmann::json metric_distribution(Connection& c, int64_t experiment_id, const TrialFilter& f,
+                                   const PlotMetric& metric) {
+  Statement st(c, "SELECT frontend, backend, success, " + metric.sql + " FROM trials" +
+                      trial_filter_where() + " ORDER BY id");
   bind_trial_filter(st, experiment_id, f);
 
   std::vector<PairValues> pairs;  // in order of first appearance
@@ -69,45 +66,30 @@ nlohmann::json metric_distributions(Connection& c, int64_t experiment_id, const 
   while (st.step()) {
     auto key = std::make_pair(st.text(0), st.text(1));
     auto [it, fresh] = index.emplace(key, pairs.size());
-    if (fresh) {
-      PairValues p;
-      p.frontend = key.first;
-      p.backend = key.second;
-      p.ok.resize(metrics.size());
-      p.failed.resize(metrics.size());
-      pairs.push_back(std::move(p));
-    }
+    if (fresh) pairs.push_back({key.first, key.second, 0, 0, {}, {}});
     PairValues& p = pairs[it->second];
     const bool success = st.int64(2) != 0;
     ++p.trials;
     p.successes += success ? 1 : 0;
-    for (size_t k = 0; k < metrics.size(); ++k) {
-      const int col = 3 + static_cast<int>(k);
-      if (st.is_null(col)) continue;
-      const double v = st.real(col);
-      if (std::isfinite(v)) (success ? p.ok : p.failed)[k].push_back(v);
-    }
+    if (st.is_null(3)) continue;
+    const double v = st.real(3);
+    if (std::isfinite(v)) (success ? p.ok : p.failed).push_back(v);
   }
 
-  const nlohmann::json choices = plot_metrics_json();  // for the page's selector
-  nlohmann::json out = nlohmann::json::object();
-  for (size_t k = 0; k < metrics.size(); ++k) {
-    nlohmann::json groups = nlohmann::json::array();
-    for (auto& p : pairs)
-      groups.push_back({{"frontend", p.frontend},
-                        {"backend", p.backend},
-                        {"trials", p.trials},
-                        {"successes", p.successes},
-                        {"ok", to_json(sketch_of(std::move(p.ok[k])))},
-                        {"failed", to_json(sketch_of(std::move(p.failed[k])))}});
-    out[metrics[k].name] = {{"metric", metrics[k].name},
-                            {"unit", metrics[k].unit},
-                            {"description", metrics[k].description},
-                            {"sketch_size", kSketchSize},
-                            {"metrics", choices},
-                            {"groups", std::move(groups)}};
-  }
-  return out;
+  nlohmann::json groups = nlohmann::json::array();
+  for (auto& p : pairs)
+    groups.push_back({{"frontend", p.frontend},
+                      {"backend", p.backend},
+                      {"trials", p.trials},
+                      {"successes", p.successes},
+                      {"ok", to_json(sketch_of(std::move(p.ok)))},
+                      {"failed", to_json(sketch_of(std::move(p.failed)))}});
+  return {{"metric", metric.name},
+          {"unit", metric.unit},
+          {"description", metric.description},
+          {"sketch_size", kSketchSize},
+          {"metrics", plot_metrics_json()},  // for the page's selector
+          {"groups", std::move(groups)}};
 }
 
 }  // namespace mpb::db

@@ -20,6 +20,14 @@ namespace {
 using nlohmann::json;
 using testing_support::TempDir;
 
+// One metric's distribution over the fixture's experiment.
+template <typename Fx>
+json distribution(Fx& fx, const std::string& metric, const TrialFilter& f = {}) {
+  return fx.read([&](Connection& c) {
+    return metric_distribution(c, fx.experiment, f, *find_plot_metric(metric));
+  });
+}
+
 std::vector<double> values_of(const json& sketch) {
   return sketch["values"].get<std::vector<double>>();
 }
@@ -145,8 +153,7 @@ TEST(MetricDistributions, GroupsPerPairWithSuccessesAndFailuresApart) {
   no_stage.backend_ms.reset();
   no_stage.failure_stage = "problem";
   fx.add(no_stage);
-  const json d = fx.read([&](Connection& c) { return metric_distributions(c, fx.experiment, {}); });
-  const json& total = d["total_ms"];
+  const json total = distribution(fx, "total_ms");
   EXPECT_EQ(total["unit"], "ms");
   EXPECT_EQ(total["metrics"].size(), plot_metrics().size());
   EXPECT_EQ(total["metrics"][0]["name"], "total_ms");
@@ -161,15 +168,15 @@ TEST(MetricDistributions, GroupsPerPairWithSuccessesAndFailuresApart) {
   EXPECT_EQ(g["failed"]["n"], 0);  // the trial where no stage ran has no time
   EXPECT_TRUE(g["failed"]["mean"].is_null());
   EXPECT_EQ(values_of(total["groups"][1]["failed"]), (std::vector<double>{31.5}));
-  EXPECT_EQ(d["duration_s"]["groups"][1]["ok"]["n"], 0);
-  EXPECT_EQ(values_of(d["backend_ms"]["groups"][0]["ok"]), (std::vector<double>{10, 20}));
+  EXPECT_EQ(distribution(fx, "duration_s")["groups"][1]["ok"]["n"], 0);
+  EXPECT_EQ(values_of(distribution(fx, "backend_ms")["groups"][0]["ok"]),
+            (std::vector<double>{10, 20}));
   // Filters narrow the trials.
   TrialFilter f;
   f.backend = "altro";
-  const json only =
-      fx.read([&](Connection& c) { return metric_distributions(c, fx.experiment, f); });
-  ASSERT_EQ(only["total_ms"]["groups"].size(), 1u);
-  EXPECT_EQ(only["total_ms"]["groups"][0]["backend"], "altro");
+  const json only = distribution(fx, "total_ms", f);
+  ASSERT_EQ(only["groups"].size(), 1u);
+  EXPECT_EQ(only["groups"][0]["backend"], "altro");
 }
 
 TEST(MetricDistributions, EqualsAReferenceOnSeededRandomTrials) {
@@ -185,8 +192,7 @@ TEST(MetricDistributions, EqualsAReferenceOnSeededRandomTrials) {
     if (r.success) reference[fe].push_back(*r.backend_ms);
     fx.add(r);
   }
-  const json d = fx.read([&](Connection& c) { return metric_distributions(c, fx.experiment, {}); });
-  for (const auto& g : d["backend_ms"]["groups"]) {
+  for (const auto& g : distribution(fx, "backend_ms")["groups"]) {
     auto ref = reference[g["frontend"].get<std::string>()];
     std::sort(ref.begin(), ref.end());
     ASSERT_GT(ref.size(), kSketchSize);  // a sketch, not the whole sample

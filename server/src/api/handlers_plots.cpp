@@ -71,22 +71,13 @@ void get_distributions(App& app, const httplib::Request& req, httplib::Response&
   const db::PlotMetric& metric = metric_param(req, "metric");
   const db::TrialFilter f = plot_filter(req);
   const std::string version = version_of(app, id);
-  const std::string prefix = "distributions:" + std::to_string(id) + ":" + filter_key(f) + ":";
-  // One scan gives every metric: the others are cached on the way, so switching the page's
-  // metric costs no second scan.
-  const std::string body = app.cache.get(prefix + metric.name, version, [&] {
-    nlohmann::json all =
-        app.db.read([&](db::Connection& c) { return db::metric_distributions(c, id, f); });
-    std::string wanted;
-    for (auto& [name, d] : all.items()) {
-      d["experiment_id"] = id;
-      std::string text = dump(d);
-      if (name == metric.name)
-        wanted = std::move(text);
-      else
-        app.cache.get(prefix + name, version, [&] { return text; });
-    }
-    return wanted;
+  const std::string key =
+      "distributions:" + std::to_string(id) + ":" + filter_key(f) + ":" + metric.name;
+  const std::string body = app.cache.get(key, version, [&] {
+    nlohmann::json out =
+        app.db.read([&](db::Connection& c) { return db::metric_distribution(c, id, f, metric); });
+    out["experiment_id"] = id;
+    return dump(out);
   });
   res.set_content(body, "application/json");
 }

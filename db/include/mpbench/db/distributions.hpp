@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mpbench/db/plot_metrics.hpp"
 #include "mpbench/db/sqlite.hpp"
 #include "mpbench/db/trials.hpp"
 
@@ -37,12 +38,13 @@ double quantile_sorted(const std::vector<double>& sorted, double p);
 QuantileSketch sketch_of(std::vector<double> values, size_t size = kSketchSize);
 nlohmann::json to_json(const QuantileSketch& s);
 
-// Every plot metric's distribution over the experiment's trials that pass `f` (paging ignored),
-// from one scan: {"<metric>": {"metric", "unit", "description", "sketch_size", "metrics": [every
-// metric's {name, unit, description}], "groups": [{
-// "frontend", "backend", "trials", "successes", "ok": sketch of the successful trials' values,
-// "failed": sketch of the failed trials' values (where the metric was measured)}...]}}. Groups
-// are in order of first appearance (by trial id), as in the summary.
-nlohmann::json metric_distributions(Connection& c, int64_t experiment_id, const TrialFilter& f);
+// One plot metric's distribution over the experiment's trials that pass `f` (paging ignored):
+// {"metric", "unit", "description", "sketch_size", "metrics": [every metric's {name, unit,
+// description}], "groups": [{"frontend", "backend", "trials", "successes", "ok": sketch of the
+// successful trials' values, "failed": sketch of the failed trials' values (where the metric was
+// measured)}...]}. Groups are in order of first appearance (by trial id), as in the summary. One
+// metric per scan: its values alone are held (8 bytes a trial), not every metric's.
+nlohmann::json metric_distribution(Connection& c, int64_t experiment_id, const TrialFilter& f,
+                                   const PlotMetric& metric);
 
 }  // namespace mpb::db
