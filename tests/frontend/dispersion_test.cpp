@@ -315,15 +315,38 @@ TEST_F(DispersionPlanner, EnclosedGoalExhaustsTheLatticeOrTheBudget) {
     if (m >= 0.8 && m <= 1.0) raw.set_occupied(k);
   }
   const VoxelMap map = raw.inflated(0.3);
-  const auto result = make()->plan(request_on(map, {1, 1, 1}, {4.5, 2, 1.5}));
+  // The free-space bound cannot see the enclosure: the search exhausts the reachable lattice.
+  const nlohmann::json blind = {{"heuristic", "free_space"}};
+  const auto result = make(blind)->plan(request_on(map, {1, 1, 1}, {4.5, 2, 1.5}));
   EXPECT_EQ(result.status, FrontEndStatus::no_path);
   EXPECT_TRUE(result.states.empty());
+  EXPECT_GT(result.expansions, 100);
+  // The goal-distance field proves it at once: no successor lies in a cube that reaches it.
+  const auto proved = make()->plan(request_on(map, {1, 1, 1}, {4.5, 2, 1.5}));
+  EXPECT_EQ(proved.status, FrontEndStatus::no_path);
+  EXPECT_LE(proved.expansions, 1);
 
   auto capped = request_on(map, {1, 1, 1}, {4.5, 2, 1.5});
   capped.budget.iterations = 5;
-  const auto early = make()->plan(capped);
+  const auto early = make(blind)->plan(capped);
   EXPECT_EQ(early.status, FrontEndStatus::timeout);
   EXPECT_EQ(early.expansions, 5);
+}
+
+// The obstacle-aware heuristic: on generated mazes the search reaches the goal with fewer
+// expansions than with the straight-line bound (same weight, same lattice).
+TEST_F(DispersionPlanner, DistanceFieldHeuristicExpandsFewerNodesInMazes) {
+  int64_t field = 0, blind = 0;
+  for (uint64_t seed : {3, 4, 5}) {
+    const GeneratedCase c = generated_case("maze", seed, {{"p", 0.2}});
+    const auto request = request_on(c.map, c.problem.start, c.problem.goal);
+    const auto a = make({{"heuristic_weight", 2.0}})->plan(request);
+    const auto b = make({{"heuristic_weight", 2.0}, {"heuristic", "free_space"}})->plan(request);
+    ASSERT_TRUE(a.success() && b.success()) << seed;
+    field += a.expansions;
+    blind += b.expansions;
+  }
+  EXPECT_LT(field * 4, blind * 3) << field << " vs " << blind;  // at least a quarter fewer
 }
 
 TEST_F(DispersionPlanner, BadStartOrGoalGivesTheMatchingStatus) {

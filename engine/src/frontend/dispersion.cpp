@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <optional>
 #include <queue>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "mpbench/core/stopwatch.hpp"
+#include "mpbench/frontend/goal_distance.hpp"
 #include "mpbench/frontend/lattice_cache.hpp"
 
 namespace mpb {
@@ -102,10 +104,25 @@ ParamSpecs DispersionFrontEnd::param_specs() {
        true,
        {}},
       {"heuristic_weight",
-       1.0,
+       9.86,
        1.0,
        10.0,
-       "A* inflation; 1 keeps the search optimal on the lattice",
+       "A* inflation (weighted A*; tuned); 1 with heuristic free_space keeps the search optimal",
+       false,
+       {}},
+      {"heuristic",
+       0,
+       0,
+       1,
+       "distance_field: also the obstacle-aware goal distance (GoalDistance) at v_max; "
+       "free_space: the admissible straight-line bound alone",
+       true,
+       {"distance_field", "free_space"}},
+      {"heuristic_cell",
+       0.4,
+       0.1,
+       2.0,
+       "m; cube size of the goal-distance field (distance_field heuristic)",
        false,
        {}},
       {"max_expansions", 200000, 1, 1e8, "search cap; reaching it is expansion_limit", true, {}},
@@ -114,6 +131,8 @@ ParamSpecs DispersionFrontEnd::param_specs() {
 
 DispersionFrontEnd::DispersionFrontEnd(const ParamValues& params)
     : heuristic_weight_(params.get("heuristic_weight")),
+      distance_field_(params.get_choice("heuristic") == "distance_field"),
+      heuristic_cell_(params.get("heuristic_cell")),
       max_expansions_(params.get_int("max_expansions")) {
   lattice_.vertices = params.get_int("vertices");
   lattice_.samples = params.get_int("samples");
@@ -162,9 +181,14 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
   auto position = [&](const Node& n) -> Eigen::Vector3d {
     return offset(n.tile) + lattice->vertices[n.vertex].p;
   };
-  // Admissible: no primitive covers distance faster than v_max, and energy is never negative.
+  // The straight-line bound is admissible: no primitive covers distance faster than v_max, and
+  // energy is never negative. The field adds the obstacle-aware distance (less one cube).
+  std::optional<GoalDistance> field;
+  if (distance_field_) field.emplace(map, goal, request.goal_threshold, heuristic_cell_);
   auto heuristic = [&](const Eigen::Vector3d& p) {
-    return rho * std::max(0.0, (goal - p).norm() - request.goal_threshold) / request.limits.v_max;
+    double d = (goal - p).norm() - request.goal_threshold;
+    if (field) d = std::max(d, (*field)(p)-field->cell());
+    return rho * std::max(0.0, d) / request.limits.v_max;
   };
 
   std::vector<Node> nodes{{0, Eigen::Vector3i::Zero(), 0.0, -1, -1, false, false}};
@@ -210,7 +234,8 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
         if (it != index.end() && (nodes[it->second].closed || nodes[it->second].g <= g)) continue;
         const Eigen::Vector3d there =
             offset(current.tile) + edge.primitive.position(edge.primitive.duration);
-        if (map.blocked(there) || !primitive_free(map, edge.primitive, offset(current.tile), step))
+        if (map.blocked(there) || (field && !field->reachable(there)) ||
+            !primitive_free(map, edge.primitive, offset(current.tile), step))
           continue;
         int id;
         if (it == index.end()) {

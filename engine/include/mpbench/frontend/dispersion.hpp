@@ -26,6 +26,8 @@ class DispersionFrontEnd : public FrontEnd {
 
   LatticeParams lattice_;  // v_max and a_max are filled in from each request
   double heuristic_weight_;
+  bool distance_field_;    // heuristic: also the obstacle-aware goal distance (GoalDistance)
+  double heuristic_cell_;  // m; cube size of that field
   int64_t max_expansions_;
 };
 
