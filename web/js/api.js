@@ -165,6 +165,21 @@ export const getPaperComparison = (id, { kind, frontend, backend } = {}) =>
     query: { map_kind: kind, frontend, backend },
   });
 
+// The plots' aggregates (docs/api.md, "Plots"), with the page's filters {kind, frontend, backend}.
+// One metric's distribution per pair (quantile sketches).
+export const getDistributions = (id, { metric, kind, frontend, backend } = {}) =>
+  request('GET', `/api/experiments/${id}/distributions`, {
+    query: { metric, map_kind: kind, frontend, backend },
+  });
+// Success counts per ECS bin, per pair and per front-end alone.
+export const getSuccessByEcs = (id, { kind, frontend, backend, bins } = {}) =>
+  request('GET', `/api/experiments/${id}/success-by-ecs`, {
+    query: { map_kind: kind, frontend, backend, bins },
+  });
+// Two pairs ('jps/gcopter') on the problems both attempted.
+export const getPairedComparison = (id, { a, b, metric, kind, tie } = {}) =>
+  request('GET', `/api/experiments/${id}/paired`, { query: { a, b, metric, map_kind: kind, tie } });
+
 // Trials of one experiment; mapId narrows to one map (the viewer's list).
 export const listTrials = (id, { limit = 100, offset = 0, mapId, kind, frontend, backend, success, after } = {}) =>
   request('GET', `/api/experiments/${id}/trials`, {

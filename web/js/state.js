@@ -5,7 +5,8 @@
 //   #/experiments
 //   #/experiments?map=7,8            (the submission form opens with these stored maps)
 //   #/experiments/3?kind=maze&frontend=jps&backend=gcopter
-//   #/ecs?experiment=3&colour=pairs&view=3d
+//   #/experiments/3?metric=backend_ms&dist=violin&component=density&a=jps/gcopter&b=mpl/altro
+//   #/ecs?experiment=3&colour=pairs&view=3d&component=structure
 //   #/maps?kind=real&offset=25         (upload, generate, and the stored maps a page at a time)
 //   #/maps/7?experiment=3&trials=12,15&selected=12&corridors=1&speed=1&flown=1&k=50
 //
@@ -15,8 +16,29 @@
 // Per page: parameter name -> [type, default]. Types: 'int', 'str', 'bool', 'ints'.
 const pageParams = {
   experiments: { map: ['ints', []] },
-  experiment: { kind: ['str', ''], frontend: ['str', ''], backend: ['str', ''] },
-  ecs: { experiment: ['int', null], colour: ['str', 'kind'], view: ['str', '2d'] },
+  experiment: {
+    kind: ['str', ''],
+    frontend: ['str', ''],
+    backend: ['str', ''],
+    // The plots (pages/experiment-plots.js): distribution metric, box or violin, axis scale;
+    // success against which ECS component, per pair or front-end; the paired comparison's
+    // pairs ('jps/gcopter'; empty: the first two) and metric.
+    metric: ['str', 'total_ms'],
+    dist: ['str', 'box'],
+    scale: ['str', 'auto'],
+    component: ['str', 'clutter'],
+    by: ['str', 'pair'],
+    a: ['str', ''],
+    b: ['str', ''],
+    pmetric: ['str', 'total_ms'],
+  },
+  ecs: {
+    experiment: ['int', null],
+    colour: ['str', 'kind'],
+    view: ['str', '2d'],
+    component: ['str', 'clutter'], // success against complexity, shown for a chosen experiment
+    by: ['str', 'pair'],
+  },
   maps: { kind: ['str', ''], offset: ['int', 0] }, // the list's kind filter and page
   map: {
     experiment: ['int', null],
@@ -102,8 +124,8 @@ export function formatHash(view) {
     if (value === undefined || value === null || sameValue(value, def)) continue;
     query.set(key, encode(type, value));
   }
-  // URLSearchParams escapes ',' as %2C; keep id lists readable in shared links.
-  const qs = query.toString().replace(/%2C/g, ',');
+  // URLSearchParams escapes ',' as %2C and '/' as %2F; keep id lists and pairs readable.
+  const qs = query.toString().replace(/%2C/g, ',').replace(/%2F/g, '/');
   return qs ? `${path}?${qs}` : path;
 }
 

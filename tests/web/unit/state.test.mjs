@@ -7,9 +7,16 @@ test('parses each route with its defaults', () => {
   assert.deepEqual(parseHash('#/experiments'), { page: 'experiments', id: null, params: { map: [] } });
   assert.deepEqual(parseHash('#/experiments?map=7,8').params, { map: [7, 8] });
   assert.deepEqual(parseHash('#/experiments/3?kind=maze'), {
-    page: 'experiment', id: 3, params: { kind: 'maze', frontend: '', backend: '' },
+    page: 'experiment',
+    id: 3,
+    params: {
+      kind: 'maze', frontend: '', backend: '',
+      metric: 'total_ms', dist: 'box', scale: 'auto', component: 'clutter', by: 'pair', a: '', b: '', pmetric: 'total_ms',
+    },
   });
-  assert.deepEqual(parseHash('#/ecs'), { page: 'ecs', id: null, params: { experiment: null, colour: 'kind', view: '2d' } });
+  assert.deepEqual(parseHash('#/ecs'), {
+    page: 'ecs', id: null, params: { experiment: null, colour: 'kind', view: '2d', component: 'clutter', by: 'pair' },
+  });
   const map = parseHash('#/maps/7?trials=12,15&corridors=1');
   assert.equal(map.page, 'map');
   assert.equal(map.id, 7);
@@ -34,6 +41,8 @@ test('formatHash inverts parseHash and omits defaults', () => {
     '#/experiments?map=7,12',
     '#/experiments/3',
     '#/experiments/3?kind=maze&frontend=jps&backend=gcopter',
+    '#/experiments/3?metric=backend_ms&dist=violin&scale=log&component=density&by=frontend&a=jps/gcopter&b=mpl/altro&pmetric=duration_s',
+    '#/ecs?experiment=2&component=structure&by=frontend',
     '#/ecs?experiment=2&colour=pairs&view=3d',
     '#/maps/7?experiment=3&trials=12,15&selected=12&corridors=1&speed=1&paths=0',
     '#/maps/7?k=50',

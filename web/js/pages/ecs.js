@@ -1,7 +1,8 @@
 // ECS page: every map's Environment Complexity Signature as a scatter (density vs clutter; or
 // 3-D with structure), coloured by map kind, by pairs succeeded or by structure; hover names
 // the map, a click opens it in the viewer. One request (GET /api/ecs) draws the page; the
-// experiment choices load after the plot is up. A read refused with 401 (a --private server)
+// experiment choices load after the plot is up. With an experiment chosen, its success against
+// complexity is drawn below (pages/success-ecs-section.js). A read refused with 401 (a --private server)
 // shows the token notice; the router mounts the page again once a token is saved.
 import { h, replaceChildren } from '../dom.js';
 import { getEcs, isUnauthorized, listExperiments } from '../api.js';
@@ -10,6 +11,7 @@ import { formatHash, mapLink, withParams } from '../state.js';
 import { clickedMapId, colourOptions, ecsScatterFigure, pointCount } from '../plots/ecs-scatter.js';
 import { purge, react } from '../plotly.js';
 import { markDrawn } from '../perf.js';
+import { successEcsSection } from './success-ecs-section.js';
 
 const colourLabels = { kind: 'map kind', pairs: 'pairs succeeded', structure: 'structure' };
 
@@ -31,6 +33,27 @@ export function mount(root, initialView) {
     controlsEl, errorEl, plotEl));
 
   const go = (changes) => { location.hash = formatHash(withParams(view, changes)); };
+
+  // The paper's main figure for the chosen experiment: success against each ECS component.
+  let success = null; // {id, section}
+  const successEl = h('div', { 'data-testid': 'ecs-success' });
+  root.append(successEl);
+  function drawSuccess() {
+    const id = view.params.experiment;
+    if (success?.id !== id) {
+      success?.section.unmount();
+      success = null;
+      successEl.replaceChildren();
+      if (id === null || id === undefined) return Promise.resolve();
+      const section = successEcsSection({
+        id, go, filters: () => ({}), fileParts: () => [],
+        errorNode: (err) => (isUnauthorized(err) ? unauthorizedNotice(err, { then: 'the plot loads' }) : null),
+      });
+      successEl.append(section.el);
+      success = { id, section };
+    }
+    return success.section.load(view);
+  }
 
   function renderControls() {
     const radio = (name, value, label, current) =>
@@ -69,6 +92,7 @@ export function mount(root, initialView) {
   renderControls();
   draw().then(() => {
     markDrawn('ecs');
+    drawSuccess();
     listExperiments()
       .then((list) => {
         experimentSelect.append(...list.map((e) => h('option', { value: e.id }, `#${e.id} ${e.name ?? ''}`)));
@@ -81,10 +105,11 @@ export function mount(root, initialView) {
     update(next) {
       view = next;
       renderControls();
-      draw();
+      draw().then(drawSuccess);
     },
     unmount() {
       purge(plotEl);
+      success?.section.unmount();
     },
   };
 }

@@ -19,6 +19,7 @@ import { renderTable } from '../tables/render.js';
 import { failuresFigure } from '../plots/failures.js';
 import { purge, react } from '../plotly.js';
 import { markDrawn } from '../perf.js';
+import { experimentPlots } from './experiment-plots.js';
 
 const pageSize = 50;
 
@@ -43,12 +44,21 @@ export function mount(root, initialView) {
   const paperDetails = h('details', { 'data-testid': 'paper-details', ontoggle: () => { if (paperDetails.open) loadPaper(); } },
     h('summary', {}, "Beside the paper: its Tables I and II next to this experiment's"), paperEl);
 
+  // Distributions, success against complexity, paired comparison (pages/experiment-plots.js).
+  const plots = experimentPlots({
+    id,
+    go: (changes) => setFilter(changes),
+    spec: () => experiment?.spec,
+    errorNode: (err) => (isUnauthorized(err) ? unauthorizedNotice(err, { then: 'the plots load' }) : null),
+  });
+
   root.append(
     h('section', { class: 'panel' }, headEl, errorEl, filtersEl),
     h('section', { class: 'panel' }, h('h3', {}, 'Table I — success rate by map kind'), successEl),
     h('section', { class: 'panel' }, h('h3', {}, 'Table II — performance over successful runs'), perfEl),
     h('section', { class: 'panel' }, paperDetails),
     h('section', { class: 'panel' }, h('h3', {}, 'Failure reasons'), failPlotEl, failTableEl),
+    plots.el,
     h('section', { class: 'panel' }, h('h3', {}, 'Trials'), trialsEl),
   );
 
@@ -179,6 +189,7 @@ export function mount(root, initialView) {
   load({ withExperiment: true }).then(() => {
     markDrawn('experiment');
     if (!refused) loadTrials();
+    if (!refused) plots.load(view);
   });
 
   // While it runs, refresh at most every 2 s on progress, and once more when it finishes.
@@ -189,6 +200,7 @@ export function mount(root, initialView) {
       refreshTimer = null;
       await load({ withExperiment });
       loadTrials();
+      plots.load(view, { force: true }); // new trials: new aggregates, drawn in place
     }, 2000);
   };
   const closeEvents = subscribeEvents({
@@ -210,12 +222,16 @@ export function mount(root, initialView) {
     update(next) {
       view = next;
       trialsOffset = 0;
-      load({ withExperiment: false }).then(() => loadTrials());
+      load({ withExperiment: false }).then(() => {
+        loadTrials();
+        plots.load(view);
+      });
     },
     unmount() {
       closeEvents();
       clearTimeout(refreshTimer);
       purge(failPlotEl);
+      plots.unmount();
     },
   };
 }

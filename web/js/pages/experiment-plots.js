@@ -1,0 +1,66 @@
+// The experiment page's plots: distributions per pair, success against complexity and the
+// paired comparison, for the page's filters (map kind, front-end, back-end) and the plot
+// choices in the URL (state.js). Each section asks the server for its aggregate (the server
+// reduces any number of trials to a few hundred numbers) and draws with Plotly.react, so while
+// the experiment runs the page's refresh updates the figures in place.
+//
+// When all three are drawn the first time, 'mpbench:drawn:experiment-plots' is marked (and
+// `data-drawn` set on the sections' container), beside the page's own mark for its tables.
+import { h } from '../dom.js';
+import { distributionsSection } from './distributions-section.js';
+import { successEcsSection } from './success-ecs-section.js';
+import { pairedSection } from './paired-section.js';
+
+export const filtersOf = (view) => ({ kind: view.params.kind, frontend: view.params.frontend, backend: view.params.backend });
+export const filePartsOf = (view) => [['kind', view.params.kind], ['frontend', view.params.frontend], ['backend', view.params.backend]];
+
+// The experiment's planner pairs from its spec, front-end major as in the runner.
+export const specPairs = (spec) =>
+  (spec?.frontends ?? []).flatMap((frontend) => (spec?.backends ?? []).map((backend) => ({ frontend, backend })));
+
+// id: the experiment; go(changes): change the URL's parameters; spec(): the experiment's spec;
+// errorNode(err): what to show for an error (the token notice for a 401), or null.
+export function experimentPlots({ id, go, spec, errorNode }) {
+  const ctx = { id, go, filters: filtersOf, fileParts: filePartsOf, pairs: () => specPairs(spec()), errorNode };
+  const sections = [distributionsSection(ctx), successEcsSection(ctx), pairedSection(ctx)];
+  const el = h('div', { class: 'experiment-plots', 'data-testid': 'experiment-plots' }, sections.map((s) => s.el));
+  let inFlight = null;
+  let again = null; // a load asked for while one runs: the latest wins
+  let drawn = false;
+
+  async function run(view, options) {
+    await Promise.all(sections.map((s) => s.load(view, options)));
+    if (!drawn) {
+      drawn = true;
+      performance.mark('mpbench:drawn:experiment-plots');
+      el.dataset.drawn = '1';
+      window.dispatchEvent(new CustomEvent('mpbench:drawn', { detail: { name: 'experiment-plots', at: performance.now() } }));
+    }
+    el.dataset.loads = String(Number(el.dataset.loads ?? 0) + 1);
+  }
+
+  // Loads for `view`; `force` refetches even when the request is unchanged (new trials).
+  function load(view, options = {}) {
+    if (inFlight) {
+      again = { view, options: { force: options.force || again?.options.force } };
+      return inFlight;
+    }
+    inFlight = run(view, options).finally(() => {
+      inFlight = null;
+      if (again) {
+        const next = again;
+        again = null;
+        load(next.view, next.options);
+      }
+    });
+    return inFlight;
+  }
+
+  return {
+    el,
+    load,
+    unmount() {
+      for (const s of sections) s.unmount();
+    },
+  };
+}
