@@ -5,7 +5,8 @@
 //
 //   MPBENCH_BINARY=build/mpbench MPBENCH_ARTIFACTS=/tmp/shots node tests/web/run.mjs
 //   MPBENCH_E2E_SKIP_PERF=1 ...         skips the 2,000-map / 20,000-trial timing part
-//   MPBENCH_E2E_SKIP_FUNCTIONAL=1 ...   runs only that part
+//   MPBENCH_E2E_SKIP_FUNCTIONAL=1 ...   skips the small real experiment's checks
+//   MPBENCH_E2E_SKIP_PLOTS=1 ...        skips the plots' checks (a fixture database)
 //
 // Prints "N passed, M failed" last and exits non-zero on any failure.
 import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
@@ -16,6 +17,7 @@ import { launchBrowser } from './lib/browser.mjs';
 import { api, startServer } from './lib/server.mjs';
 import { functionalChecks } from './checks/functional.mjs';
 import { performanceChecks } from './checks/performance.mjs';
+import { plotsChecks } from './checks/plots.mjs';
 
 const binary = resolve(process.env.MPBENCH_BINARY || 'build/mpbench');
 const artifacts = resolve(process.env.MPBENCH_ARTIFACTS || 'test-artifacts');
@@ -44,6 +46,7 @@ try {
     servers.push(server);
     await functionalChecks({ ...ctx, base: server.url, db });
   }
+  if (process.env.MPBENCH_E2E_SKIP_PLOTS !== '1') await plotsChecks(ctx);
   if (process.env.MPBENCH_E2E_SKIP_PERF !== '1') await performanceChecks(ctx);
 } catch (err) {
   await suite.check('e2e setup', () => { throw err; });

@@ -1,6 +1,6 @@
 // "Distributions" of the experiment page: one metric per planner pair as box plots or violins
 // (successful trials, failed ones in red beside them) and as ECDFs over every attempted trial.
-// One request per metric and filter (the server caches every metric of a filter at once).
+// One request per metric and filter, cached by the server until the experiment gets a trial.
 import { h, replaceChildren } from '../dom.js';
 import { getDistributions } from '../api.js';
 import { boxRows, distributionFigure, ecdfFigure, ecdfRows, scaleOptions, styleOptions } from '../plots/distributions.js';
