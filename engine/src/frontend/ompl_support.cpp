@@ -31,6 +31,7 @@ std::shared_ptr<const GeodesicInformedSet> informed_set(const FrontEndRequest& r
 }
 
 ompl::base::PlannerTerminationCondition make_termination(const Budget& budget,
+                                                         const Stopwatch& plan_started,
                                                          std::function<int64_t()> iterations) {
   if (budget.iterations) {
     const int64_t limit = *budget.iterations;
@@ -39,7 +40,7 @@ ompl::base::PlannerTerminationCondition make_termination(const Budget& budget,
   }
   const double limit_ms = budget.time_ms;
   return ompl::base::PlannerTerminationCondition(
-      [limit_ms, clock = Stopwatch()] { return clock.elapsed_ms() >= limit_ms; });
+      [limit_ms, clock = plan_started] { return clock.elapsed_ms() >= limit_ms; });
 }
 
 }  // namespace mpb::ompl_support

@@ -19,6 +19,7 @@
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
+#include "mpbench/core/stopwatch.hpp"
 #include "mpbench/frontend/frontend.hpp"
 #include "mpbench/frontend/geodesic_informed_set.hpp"
 
@@ -30,9 +31,12 @@ void silence_ompl();
 // A non-zero 32-bit OMPL seed for stream `stream` of the request seed.
 std::uint_fast32_t local_seed(uint64_t seed, uint64_t stream);
 
-// Stops on the wall-clock budget, or, when budget.iterations is set, after that many iterations
-// as counted by `iterations` (and then not on time, so the plan is reproducible bit for bit).
+// Stops on the wall-clock budget counted from `plan_started` (the plan's own clock, so building
+// the informed set and setting OMPL up are paid from the budget, as in every other front-end),
+// or, when budget.iterations is set, after that many iterations as counted by `iterations` (and
+// then not on time, so the plan is reproducible bit for bit).
 ompl::base::PlannerTerminationCondition make_termination(const Budget& budget,
+                                                         const Stopwatch& plan_started,
                                                          std::function<int64_t()> iterations);
 
 // Uniform samples in the bounds of a RealVectorStateSpace, from a locally seeded RNG.

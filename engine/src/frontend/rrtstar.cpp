@@ -191,7 +191,7 @@ FrontEndResult RrtStarFrontEnd::plan(const FrontEndRequest& request) {
 
     const SeededRrtStar* p = planner.get();
     planner->solve(ompl_support::make_termination(
-        request.budget, [p] { return static_cast<int64_t>(p->numIterations()); }));
+        request.budget, clock, [p] { return static_cast<int64_t>(p->numIterations()); }));
     result.expansions = planner->numIterations();
 
     if (!pdef->hasExactSolution()) {

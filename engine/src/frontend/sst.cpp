@@ -403,8 +403,8 @@ FrontEndResult SstFrontEnd::plan(const FrontEndRequest& request) {
 
     // SST evaluates the condition once per iteration, so counting evaluations counts iterations.
     auto evaluations = std::make_shared<int64_t>(0);
-    const auto inner =
-        ompl_support::make_termination(request.budget, [evaluations] { return *evaluations - 1; });
+    const auto inner = ompl_support::make_termination(request.budget, clock,
+                                                      [evaluations] { return *evaluations - 1; });
     planner->solve(ob::PlannerTerminationCondition([evaluations, inner] {
       ++*evaluations;
       return inner.eval();
