@@ -45,6 +45,7 @@ export async function startServer({ binary, db, web = 'web', log, extraArgs = []
   return {
     url,
     port,
+    pid: child.pid, // for CPU-time measurements (scripts/bench_plots.mjs)
     kill() { if (!exited) child.kill('SIGKILL'); }, // for the watchdog: no waiting
     async stop() {
       if (exited) return;

@@ -90,8 +90,10 @@ test('exact sign test and McNemar: known p-values', () => {
   // Large n stays finite: 500,000 vs 501,000 (z ~ 1.0), p ~ 0.32.
   const p = signTest(500000, 501000);
   assert.ok(p > 0.3 && p < 0.34, `p = ${p}`);
-  assert.ok(signTest(0, 2000) > 0 || signTest(0, 2000) === 0); // underflows to 0, never NaN
-  assert.ok(!Number.isNaN(signTest(0, 2000)));
+  // 0:2000 is 2^-1999, below the smallest double: 0, never NaN.
+  assert.equal(signTest(0, 2000), 0);
+  // 0:1000 is 2^-999 = 1.87e-301, still representable.
+  close(signTest(0, 1000) / (2 * 2 ** -1000), 1, 1e-9, '0:1000 relative to 2^-999');
 });
 
 test('log axis when positive values span two decades', () => {

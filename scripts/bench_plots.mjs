@@ -1,0 +1,87 @@
+// The plots on a big database (issue 17's benchmark): the experiment page with all its plots
+// (distributions, success against complexity, paired comparison) drawn in real headless
+// Chromium, timed from navigation start to the page's 'mpbench:drawn:experiment-plots' mark,
+// after the experiment's summary is cached (one GET /summary first, as a viewer's first visit
+// leaves it). Reported: the first load (the server computes the three plot aggregates) and the
+// median of later loads (aggregates cached), and each aggregate endpoint's wall time and the
+// server's CPU time for it, cold and warm. The CPU numbers are the fair ones on a loaded machine.
+//
+//   node scripts/bench_plots.mjs DB [EXPERIMENT_ID]   (MPBENCH_BINARY=build/mpbench)
+//
+// Make the database with `mpbench fixture --db DB --maps 20000 --trials 1000000`.
+import { readFileSync } from 'node:fs';
+import { resolve } from 'node:path';
+import { launchBrowser } from '../tests/web/lib/browser.mjs';
+import { api, startServer } from '../tests/web/lib/server.mjs';
+
+const [db, idArg = '1'] = process.argv.slice(2);
+if (!db) {
+  console.error('usage: node scripts/bench_plots.mjs DB [EXPERIMENT_ID]');
+  process.exit(2);
+}
+const id = Number(idArg);
+const binary = resolve(process.env.MPBENCH_BINARY || 'build/mpbench');
+const ticks = 100; // USER_HZ on Linux
+const cpuOf = (pid) => {
+  const f = readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ');
+  return (Number(f[11]) + Number(f[12])) / ticks; // utime + stime
+};
+const load = () => readFileSync('/proc/loadavg', 'utf8').split(' ')[0];
+const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+
+const server = await startServer({ binary, db, log: '/tmp/mpbench-bench-plots-server.log' });
+let browser = null;
+try {
+  const serverPid = server.pid;
+  async function timed(name, path) {
+    const before = cpuOf(serverPid);
+    const t0 = performance.now();
+    const r = await api(server.url, path);
+    const wall = performance.now() - t0;
+    const cpu = cpuOf(serverPid) - before;
+    console.log(`   ${name.padEnd(44)} wall ${(wall / 1000).toFixed(3)} s   server CPU ${cpu.toFixed(2)} s   (${r.status}, load ${load()})`);
+    return r;
+  }
+  const trials = (await api(server.url, `/api/experiments/${id}/trials?limit=1`)).body.total;
+  console.log(`== ${trials} trials in experiment ${id}; load ${load()}`);
+  await timed('summary (cached from here on)', `/api/experiments/${id}/summary`);
+
+  browser = await launchBrowser();
+  const page = await browser.context.newPage();
+  const open = async () => {
+    await page.goto('about:blank');
+    await page.goto(`${server.url}/#/experiments/${id}`, { waitUntil: 'commit' });
+    await page.waitForFunction(() => document.querySelector('[data-testid=experiment-plots]')?.dataset.drawn === '1', null, { timeout: 600_000 });
+    return page.evaluate(() => ({
+      tables: performance.getEntriesByName('mpbench:drawn:experiment')[0]?.startTime,
+      plots: performance.getEntriesByName('mpbench:drawn:experiment-plots')[0]?.startTime,
+    }));
+  };
+  // The first load also fills the browser's cache (Plotly, modules): later loads are warm in
+  // both the browser and the server.
+  const first = await open();
+  console.log(`== experiment page, first load (plot aggregates computed): tables ${Math.round(first.tables)} ms, all plots ${Math.round(first.plots)} ms`);
+  const later = [];
+  for (let i = 0; i < 5; i++) later.push(await open());
+  console.log(`== experiment page, aggregates cached: all plots ${later.map((t) => Math.round(t.plots)).join(', ')} ms (median ${Math.round(median(later.map((t) => t.plots)))}); tables median ${Math.round(median(later.map((t) => t.tables)))} ms; load ${load()}`);
+  const gd = await page.$eval('[data-testid=paired]', (el) => el.dataset.state);
+  console.log(`   paired panel state: ${gd}`);
+
+  // The endpoints alone, on a filter the page has not asked for (cold), then again (warm).
+  console.log('== aggregates, cold then warm (map_kind=maze)');
+  const pair = (await api(server.url, `/api/experiments/${id}`)).body.spec;
+  const a = `${pair.frontends[0]}/${pair.backends[0]}`;
+  const b = `${pair.frontends[1] ?? pair.frontends[0]}/${pair.backends[1] ?? pair.backends[0]}`;
+  for (const [name, path] of [
+    ['distributions metric=backend_ms', `/api/experiments/${id}/distributions?metric=backend_ms&map_kind=maze`],
+    ['success-by-ecs', `/api/experiments/${id}/success-by-ecs?map_kind=maze`],
+    [`paired ${a} vs ${b}`, `/api/experiments/${id}/paired?a=${a}&b=${b}&map_kind=maze`],
+  ]) {
+    await timed(`${name}, cold`, path);
+    await timed(`${name}, warm`, path);
+  }
+  console.log(`== server RSS ${readFileSync(`/proc/${serverPid}/status`, 'utf8').match(/VmRSS:\s+(\d+)/)[1] / 1024 | 0} MB`);
+} finally {
+  await browser?.close();
+  await server.stop();
+}
