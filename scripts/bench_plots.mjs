@@ -9,7 +9,7 @@
 //   node scripts/bench_plots.mjs DB [EXPERIMENT_ID]   (MPBENCH_BINARY=build/mpbench)
 //
 // Make the database with `mpbench fixture --db DB --maps 20000 --trials 1000000`.
-import { readFileSync } from 'node:fs';
+import { readdirSync, readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { launchBrowser } from '../tests/web/lib/browser.mjs';
 import { api, startServer } from '../tests/web/lib/server.mjs';
@@ -26,6 +26,28 @@ const cpuOf = (pid) => {
   const f = readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ');
   return (Number(f[11]) + Number(f[12])) / ticks; // utime + stime
 };
+// CPU seconds of Chromium: every process under this one but the server (browser, GPU, renderer).
+function browserCpu(serverPid) {
+  const parent = new Map();
+  for (const name of readdirSync('/proc')) {
+    if (!/^\d+$/.test(name)) continue;
+    try {
+      const f = readFileSync(`/proc/${name}/stat`, 'utf8').split(') ')[1].split(' ');
+      parent.set(Number(name), Number(f[1]));
+    } catch {
+      // gone meanwhile
+    }
+  }
+  let total = 0;
+  for (const pid of parent.keys()) {
+    let p = pid;
+    while (p > 1 && p !== process.pid && p !== serverPid) p = parent.get(p) ?? 0;
+    if (p === process.pid && pid !== process.pid) {
+      try { total += cpuOf(pid); } catch { /* gone */ }
+    }
+  }
+  return total;
+}
 const load = () => readFileSync('/proc/loadavg', 'utf8').split(' ')[0];
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 
@@ -48,22 +70,43 @@ try {
 
   browser = await launchBrowser();
   const page = await browser.context.newPage();
-  const open = async () => {
-    await page.goto('about:blank');
-    await page.goto(`${server.url}/#/experiments/${id}`, { waitUntil: 'commit' });
+  // The renderer's main-thread time (CDP Performance.TaskDuration, seconds of tasks run): what
+  // the page cost the browser, less inflated by the machine's load than the wall time.
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Performance.enable');
+  const taskSeconds = async () => (await cdp.send('Performance.getMetrics')).metrics.find((m) => m.name === 'TaskDuration').value;
+  const url = `${server.url}/#/experiments/${id}`;
+  const open = async (first) => {
+    if (first) {
+      await page.goto('about:blank');
+      await page.goto(url, { waitUntil: 'commit' });
+    } else {
+      await page.reload({ waitUntil: 'commit' });
+    }
+    const before = first ? 0 : await taskSeconds();
+    const cpuBefore = browserCpu(server.pid);
     await page.waitForFunction(() => document.querySelector('[data-testid=experiment-plots]')?.dataset.drawn === '1', null, { timeout: 600_000 });
-    return page.evaluate(() => ({
+    const main = (await taskSeconds()) - before;
+    const cpu = browserCpu(server.pid) - cpuBefore;
+    const marks = await page.evaluate(() => ({
       tables: performance.getEntriesByName('mpbench:drawn:experiment')[0]?.startTime,
       plots: performance.getEntriesByName('mpbench:drawn:experiment-plots')[0]?.startTime,
+      draws: performance.getEntriesByType('measure').filter((m) => m.name.startsWith('mpbench:plot:'))
+        .map((m) => `${m.name.slice(13)} ${Math.round(m.startTime)}+${Math.round(m.duration)}`).join(', '),
     }));
+    return { ...marks, main, cpu };
   };
   // The first load also fills the browser's cache (Plotly, modules): later loads are warm in
   // both the browser and the server.
-  const first = await open();
+  const first = await open(true);
   console.log(`== experiment page, first load (plot aggregates computed): tables ${Math.round(first.tables)} ms, all plots ${Math.round(first.plots)} ms`);
   const later = [];
-  for (let i = 0; i < 5; i++) later.push(await open());
-  console.log(`== experiment page, aggregates cached: all plots ${later.map((t) => Math.round(t.plots)).join(', ')} ms (median ${Math.round(median(later.map((t) => t.plots)))}); tables median ${Math.round(median(later.map((t) => t.tables)))} ms; load ${load()}`);
+  for (let i = 0; i < 5; i++) later.push(await open(false));
+  const ms = (xs) => xs.map((t) => Math.round(t)).join(', ');
+  console.log(`== experiment page reloaded, aggregates cached: all plots drawn at ${ms(later.map((t) => t.plots))} ms (median ${Math.round(median(later.map((t) => t.plots)))}); tables median ${Math.round(median(later.map((t) => t.tables)))} ms; load ${load()}`);
+  console.log(`   Chromium's CPU time (all its processes) from reload to all plots drawn: ${ms(later.map((t) => 1000 * t.cpu))} ms (median ${Math.round(1000 * median(later.map((t) => t.cpu)))})`);
+  console.log(`   each plot's Plotly.react (start+duration ms), last load: ${later.at(-1).draws}`);
+  console.log(`   renderer main-thread time to all plots drawn: ${ms(later.map((t) => 1000 * t.main))} ms (median ${Math.round(1000 * median(later.map((t) => t.main)))})`);
   const gd = await page.$eval('[data-testid=paired]', (el) => el.dataset.state);
   console.log(`   paired panel state: ${gd}`);
 

@@ -6,7 +6,7 @@ import { getDistributions } from '../api.js';
 import { boxRows, distributionFigure, ecdfFigure, ecdfRows, scaleOptions, styleOptions } from '../plots/distributions.js';
 import { exportFileName } from '../plots/export.js';
 import { metricLabel } from '../plots/labels.js';
-import { plotPanel } from './plot-panel.js';
+import { latestFetch, plotPanel } from './plot-panel.js';
 
 const styleLabels = { box: 'box', violin: 'violin' };
 const scaleLabels = { auto: 'auto', log: 'log', linear: 'linear' };
@@ -20,8 +20,9 @@ export function distributionsSection(ctx) {
     h('h3', {}, 'Distributions per pair'),
     controlsEl,
     h('div', { class: 'plot-pair' }, box.el, ecdf.el));
+  const fetchDistributions = latestFetch((query) => getDistributions(ctx.id, query));
+  const queryOf = (view) => ({ metric: view.params.metric, ...ctx.filters(view) });
   let data = null;
-  let loadedKey = null;
 
   function renderControls(view, metrics) {
     const p = view.params;
@@ -35,12 +36,9 @@ export function distributionsSection(ctx) {
   }
 
   async function load(view, { force = false } = {}) {
-    const query = { metric: view.params.metric, ...ctx.filters(view) };
+    const query = queryOf(view);
     const key = JSON.stringify(query);
-    if (force || key !== loadedKey || !data) {
-      data = await getDistributions(ctx.id, query);
-      loadedKey = key;
-    }
+    data = await fetchDistributions(query, { force });
     renderControls(view, data.metrics ?? [{ name: data.metric, unit: data.unit }]);
     const p = view.params;
     const parts = [['metric', p.metric], ...ctx.fileParts(view)];
@@ -59,6 +57,7 @@ export function distributionsSection(ctx) {
 
   return {
     el,
+    prefetch: (view) => fetchDistributions(queryOf(view)).catch(() => {}),
     async load(view, options) {
       try {
         await load(view, options);

@@ -58,6 +58,10 @@ export function experimentPlots({ id, go, spec, errorNode }) {
 
   return {
     el,
+    // Asks for the aggregates that need no spec while the page's tables load; load() draws them.
+    prefetch(view) {
+      for (const s of sections) s.prefetch?.(view);
+    },
     load,
     unmount() {
       for (const s of sections) s.unmount();

@@ -186,6 +186,7 @@ export function mount(root, initialView) {
   }
 
   // Refused (no token on a --private server), the trials would be refused too: one notice.
+  plots.prefetch(view); // the server aggregates while the tables are drawn
   load({ withExperiment: true }).then(() => {
     markDrawn('experiment');
     if (!refused) loadTrials();

@@ -8,7 +8,7 @@ import { clickedPair, pairedFigure, pairedModel, pairedRows } from '../plots/pai
 import { exportFileName } from '../plots/export.js';
 import { metricLabel, pairKey, pairLabel } from '../plots/labels.js';
 import { mapLink } from '../state.js';
-import { plotPanel } from './plot-panel.js';
+import { latestFetch, plotPanel } from './plot-panel.js';
 
 // The pairs to compare: the URL's, else the first two of the experiment.
 export function chosenPairs(view, pairs) {
@@ -28,8 +28,8 @@ export function pairedSection(ctx) {
   const el = h('section', { class: 'panel', 'data-testid': 'paired-comparison' },
     h('h3', {}, 'Paired comparison on the same problems'),
     controlsEl, tableEl, captionEl, panel.el);
+  const fetchPaired = latestFetch((query) => getPairedComparison(ctx.id, query));
   let data = null;
-  let loadedKey = null;
   let clickBound = false;
   let metrics = [{ name: 'total_ms', unit: 'ms' }];
 
@@ -70,9 +70,9 @@ export function pairedSection(ctx) {
     panel.el.hidden = false;
     const query = { a: chosen.a, b: chosen.b, metric: view.params.pmetric, kind: ctx.filters(view).kind };
     const key = JSON.stringify(query);
-    if (force || key !== loadedKey || !data) {
-      data = await getPairedComparison(ctx.id, query);
-      loadedKey = key;
+    const answer = await fetchPaired(query, { force });
+    if (answer !== data) {
+      data = answer;
       metrics = data.metrics ?? metrics;
       renderControls(view, chosen);
     }

@@ -6,6 +6,24 @@ import { h, replaceChildren } from '../dom.js';
 import { purge, react } from '../plotly.js';
 import { toCsv } from '../plots/export.js';
 
+// The latest answer of one aggregate request: the same query takes the promise already asked
+// for (a prefetch made while the page's tables load), a new query or `force` (new trials) asks
+// again, and a failed request is forgotten so the next load retries.
+export function latestFetch(fetcher) {
+  let key = null;
+  let promise = null;
+  return (query, { force = false } = {}) => {
+    const k = JSON.stringify(query);
+    if (force || k !== key || !promise) {
+      key = k;
+      const p = fetcher(query);
+      promise = p;
+      p.catch(() => { if (promise === p) promise = null; });
+    }
+    return promise;
+  };
+}
+
 export function saveText(name, text, type = 'text/csv') {
   const href = URL.createObjectURL(new Blob([text], { type }));
   h('a', { href, download: name }).click();
@@ -47,7 +65,12 @@ export function plotPanel({ testid, className = '' }) {
       const hasData = figure.data.some((t) => (t.x?.length ?? 0) > 0 || (t.y?.length ?? 0) > 0 || (t.q1?.length ?? 0) > 0);
       plotEl.hidden = !hasData;
       messageEl.textContent = hasData ? message : empty;
-      if (hasData) await react(plotEl, figure);
+      if (hasData) {
+        const t0 = performance.now();
+        await react(plotEl, figure);
+        // Each draw's time, for scripts/bench_plots.mjs.
+        performance.measure(`mpbench:plot:${testid}`, { start: t0, end: performance.now() });
+      }
       el.dataset.state = hasData ? 'ready' : 'empty';
       el.dataset.traces = String(figure.data.length);
     },

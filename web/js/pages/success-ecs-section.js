@@ -6,7 +6,7 @@ import { h, replaceChildren } from '../dom.js';
 import { getSuccessByEcs } from '../api.js';
 import { byOptions, componentOptions, successEcsFigure, successEcsRows } from '../plots/success-ecs.js';
 import { exportFileName } from '../plots/export.js';
-import { plotPanel } from './plot-panel.js';
+import { latestFetch, plotPanel } from './plot-panel.js';
 
 const byLabels = { pair: 'planner pairs', frontend: 'front-ends alone' };
 
@@ -18,8 +18,8 @@ export function successEcsSection(ctx) {
     h('h3', {}, 'Success against complexity'),
     h('p', { class: 'meta' }, 'Maps of each kind in bins of equal map counts along the component; the band is the 95 % Wilson interval of each bin\'s rate.'),
     controlsEl, panel.el);
+  const fetchSuccess = latestFetch((query) => getSuccessByEcs(ctx.id, query));
   let data = null;
-  let loadedKey = null;
 
   function renderControls(view) {
     const p = view.params;
@@ -33,10 +33,7 @@ export function successEcsSection(ctx) {
   async function load(view, { force = false } = {}) {
     const query = ctx.filters(view);
     const key = JSON.stringify(query);
-    if (force || key !== loadedKey || !data) {
-      data = await getSuccessByEcs(ctx.id, query);
-      loadedKey = key;
-    }
+    data = await fetchSuccess(query, { force });
     renderControls(view);
     const { component, by } = view.params;
     const figure = successEcsFigure(data, { component, by });
@@ -53,6 +50,7 @@ export function successEcsSection(ctx) {
 
   return {
     el,
+    prefetch: (view) => fetchSuccess(ctx.filters(view)).catch(() => {}),
     async load(view, options) {
       try {
         await load(view, options);
