@@ -92,13 +92,15 @@ export async function plotsChecks({ suite, browser, artifacts, work, binary, api
     const comp = s.kinds[0].components.density;
     const first = comp.pairs[0];
     const rate = lines[0];
-    const upper = data[data.indexOf(rate) - 1];
-    const lower = data[data.indexOf(rate) - 2];
+    const band = data[data.indexOf(rate) - 1]; // upper bounds out, lower bounds back
+    assertEq(band.fill, 'toself', 'the band');
+    const bins = first.trials.length;
+    assert(first.trials.every((n) => n > 0), 'every bin has trials');
     first.trials.forEach((n, b) => {
       const w = wilson(first.successes[b], n);
       near(rate.y[b], w.rate, `bin ${b} rate`);
-      near(upper.y[b], w.upper, `bin ${b} upper`);
-      near(lower.y[b], w.lower, `bin ${b} lower`);
+      near(band.y[b], w.upper, `bin ${b} upper`);
+      near(band.y[2 * bins - 1 - b], w.lower, `bin ${b} lower`);
       near(rate.x[b], comp.x[b], `bin ${b} x`);
     });
     // Front-ends alone, from the same response: no new request.

@@ -93,25 +93,27 @@ const ecs = {
 
 test('success against clutter: rate and Wilson band per bin, one panel per map kind', () => {
   const f = successEcsFigure(ecs, { component: 'clutter' });
-  // Per series and kind: lower bound, upper bound (filled to it), the rate line.
-  assert.equal(f.data.length, 6);
-  const [lower, upper, line] = f.data;
+  // Per series and kind: the band (upper bounds out, lower bounds back), the rate line.
+  assert.equal(f.data.length, 4);
+  const [band, line] = f.data;
   assert.deepEqual(line.x, [0.15, 0.3]);
   assert.deepEqual(line.y, [0.9, 0.2]);
-  close(lower.y[0], 0.5958499); // Wilson 9/10
-  close(upper.y[0], 0.9821238);
-  close(lower.y[1], 0.0566821); // Wilson 2/10
-  close(upper.y[1], 0.5098375);
-  assert.equal(upper.fill, 'tonexty');
+  assert.deepEqual(band.x, [0.15, 0.3, 0.3, 0.15]);
+  close(band.y[0], 0.9821238); // Wilson 9/10, upper
+  close(band.y[1], 0.5098375); // Wilson 2/10, upper
+  close(band.y[2], 0.0566821); // Wilson 2/10, lower
+  close(band.y[3], 0.5958499); // Wilson 9/10, lower
+  assert.equal(band.fill, 'toself');
   assert.equal(line.showlegend, true);
-  assert.equal(f.data[5].showlegend, false); // the same pair in the second panel
-  assert.equal(f.data[5].xaxis, 'x2');
-  assert.deepEqual(f.data[5].y, [null]); // a bin without trials has no rate
+  assert.equal(f.data[3].showlegend, false); // the same pair in the second panel
+  assert.equal(f.data[3].xaxis, 'x2');
+  assert.deepEqual(f.data[3].y, [null]); // a bin without trials has no rate
+  assert.deepEqual(f.data[2].x, []); // nor a band
   assert.deepEqual(f.layout.annotations.map((a) => a.text), ['Maze (20 maps)', 'Obstacle (3 maps)']);
   assert.equal(f.layout.xaxis2.title.text, 'clutter');
   const fe = successEcsFigure(ecs, { component: 'clutter', by: 'frontend' });
-  assert.deepEqual(fe.data[2].y, [1, 0.5]);
-  assert.equal(fe.data[2].name, 'JPS (front-end)');
+  assert.deepEqual(fe.data[1].y, [1, 0.5]);
+  assert.equal(fe.data[1].name, 'JPS (front-end)');
   assert.equal(successEcsFigure(ecs, { component: 'density' }).data.length, 0);
 });
 

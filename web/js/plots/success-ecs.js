@@ -74,9 +74,15 @@ export function successEcsFigure(data, { component = 'clutter', by = 'pair' } = 
       const x = comp.x;
       const first = i === 0;
       const common = { xaxis: xa, yaxis: ya, legendgroup: s.key, hoverinfo: 'skip', showlegend: false };
-      // The band: the lower bound (invisible), then the upper bound filled down to it.
-      traces.push({ ...common, type: 'scatter', mode: 'lines', x, y: w.map((v) => v?.lower ?? null), line: { width: 0, color: colour } });
-      traces.push({ ...common, type: 'scatter', mode: 'lines', x, y: w.map((v) => v?.upper ?? null), line: { width: 0, color: colour }, fill: 'tonexty', fillcolor: rgba(colour, 0.15) });
+      // The band: one closed polygon, upper bounds left to right then lower bounds back, over
+      // the bins with trials (one trace, not two filled to each other: fewer traces to draw).
+      const withTrials = w.map((v, b) => (v ? b : -1)).filter((b) => b >= 0);
+      const back = [...withTrials].reverse();
+      traces.push({
+        ...common, type: 'scatter', mode: 'lines', fill: 'toself', fillcolor: rgba(colour, 0.15), line: { width: 0, color: colour },
+        x: [...withTrials.map((b) => x[b]), ...back.map((b) => x[b])],
+        y: [...withTrials.map((b) => w[b].upper), ...back.map((b) => w[b].lower)],
+      });
       traces.push({
         ...common, type: 'scatter', mode: 'lines+markers', name: s.label, showlegend: first,
         x, y: w.map((v) => v?.rate ?? null), line: { color: colour, width: 2 }, marker: { size: 6, color: colour },
