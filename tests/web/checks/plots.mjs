@@ -171,6 +171,39 @@ export async function plotsChecks({ suite, browser, artifacts, work, binary, api
     await shot(page, artifacts, 'plots-ecs-page');
   });
 
+  await suite.check('plots: a running experiment\'s plots follow it to its last trial', async () => {
+    // A small real experiment on the same server (twelve small mazes x two problems, JPS, GCOPTER), its page
+    // opened while it is queued or running: the page refreshes its plots on progress and once
+    // more when it ends, so they end with every trial.
+    const spec = {
+      name: 'plots-live', seed: 4, problems_per_map: 2, min_problem_distance: 4,
+      maps: [{ kind: 'maze', count: 12, params: { size_x: 10, size_y: 6, size_z: 3 } }],
+      frontends: ['jps'], backends: ['gcopter'], budget_iters: 100000,
+    };
+    const posted = await api(base, '/api/experiments', { method: 'POST', body: JSON.stringify(spec) });
+    assertEq(posted.status, 202, 'submit status');
+    const live = posted.body.id;
+    await page.goto('about:blank');
+    await page.goto(`${base}/#/experiments/${live}`, { waitUntil: 'commit' });
+    const statusAtOpen = (await api(base, `/api/experiments/${live}`)).body.status;
+    for (let i = 0; i < 600; i++) {
+      const e = (await api(base, `/api/experiments/${live}`)).body;
+      if (['done', 'failed', 'cancelled'].includes(e.status)) break;
+      await new Promise((r) => setTimeout(r, 500));
+    }
+    const total = (await api(base, `/api/experiments/${live}/trials?limit=1`)).body.total;
+    assertEq(total, 24, 'trials of the finished experiment');
+    // The state to wait for: the distributions section drawn with every trial counted.
+    await page.waitForSelector(`[data-testid=distributions][data-trials="${total}"]`, { timeout: 120_000 }).catch(async () => {
+      const shown = await page.$eval('[data-testid=distributions]', (el) => el.dataset.trials);
+      throw new Error(`the plots show ${shown} trials, the experiment has ${total} (it was ${statusAtOpen} when the page opened)`);
+    });
+    const dist = (await api(base, `/api/experiments/${live}/distributions`)).body;
+    const { data } = await plotData('ecdf');
+    assertEq(data.map((t) => t.name), dist.groups.map((g) => `JPS + GCOPTER (${g.successes}/${g.trials})`), 'ECDF legend counts');
+    console.log(`     (the experiment was ${statusAtOpen} when its page opened; plot loads: ${await loads()})`);
+  });
+
   await suite.check('plots: no page errors', async () => {
     assertEq(pageErrors, [], 'page errors');
   });

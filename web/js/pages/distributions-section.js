@@ -53,6 +53,7 @@ export function distributionsSection(ctx) {
       ecdf.draw(ecdfFig, { name: (ext) => exportFileName(ctx.id, 'ecdf', [...parts, ['scale', p.scale]], ext), rows: () => ecdfRows(data), empty }),
     ]);
     el.dataset.metric = data.metric;
+    el.dataset.trials = String((data.groups ?? []).reduce((n, g) => n + g.trials, 0)); // drawn with these
   }
 
   return {
