@@ -64,38 +64,40 @@ db::PlannerPair pair_param(const httplib::Request& req, const char* name) {
   return {s.substr(0, slash), s.substr(slash + 1)};
 }
 
-}  // namespace
-
-void get_distributions(App& app, const httplib::Request& req, httplib::Response& res) {
-  const int64_t id = path_id(req);
-  const db::PlotMetric& metric = metric_param(req, "metric");
-  const db::TrialFilter f = plot_filter(req);
+// The aggregate `compute` makes over the experiment's trials, as the response body: cached under
+// `key` until the experiment gets a new trial, with the experiment's id added.
+template <typename Compute>
+void send_aggregate(App& app, int64_t id, const std::string& key, httplib::Response& res,
+                    Compute&& compute) {
   const std::string version = version_of(app, id);
-  const std::string key =
-      "distributions:" + std::to_string(id) + ":" + filter_key(f) + ":" + metric.name;
   const std::string body = app.cache.get(key, version, [&] {
-    nlohmann::json out =
-        app.db.read([&](db::Connection& c) { return db::metric_distribution(c, id, f, metric); });
+    nlohmann::json out = app.db.read([&](db::Connection& c) { return compute(c); });
     out["experiment_id"] = id;
     return dump(out);
   });
   res.set_content(body, "application/json");
 }
 
+}  // namespace
+
+void get_distributions(App& app, const httplib::Request& req, httplib::Response& res) {
+  const int64_t id = path_id(req);
+  const db::PlotMetric& metric = metric_param(req, "metric");
+  const db::TrialFilter f = plot_filter(req);
+  const std::string key =
+      "distributions:" + std::to_string(id) + ":" + filter_key(f) + ":" + metric.name;
+  send_aggregate(app, id, key, res,
+                 [&](db::Connection& c) { return db::metric_distribution(c, id, f, metric); });
+}
+
 void get_success_by_ecs(App& app, const httplib::Request& req, httplib::Response& res) {
   const int64_t id = path_id(req);
   const int bins = static_cast<int>(query_int(req, "bins", db::kDefaultEcsBins, 1, 50));
   const db::TrialFilter f = plot_filter(req);
-  const std::string version = version_of(app, id);
   const std::string key =
       "success-by-ecs:" + std::to_string(id) + ":" + filter_key(f) + ":" + std::to_string(bins);
-  const std::string body = app.cache.get(key, version, [&] {
-    nlohmann::json out =
-        app.db.read([&](db::Connection& c) { return db::success_by_ecs(c, id, f, bins); });
-    out["experiment_id"] = id;
-    return dump(out);
-  });
-  res.set_content(body, "application/json");
+  send_aggregate(app, id, key, res,
+                 [&](db::Connection& c) { return db::success_by_ecs(c, id, f, bins); });
 }
 
 void get_paired_comparison(App& app, const httplib::Request& req, httplib::Response& res) {
@@ -110,18 +112,12 @@ void get_paired_comparison(App& app, const httplib::Request& req, httplib::Respo
     throw ApiError(ErrorCode::bad_request, "query parameter 'tie' must be in [0, 0.5], got '" +
                                                req.get_param_value("tie") + "'");
   q.max_points = query_int(req, "points", q.max_points, 0, 20000);
-  const std::string version = version_of(app, id);
   const std::string key = "paired:" + std::to_string(id) + ":" + q.a.frontend + "/" + q.a.backend +
                           ":" + q.b.frontend + "/" + q.b.backend + ":" + q.metric + ":" +
                           q.map_kind + ":" + std::to_string(q.tie) + ":" +
                           std::to_string(q.max_points);
-  const std::string body = app.cache.get(key, version, [&] {
-    nlohmann::json out =
-        app.db.read([&](db::Connection& c) { return db::paired_comparison(c, id, q); });
-    out["experiment_id"] = id;
-    return dump(out);
-  });
-  res.set_content(body, "application/json");
+  send_aggregate(app, id, key, res,
+                 [&](db::Connection& c) { return db::paired_comparison(c, id, q); });
 }
 
 }  // namespace mpb::server
