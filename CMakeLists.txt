@@ -26,6 +26,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io filters)
 find_package(octomap REQUIRED)  # liboctomap-dev: .bt / .ot occupancy octrees
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(simdjson REQUIRED)  # result lines: a million-line import is not parse-bound
 find_package(PkgConfig REQUIRED)
 # Debian ships cpp-httplib 0.11.4 as a compiled library with a pkg-config file (no CMake config).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)

@@ -20,7 +20,8 @@ mpbench_area(mpbench_sim DIRS src/sim DEPS mpbench_backend)
 
 # Experiment specs, the trial pipeline, the runner and summaries.
 mpbench_area(mpbench_experiment DIRS src/experiment
-             DEPS mpbench_frontend mpbench_backend mpbench_sim Threads::Threads)
+             DEPS mpbench_frontend mpbench_backend mpbench_sim Threads::Threads
+             PRIVATE_DEPS simdjson::simdjson)
 
 add_library(mpbench_engine INTERFACE)
 target_link_libraries(mpbench_engine INTERFACE mpbench_experiment)

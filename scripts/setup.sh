@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 PACKAGES=(
   build-essential cmake pkg-config clang-format
   libeigen3-dev libompl-dev libpcl-dev liblbfgspp-dev liboctomap-dev
-  libsqlite3-dev sqlite3 nlohmann-json3-dev libcpp-httplib-dev zlib1g-dev
+  libsqlite3-dev sqlite3 nlohmann-json3-dev libsimdjson-dev libcpp-httplib-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium wrk curl
   python3-optuna

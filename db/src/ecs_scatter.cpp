@@ -1,18 +1,22 @@
 #include "mpbench/db/ecs_scatter.hpp"
 
-#include <map>
 #include <string>
-#include <utility>
 
 namespace mpb::db {
 
 nlohmann::json ecs_scatter(Connection& c, int64_t experiment_id) {
-  const std::string pair = "t.frontend || '/' || t.backend";
-  std::string sql = "SELECT m.id, m.kind, e.density, e.clutter, e.structure, COUNT(DISTINCT " +
-                    pair + "), COUNT(DISTINCT CASE WHEN t.success = 1 THEN " + pair +
-                    " END) FROM maps m JOIN ecs e ON e.map_id = m.id ";
-  sql += experiment_id == 0 ? "LEFT JOIN trials t ON t.map_id = m.id "
-                            : "JOIN trials t ON t.map_id = m.id AND t.experiment_id = ?1 ";
+  // Per (map, pair): did any of its trials succeed. The inner GROUP BY walks the covering index
+  // trials(map_id, frontend, backend, success) (or the experiment's), never the table.
+  std::string pairs =
+      "SELECT map_id, frontend, backend, MAX(success) AS ok FROM trials "
+      "WHERE map_id IS NOT NULL";
+  if (experiment_id != 0) pairs += " AND experiment_id = ?1";
+  pairs += " GROUP BY map_id, frontend, backend";
+  std::string sql =
+      "SELECT m.id, m.kind, e.density, e.clutter, e.structure, COUNT(p.map_id), "
+      "COUNT(CASE WHEN p.ok = 1 THEN 1 END) FROM maps m JOIN ecs e ON e.map_id = m.id ";
+  sql += experiment_id == 0 ? "LEFT JOIN (" + pairs + ") p ON p.map_id = m.id "
+                            : "JOIN (" + pairs + ") p ON p.map_id = m.id ";
   sql += "GROUP BY m.id ORDER BY m.id";
   Statement st(c, sql);
   if (experiment_id != 0) st.bind(1, experiment_id);

@@ -6,7 +6,7 @@ namespace {
 
 constexpr const char* kSelect =
     "SELECT e.id, e.name, e.spec, e.status, e.owner, e.created, e.started, e.finished, e.error, "
-    "e.total_trials, (SELECT COUNT(*) FROM trials t WHERE t.experiment_id = e.id) "
+    "e.total_trials, e.trial_count "
     "FROM experiments e ";
 
 std::optional<std::string> opt_text(Statement& st, int col) {
@@ -100,10 +100,9 @@ bool delete_experiment(Connection& c, int64_t id) {
 }
 
 int64_t count_trials(Connection& c, int64_t experiment_id) {
-  Statement st(c, "SELECT COUNT(*) FROM trials WHERE experiment_id = ?");
+  Statement st(c, "SELECT trial_count FROM experiments WHERE id = ?");
   st.bind(1, experiment_id);
-  st.step();
-  return st.int64(0);
+  return st.step() ? st.int64(0) : 0;
 }
 
 nlohmann::json experiment_to_json(const ExperimentRow& e) {

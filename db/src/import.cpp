@@ -1,7 +1,13 @@
 #include "mpbench/db/import.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include "mpbench/db/compress.hpp"
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/maps.hpp"
+#include "mpbench/experiment/jsonl.hpp"
+#include "mpbench/map/environment.hpp"
 
 namespace mpb::db {
 
@@ -40,6 +46,18 @@ std::optional<int64_t> ResultImporter::map_for(const TrialRecord& r) {
       if (auto it = r.robot.find("radius"); it != r.robot.end() && it->is_number())
         m.ecs->radius = it->get<double>();
   }
+  // The box and grid the runner made the map at: a generated map's voxels are regenerated
+  // from them on first use (stored_maps.hpp), so imported maps show their size at once.
+  if (r.map_origin && r.map_size && r.resolution && *r.resolution > 0) {
+    m.resolution = *r.resolution;
+    for (int k = 0; k < 3; ++k) {
+      m.origin[k] = (*r.map_origin)[k];
+      m.size[k] = (*r.map_size)[k];
+      m.dims[k] = static_cast<int64_t>(std::llround(m.size[k] / m.resolution));
+    }
+    const auto kinds = generator_kinds();
+    if (std::find(kinds.begin(), kinds.end(), m.kind) != kinds.end()) m.encoding = "generator";
+  }
   const bool existed = find_map_id(c_, r.map_uid).has_value();
   const int64_t id = upsert_map(c_, m);
   if (!existed) ++counts_.maps_created;
@@ -47,7 +65,14 @@ std::optional<int64_t> ResultImporter::map_for(const TrialRecord& r) {
   return id;
 }
 
-std::optional<int64_t> ResultImporter::add(const TrialRecord& r) {
+Result<std::optional<int64_t>> ResultImporter::add(const TrialLine& line) {
+  if (line.artifacts_deflated.is_null()) return add(line.record, line.artifacts);
+  auto artifacts = unpack_artifacts(line.artifacts_deflated);
+  if (!artifacts) return artifacts.error();
+  return add(line.record, *artifacts);
+}
+
+std::optional<int64_t> ResultImporter::add(const TrialRecord& r, const nlohmann::json& artifacts) {
   ++counts_.lines;
   const int64_t experiment_id = experiment_for(r.experiment.empty() ? default_name_ : r.experiment);
   const auto map_id = map_for(r);
@@ -55,6 +80,10 @@ std::optional<int64_t> ResultImporter::add(const TrialRecord& r) {
   if (id) {
     ++counts_.added;
     ++added_per_experiment_[experiment_id];
+    if (artifacts.is_object()) {
+      put_trajectory(c_, *id, artifacts);
+      ++counts_.artifacts;
+    }
   } else {
     ++counts_.duplicates;
   }

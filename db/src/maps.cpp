@@ -84,6 +84,11 @@ int64_t upsert_map(Connection& c, MapRow& m) {
   return m.id;
 }
 
+void set_map_voxels(Connection& c, int64_t id, const std::string& mpmap) {
+  Statement st(c, "UPDATE maps SET data = ?, encoding = 'mpmap' WHERE id = ?");
+  st.bind_blob(1, mpmap).bind(2, id).run();
+}
+
 std::optional<MapRow> get_map(Connection& c, int64_t id, bool with_data) {
   Statement st(c, std::string("SELECT ") + kColumns +
                       " FROM maps m LEFT JOIN ecs e ON e.map_id = m.id WHERE m.id = ?");
@@ -130,7 +135,8 @@ nlohmann::json map_to_json(const MapRow& m) {
                       {"size", m.size},
                       {"resolution", m.resolution},
                       {"dims", m.dims},
-                      {"has_voxels", m.encoding == "mpmap"},
+                      // generated maps imported from lines have theirs on first use
+                      {"has_voxels", m.encoding == "mpmap" || m.encoding == "generator"},
                       {"created", m.created}};
   if (m.ecs)
     j["ecs"] = {{"density", m.ecs->density},

@@ -185,6 +185,12 @@ DROP TABLE trial_tasks;
 ALTER TABLE trial_tasks_v2 RENAME TO trial_tasks;
 CREATE INDEX trial_tasks_state ON trial_tasks(state, experiment_id, task_index);
 )sql"},
+    // 4: each experiment keeps its trial count (a trigger on trials, ensure_trial_schema), so
+    // reading an experiment's progress does not count a million trials.
+    {R"sql(
+ALTER TABLE experiments ADD COLUMN trial_count INTEGER NOT NULL DEFAULT 0;
+UPDATE experiments SET trial_count = (SELECT COUNT(*) FROM trials t WHERE t.experiment_id = experiments.id);
+)sql"},
 };
 
 bool has_table(Connection& c, const char* name) {

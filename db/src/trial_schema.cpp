@@ -8,13 +8,36 @@ namespace {
 // Identity columns: the unique key that makes imports idempotent.
 constexpr const char* kIdentity = "experiment_id, map_uid, problem_index, frontend, backend, seed";
 
-// The indexes the queries need (trials.cpp, summaries, recommendations, the ECS scatter).
+// The Table II metrics (role `mean`), in table order: the summary's covering index holds them.
+std::string mean_columns() {
+  std::string out;
+  for (const auto& f : trial_fields())
+    if (f.role == FieldRole::mean) out += ", " + std::string(f.name);
+  return out;
+}
+
+// The indexes the queries need (trials.cpp, summary.cpp, recommend.cpp, ecs_scatter.cpp). The
+// aggregates read covering indexes only, so a summary of a million trials never touches the
+// table's rows. The summary index follows the field table: a new `mean` field is in it.
 const std::vector<std::pair<std::string, std::string>>& trial_indexes() {
   static const std::vector<std::pair<std::string, std::string>> indexes = {
       // Keyset pages and the per-experiment version: WHERE experiment_id = ? AND id > ?.
       {"trials_experiment", "trials(experiment_id, id)"},
-      {"trials_filter", "trials(experiment_id, map_kind, frontend, backend)"},
-      {"trials_map", "trials(map_id, experiment_id)"},
+      // Tables I and II: GROUP BY map_kind, frontend, backend of one experiment (and the
+      // trials filters on those columns).
+      {"trials_summary",
+       "trials(experiment_id, map_kind, frontend, backend, success, frontend_success, "
+       "frontend_ms, corridor_ms, backend_ms" +
+           mean_columns() + ")"},
+      // Failures: the unsuccessful trials of one experiment by stage and reason.
+      {"trials_failures",
+       "trials(experiment_id, success, failure_stage, failure_reason, frontend, backend)"},
+      // ECS scatter and recommendations: per (map, pair), over all trials or one experiment's.
+      {"trials_map_pairs",
+       "trials(map_id, frontend, backend, success, collision, frontend_ms, corridor_ms, "
+       "backend_ms, duration_s, jerk_integral)"},
+      // (and one map's trials of an experiment: the viewer's list)
+      {"trials_experiment_map_pairs", "trials(experiment_id, map_id, frontend, backend, success)"},
   };
   return indexes;
 }
@@ -92,8 +115,22 @@ void ensure_trial_schema(Connection& c) {
   const auto have = existing_columns(c, "trials");
   for (const auto& col : trial_sql_columns())
     if (!have.count(col.name)) c.exec("ALTER TABLE trials ADD COLUMN " + col.ddl);
-  for (const auto& [name, on] : trial_indexes())
-    c.exec("CREATE INDEX IF NOT EXISTS " + name + " ON " + on);
+  // Progress without counting: experiments.trial_count follows the inserts (trials are deleted
+  // only with their experiment).
+  c.exec(
+      "CREATE TRIGGER IF NOT EXISTS trials_count AFTER INSERT ON trials BEGIN UPDATE experiments "
+      "SET trial_count = trial_count + 1 WHERE id = NEW.experiment_id; END");
+  for (const char* gone : {"trials_filter", "trials_map"})  // covered by the indexes below
+    c.exec(std::string("DROP INDEX IF EXISTS ") + gone);
+  for (const auto& [name, on] : trial_indexes()) {
+    // An index whose definition changed (a `mean` field added) is rebuilt.
+    Statement st(c, "SELECT sql FROM sqlite_master WHERE type = 'index' AND name = ?");
+    st.bind(1, name);
+    const std::string wanted = "CREATE INDEX " + name + " ON " + on;
+    if (st.step() && st.text(0) == wanted) continue;
+    c.exec("DROP INDEX IF EXISTS " + name);
+    c.exec(wanted);
+  }
 }
 
 void rebuild_trials_from_lines(Connection& c) {

@@ -112,6 +112,18 @@ int64_t TrialInserter::intern(const std::string& text) {
   return id;
 }
 
+int64_t TrialInserter::object_id(size_t column, const nlohmann::json& value) {
+  // Consecutive trials repeat the same few objects (a pair's parameters, a map's): comparing
+  // with the last ones seen is cheaper than writing the object out again.
+  auto& recent = recent_objects_[column];
+  for (const auto& [seen, id] : recent)
+    if (seen == value) return id;
+  const int64_t id = intern(value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  if (recent.size() >= 8) recent.erase(recent.begin());
+  recent.emplace_back(value, id);
+  return id;
+}
+
 std::optional<int64_t> TrialInserter::insert(int64_t experiment_id, std::optional<int64_t> task_id,
                                              std::optional<int64_t> map_row_id,
                                              const TrialRecord& r) {
@@ -119,11 +131,18 @@ std::optional<int64_t> TrialInserter::insert(int64_t experiment_id, std::optiona
   insert_.bind(1, experiment_id).bind(2, task_id).bind(3, map_row_id);
   int i = 4;
   for (const auto& col : trial_sql_columns()) {
+    if (col.flat->kind == ColumnKind::json) {
+      const Object& o = r.*std::get<Object TrialRecord::*>(trial_fields()[col.flat->field].member);
+      if (o.is_null())
+        insert_.bind_null(i);
+      else
+        insert_.bind(i, object_id(static_cast<size_t>(i), o));
+      ++i;
+      continue;
+    }
     const FlatValue v = flat_value(r, *col.flat);
     if (std::holds_alternative<std::monostate>(v))
       insert_.bind_null(i);
-    else if (col.flat->kind == ColumnKind::json)
-      insert_.bind(i, intern(std::get<std::string>(v)));
     else if (auto b = std::get_if<bool>(&v))
       insert_.bind(i, *b);
     else if (auto n = std::get_if<int64_t>(&v))
@@ -153,7 +172,10 @@ std::optional<StoredTrial> get_trial(Connection& c, int64_t trial_id) {
 }
 
 std::vector<StoredTrial> list_trials(Connection& c, int64_t experiment_id, const TrialFilter& f) {
-  Statement st(c, select_sql() + kWhere + " ORDER BY t.id LIMIT ?8 OFFSET ?9");
+  // The page's ids first, from an index alone (an OFFSET skips index entries, not joined rows),
+  // then those rows.
+  Statement st(c, select_sql() + " WHERE t.id IN (SELECT t.id FROM trials t" + kWhere +
+                      " ORDER BY t.id LIMIT ?8 OFFSET ?9) ORDER BY t.id");
   bind_filter(st, experiment_id, f);
   st.bind(8, f.limit).bind(9, f.offset);
   std::vector<StoredTrial> out;
@@ -162,6 +184,13 @@ std::vector<StoredTrial> list_trials(Connection& c, int64_t experiment_id, const
 }
 
 int64_t count_trials_matching(Connection& c, int64_t experiment_id, const TrialFilter& f) {
+  const bool everything = f.map_kind.empty() && f.frontend.empty() && f.backend.empty() &&
+                          !f.success && !f.map_id && f.after == 0;
+  if (everything) {  // the experiment's own count (a trigger keeps it), not a scan
+    Statement n(c, "SELECT trial_count FROM experiments WHERE id = ?");
+    n.bind(1, experiment_id);
+    return n.step() ? n.int64(0) : 0;
+  }
   Statement st(c, std::string("SELECT COUNT(*) FROM trials t") + kWhere);
   bind_filter(st, experiment_id, f);
   st.step();

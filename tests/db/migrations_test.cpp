@@ -2,6 +2,7 @@
 
 #include "db/temp_dir.hpp"
 #include "mpbench/db/database.hpp"
+#include "mpbench/db/experiments.hpp"
 #include "mpbench/db/migrations.hpp"
 #include "mpbench/db/trials.hpp"
 
@@ -82,6 +83,12 @@ TEST(Migrations, Version1TrialsAreRebuiltFromTheirLines) {
   EXPECT_DOUBLE_EQ(t->record.ecs->density, 0.1);
   EXPECT_EQ(t->record.sim_diverged, false);  // written before, never stored: now a column
   EXPECT_FALSE(t->record.goal);
+  // The experiment's trial count (migration 3) counts the old trial, and follows new ones.
+  EXPECT_EQ(db.read([](Connection& c) { return get_experiment(c, 3)->done_trials; }), 1);
+  TrialRecord more = t->record;
+  more.seed = 100;
+  db.write([&](Connection& c) { insert_trial(c, 3, std::nullopt, std::nullopt, more); });
+  EXPECT_EQ(db.read([](Connection& c) { return get_experiment(c, 3)->done_trials; }), 2);
   db.read([](Connection& c) {
     Statement st(c, "SELECT COUNT(*) FROM trajectories WHERE trial_id = 7");
     st.step();

@@ -9,7 +9,6 @@
 #include <set>
 
 #include "mpbench/backend/registry.hpp"
-#include "mpbench/experiment/summary.hpp"
 #include "mpbench/experiment/trial_record.hpp"
 
 namespace mpb {
@@ -97,15 +96,6 @@ TEST_F(RunnerTest, StopFlagEndsTheRunWithFinishedTasksDelivered) {
   size_t got = 0;
   EXPECT_EQ(run_experiment(spec_, options, [&](const TrialResult&) { ++got; }), got);
   EXPECT_EQ(got, 0u);
-}
-
-TEST_F(RunnerTest, SummaryCountsEveryTrialOnce) {
-  const auto lines = run_lines(spec_, 2);
-  const json summary = summarize_lines(lines);
-  EXPECT_EQ(summary["trials"], lines.size());
-  size_t runs = 0;
-  for (const auto& row : summary["success"]) runs += row["runs"].get<size_t>();
-  EXPECT_EQ(runs * spec_.backends.size(), lines.size());
 }
 
 // The pipeline fills the whole record: on a successful trial only the budget kind not given is

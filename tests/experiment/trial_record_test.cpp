@@ -3,6 +3,8 @@
 // CSV, OpenAPI and fixture halves are in tests/db and tests/server.
 #include "mpbench/experiment/trial_record.hpp"
 
+#include "mpbench/experiment/jsonl.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>

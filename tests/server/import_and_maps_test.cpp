@@ -84,6 +84,84 @@ TEST(Import, TwiceAddsNothingAndCreatesADoneExperiment) {
   EXPECT_EQ(count(db, "trials"), 6);
 }
 
+// A cluster's results are first class: two shards run with --artifacts, imported into the
+// server's database, give trials with their artifacts, and maps the viewer can draw (voxels
+// regenerated from the record, equal to the generator's own) whose pages show their size.
+TEST(Import, ShardsWithArtifactsGiveTrialsAndMapsLikeTheServersOwn) {
+  TempDir dir;
+  const std::string bin = MPBENCH_BINARY;
+  const json spec = {{"name", "cluster"},
+                     {"seed", 4},
+                     {"maps",
+                      {{{"kind", "maze"},
+                        {"count", 2},
+                        {"params", {{"size_x", 8}, {"size_y", 6}, {"size_z", 2}}}}}},
+                     {"frontends", {"jps"}},
+                     {"backends", {"gcopter"}},
+                     {"min_problem_distance", 3.0},
+                     {"budget_iters", 20000}};
+  std::ofstream(dir.file("spec.json")) << spec.dump();
+  for (const char* shard : {"1/2", "2/2"}) {
+    const std::string out = dir.file(std::string("shard") + shard[0] + ".jsonl");
+    const std::string cmd = bin + " run " + dir.file("spec.json") + " --shard " + shard +
+                            " --artifacts --quiet --out " + out;
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  const std::string db = dir.file("lab.db");
+  const std::string import = bin + " import " + dir.file("shard1.jsonl") + " " +
+                             dir.file("shard2.jsonl") + " --db " + db + " > " + dir.file("log");
+  ASSERT_EQ(std::system(import.c_str()), 0);
+
+  ServerProcess server(db);
+  auto c = server.client();
+  const json experiments = testing_support::body_json(c.Get("/api/experiments"));
+  ASSERT_EQ(experiments["experiments"].size(), 1u);
+  const int64_t id = experiments["experiments"][0]["id"];
+  const auto trials = testing_support::all_trials(c, id);
+  ASSERT_EQ(trials.size(), 2u);
+  for (const auto& t : trials) {
+    const json one = testing_support::body_json(
+        c.Get(("/api/trials/" + std::to_string(t["id"].get<int64_t>())).c_str()));
+    ASSERT_TRUE(one["artifacts"].is_object()) << one.dump().substr(0, 300);
+    if (one["frontend_success"] == true) {
+      EXPECT_FALSE(one["artifacts"]["frontend_path"].empty());
+    }
+    if (one["success"] == true) {
+      EXPECT_FALSE(one["artifacts"]["trajectory"].empty());
+    }
+
+    const std::string map = "/api/maps/" + std::to_string(t["map_id"].get<int64_t>());
+    const json m = testing_support::body_json(c.Get(map.c_str()));
+    EXPECT_EQ(m["has_voxels"], true);
+    EXPECT_EQ(m["size"], t["map_size"]) << "the map page shows the size the runner used";
+    EXPECT_GT(m["dims"][0].get<int>(), 0);
+    auto voxels = c.Get((map + "/voxels").c_str());
+    ASSERT_TRUE(voxels);
+    ASSERT_EQ(voxels->status, 200) << voxels->body;
+    // The same occupied cells as the generator gives for the record.
+    auto env = generate_environment("maze", t["map_params"], t["map_seed"].get<uint64_t>());
+    ASSERT_TRUE(env.ok());
+    const VoxelMap grid = env->rasterize(t["resolution"].get<double>());
+    size_t occupied = 0;
+    for (auto o : grid.occupancy()) occupied += o != 0;
+    EXPECT_EQ(json::parse(voxels->body)["occupied"].size(), occupied);
+  }
+  // And an experiment on an imported map runs as on a map made by the server.
+  const json on_imported = {
+      {"name", "on-imported"},       {"maps", {{{"kind", "db"}, {"ids", {trials[0]["map_id"]}}}}},
+      {"frontends", {"jps"}},        {"backends", {"gcopter"}},
+      {"min_problem_distance", 3.0}, {"budget_iters", 20000}};
+  auto posted = c.Post("/api/experiments", on_imported.dump(), "application/json");
+  ASSERT_TRUE(posted);
+  ASSERT_EQ(posted->status, 202) << posted->body;
+  const int64_t run = json::parse(posted->body)["id"];
+  EXPECT_EQ(testing_support::wait_final(c, run)["status"], "done");
+  const auto ran = testing_support::all_trials(c, run);
+  ASSERT_EQ(ran.size(), 1u);
+  EXPECT_EQ(ran[0]["map_id"], trials[0]["map_id"]);
+  EXPECT_EQ(ran[0]["failure_stage"] == "map", false) << ran[0]["failure_reason"];
+}
+
 TEST(Maps, GenerateAndUploadThroughTheApi) {
   TempDir dir;
   ServerProcess server(dir.file("maps.db"));

@@ -80,7 +80,14 @@ TrialRecord record_header(const ExperimentSpec& spec, const MapInstance& map, co
   r.map_kind = map.record.kind;
   r.map_params = map.record.params;
   r.map_seed = static_cast<int64_t>(map.record.seed);
-  if (map.error.empty()) r.ecs = EcsValue{map.ecs.density, map.ecs.clutter, map.ecs.structure};
+  if (map.error.empty()) {
+    r.ecs = EcsValue{map.ecs.density, map.ecs.clutter, map.ecs.structure};
+    r.map_origin = point(map.planning.origin());
+    r.map_size = point(map.planning.size());
+  }
+  r.resolution = spec.resolution;
+  r.inflation = spec.inflation;
+  r.goal_threshold = spec.goal_threshold;
   r.problem_index = key.problem_index;
   if (key.problem_index < static_cast<int>(map.problems.size())) {
     r.start = point(map.problems[key.problem_index].start);

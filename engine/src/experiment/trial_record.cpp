@@ -42,103 +42,6 @@ json encode(const Object& v) {
   return v;
 }
 
-std::optional<int64_t> as_integer(const json& j) {
-  if (j.is_number_integer()) return j.get<int64_t>();
-  if (j.is_number_unsigned()) {
-    const auto u = j.get<uint64_t>();
-    if (u > static_cast<uint64_t>(INT64_MAX)) return std::nullopt;
-    return static_cast<int64_t>(u);
-  }
-  if (j.is_number_float()) {
-    const double d = j.get<double>();
-    if (std::isfinite(d) && d == std::floor(d) && std::fabs(d) < 9.2e18)
-      return static_cast<int64_t>(d);
-  }
-  return std::nullopt;
-}
-
-// Decoders: false when `j` (never null here) is not of the type.
-bool decode(const json& j, Text& out) {
-  if (!j.is_string()) return false;
-  out = j.get<std::string>();
-  return true;
-}
-bool decode(const json& j, OptText& out) {
-  Text t;
-  if (!decode(j, t)) return false;
-  out = std::move(t);
-  return true;
-}
-bool decode(const json& j, Int& out) {
-  auto v = as_integer(j);
-  if (v) out = *v;
-  return v.has_value();
-}
-bool decode(const json& j, OptInt& out) {
-  auto v = as_integer(j);
-  if (v) out = v;
-  return v.has_value();
-}
-bool decode(const json& j, OptReal& out) {
-  if (!j.is_number()) return false;
-  out = j.get<double>();
-  return true;
-}
-bool decode(const json& j, Bool& out) {
-  if (!j.is_boolean()) return false;
-  out = j.get<bool>();
-  return true;
-}
-bool decode(const json& j, OptBool& out) {
-  if (!j.is_boolean()) return false;
-  out = j.get<bool>();
-  return true;
-}
-bool decode(const json& j, OptPoint& out) {
-  if (!j.is_array() || j.size() != 3) return false;
-  std::array<double, 3> p{};
-  for (size_t k = 0; k < 3; ++k) {
-    if (!j[k].is_number()) return false;
-    p[k] = j[k].get<double>();
-  }
-  out = p;
-  return true;
-}
-bool decode(const json& j, OptEcs& out) {
-  if (!j.is_object()) return false;
-  EcsValue e;
-  for (auto [key, member] :
-       {std::pair{"density", &EcsValue::density}, std::pair{"clutter", &EcsValue::clutter},
-        std::pair{"structure", &EcsValue::structure}}) {
-    auto it = j.find(key);
-    if (it == j.end() || it->is_null()) continue;
-    if (!it->is_number()) return false;
-    e.*member = it->get<double>();
-  }
-  out = e;
-  return true;
-}
-bool decode(const json& j, Object& out) {
-  if (!j.is_object()) return false;
-  out = j;
-  return true;
-}
-
-const char* type_name(const FieldMember& m) {
-  return std::visit(
-      [](auto p) -> const char* {
-        using T = std::remove_reference_t<decltype(std::declval<TrialRecord>().*p)>;
-        if constexpr (std::is_same_v<T, Text> || std::is_same_v<T, OptText>) return "a string";
-        if constexpr (std::is_same_v<T, Int> || std::is_same_v<T, OptInt>) return "an integer";
-        if constexpr (std::is_same_v<T, OptReal>) return "a number";
-        if constexpr (std::is_same_v<T, Bool> || std::is_same_v<T, OptBool>) return "true or false";
-        if constexpr (std::is_same_v<T, OptPoint>) return "an array [x, y, z]";
-        if constexpr (std::is_same_v<T, OptEcs>) return "an object {density, clutter, structure}";
-        if constexpr (std::is_same_v<T, Object>) return "a JSON object";
-      },
-      m);
-}
-
 // --- one place per value type: its flat columns --------------------------------------------
 
 struct ColumnShape {
@@ -365,23 +268,6 @@ nlohmann::json to_json(const TrialRecord& r) {
   for (const auto& f : trial_fields())
     out[std::string(f.name)] = std::visit([&](auto p) { return encode(r.*p); }, f.member);
   return out;
-}
-
-Result<TrialRecord> trial_record_from_json(const nlohmann::json& line) {
-  if (!line.is_object()) return Error{"parse", "a result line must be a JSON object"};
-  TrialRecord r;
-  for (const auto& f : trial_fields()) {
-    auto it = line.find(std::string(f.name));
-    if (it == line.end() || it->is_null()) continue;
-    const bool ok = std::visit([&](auto p) { return decode(*it, r.*p); }, f.member);
-    if (!ok) {
-      std::string message = "'";  // built step by step: GCC 12 warns (-Wrestrict) on a + chain
-      message.append(f.name).append("' must be ").append(type_name(f.member));
-      message.append(", got ").append(it->dump().substr(0, 60));
-      return Error{"parse", message};
-    }
-  }
-  return r;
 }
 
 nlohmann::json trial_json_schema() {

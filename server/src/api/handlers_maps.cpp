@@ -6,6 +6,7 @@
 #include "app.hpp"
 #include "mpbench/core/number_list.hpp"
 #include "mpbench/db/maps.hpp"
+#include "mpbench/db/stored_maps.hpp"
 #include "mpbench/map/ecs.hpp"
 #include "mpbench/map/environment.hpp"
 #include "mpbench/map/mpmap_io.hpp"
@@ -199,12 +200,9 @@ void get_map(App& app, const httplib::Request& req, httplib::Response& res) {
 
 void get_map_voxels(App& app, const httplib::Request& req, httplib::Response& res) {
   const int64_t id = path_id(req);
-  auto m = app.db.read([&](db::Connection& c) { return db::get_map(c, id, true); });
-  if (!m) throw ApiError(ErrorCode::not_found, "no map " + std::to_string(id));
-  if (m->encoding != "mpmap" || m->data.empty())
-    throw ApiError(ErrorCode::not_found, "map " + std::to_string(id) +
-                                             " has no stored voxels (it was imported from "
-                                             "result lines only)");
+  // Stored voxels, or a generated map imported from result lines regenerated from its record.
+  auto m = db::map_with_voxels(app.db, id);
+  if (!m) throw ApiError(ErrorCode::not_found, m.error().message);
   const std::string body = app.cache.get("voxels:" + std::to_string(id), m->created, [&] {
     auto grid = decode_mpmap(m->data);
     if (!grid)

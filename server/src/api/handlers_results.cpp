@@ -10,9 +10,9 @@
 #include "mpbench/db/ecs_scatter.hpp"
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/ompl_export.hpp"
+#include "mpbench/db/summary.hpp"
 #include "mpbench/db/trials.hpp"
 #include "mpbench/experiment/paper_comparison.hpp"
-#include "mpbench/experiment/summary.hpp"
 #include "mpbench/server/csv.hpp"
 
 namespace mpb::server {
@@ -46,18 +46,25 @@ db::TrialFilter filter_of(const httplib::Request& req) {
   return f;
 }
 
-// Every result line of the experiment that passes `f`, read 10,000 trials at a time.
-std::vector<nlohmann::json> result_lines(App& app, int64_t id, db::TrialFilter f) {
-  std::vector<nlohmann::json> lines;
-  f.limit = 10000;
-  f.offset = 0;
-  for (;;) {
-    auto trials = app.db.read([&](db::Connection& c) { return db::list_trials(c, id, f); });
-    for (const auto& t : trials) lines.push_back(to_json(t.record));
-    if (trials.size() < static_cast<size_t>(f.limit)) break;
-    f.after = trials.back().id;
+// A cached JSON answer with its version as ETag: a client that has it (If-None-Match) gets a
+// 304 without a body, so a dashboard polling a finished experiment moves no bytes, and a
+// running one's numbers come only when they changed. no-cache: always ask, never guess.
+void send_versioned(const httplib::Request& req, httplib::Response& res, const std::string& version,
+                    std::string body) {
+  const std::string etag = "\"" + version + "\"";
+  res.set_header("ETag", etag);
+  res.set_header("Cache-Control", "no-cache");
+  if (req.get_header_value("If-None-Match") == etag) {
+    res.status = 304;
+    return;
   }
-  return lines;
+  res.set_content(std::move(body), "application/json");
+}
+
+std::string filter_key(const db::TrialFilter& f) {
+  return f.map_kind + "|" + f.frontend + "|" + f.backend + "|" +
+         (f.success ? (*f.success ? "1" : "0") : "") + "|" +
+         (f.map_id ? std::to_string(*f.map_id) : std::string());
 }
 
 }  // namespace
@@ -67,30 +74,36 @@ void list_trials(App& app, const httplib::Request& req, httplib::Response& res) 
   require_experiment(app, id);
   const auto f = filter_of(req);
   nlohmann::json trials = nlohmann::json::array();
-  int64_t total = 0;
+  const std::string version =
+      app.db.read([&](db::Connection& c) { return db::experiment_results_version(c, id); });
   app.db.read([&](db::Connection& c) {
     for (const auto& t : db::list_trials(c, id, f)) trials.push_back(db::to_api_json(t));
-    total = db::count_trials_matching(c, id, f);
   });
-  send_json(res, {{"trials", std::move(trials)}, {"total", total}});
+  // The total of the filter is a count over the experiment's trials: kept until one is added.
+  const std::string total =
+      app.cache.get("count:" + std::to_string(id) + ":" + filter_key(f), version, [&] {
+        db::TrialFilter all = f;
+        all.after = 0;
+        return std::to_string(
+            app.db.read([&](db::Connection& c) { return db::count_trials_matching(c, id, all); }));
+      });
+  send_json(res, {{"trials", std::move(trials)}, {"total", std::stoll(total)}});
 }
 
 void get_summary(App& app, const httplib::Request& req, httplib::Response& res) {
   const int64_t id = path_id(req);
   require_experiment(app, id);
   auto f = filter_of(req);
-  f.after = 0;
-  const std::string key = "summary:" + std::to_string(id) + ":" + f.map_kind + ":" + f.frontend +
-                          ":" + f.backend + ":" +
-                          (f.map_id ? std::to_string(*f.map_id) : std::string());
-  const auto version =
+  const std::string version =
       app.db.read([&](db::Connection& c) { return db::experiment_results_version(c, id); });
-  const std::string body = app.cache.get(key, version, [&] {
-    auto summary = summarize_lines(result_lines(app, id, f));
-    summary["experiment_id"] = id;
-    return summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  });
-  res.set_content(body, "application/json");
+  std::string body =
+      app.cache.get("summary:" + std::to_string(id) + ":" + filter_key(f), version, [&] {
+        auto summary =
+            app.db.read([&](db::Connection& c) { return db::experiment_summary(c, id, f); });
+        summary["experiment_id"] = id;
+        return summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+      });
+  send_versioned(req, res, version, std::move(body));
 }
 
 // The summary beside the paper's Tables I and II (paper_comparison.hpp), same filters.
@@ -99,16 +112,16 @@ void get_paper_comparison(App& app, const httplib::Request& req, httplib::Respon
   require_experiment(app, id);
   auto f = filter_of(req);
   f.after = 0;
-  const std::string key =
-      "paper:" + std::to_string(id) + ":" + f.map_kind + ":" + f.frontend + ":" + f.backend;
-  const auto version =
+  const std::string version =
       app.db.read([&](db::Connection& c) { return db::experiment_results_version(c, id); });
-  const std::string body = app.cache.get(key, version, [&] {
-    auto comparison = to_json(compare_with_paper(summarize_lines(result_lines(app, id, f))));
+  std::string body = app.cache.get("paper:" + std::to_string(id) + ":" + filter_key(f), version, [&] {
+    const auto summary =
+        app.db.read([&](db::Connection& c) { return db::experiment_summary(c, id, f); });
+    auto comparison = to_json(compare_with_paper(summary));
     comparison["experiment_id"] = id;
     return comparison.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   });
-  res.set_content(body, "application/json");
+  send_versioned(req, res, version, std::move(body));
 }
 
 void get_results_csv(App& app, const httplib::Request& req, httplib::Response& res) {
@@ -173,12 +186,15 @@ void get_trial(App& app, const httplib::Request& req, httplib::Response& res) {
 void get_ecs(App& app, const httplib::Request& req, httplib::Response& res) {
   const int64_t id = query_int(req, "experiment_id", 0, 0, INT64_MAX);
   if (id != 0) require_experiment(app, id);
-  const std::string version =
-      app.db.read([](db::Connection& c) { return db::results_and_maps_version(c); });
-  const std::string body = app.cache.get("ecs:" + std::to_string(id), version, [&] {
+  // One experiment's scatter changes with its own trials and the maps, not with other jobs.
+  const std::string version = app.db.read([&](db::Connection& c) {
+    return id == 0 ? db::results_and_maps_version(c)
+                   : db::experiment_results_version(c, id) + "/" + db::maps_version(c);
+  });
+  std::string body = app.cache.get("ecs:" + std::to_string(id), version, [&] {
     return app.db.read([&](db::Connection& c) { return db::ecs_scatter(c, id); }).dump();
   });
-  res.set_content(body, "application/json");
+  send_versioned(req, res, version, std::move(body));
 }
 
 }  // namespace mpb::server

@@ -6,6 +6,7 @@
 #include "cli/command.hpp"
 #include "cli/run_to_file.hpp"
 #include "mpbench/backend/registry.hpp"
+#include "mpbench/db/summary.hpp"
 #include "mpbench/experiment/jsonl.hpp"
 #include "mpbench/experiment/spec.hpp"
 #include "mpbench/experiment/summary.hpp"
@@ -48,11 +49,11 @@ MPB_COMMAND(demo, "run a small built-in experiment end to end and print its tabl
   }
   const int code = mpb::cli::run_to_file(*spec, options);
   if (code != 0) return code;
-  auto lines = mpb::read_jsonl(options.out);
-  if (!lines) {
-    std::cerr << "mpbench demo: " << lines.error().message << "\n";
+  auto records = mpb::read_records(options.out);
+  if (!records) {
+    std::cerr << "mpbench demo: " << records.error().message << "\n";
     return 1;
   }
-  std::cout << mpb::format_summary_text(mpb::summarize_lines(*lines));
+  std::cout << mpb::format_summary_text(mpb::db::summarize_records(*records));
   return 0;
 }

@@ -1,12 +1,14 @@
-// mpbench fixture: fills a database with synthetic maps and trials (benchmarks, dashboard
-// development). Not planning: every field of the trial record gets a value drawn from a seeded
-// RNG by its type and unit, so the same arguments give the same database.
+// mpbench fixture: fills a database (or a result file) with synthetic maps and trials
+// (benchmarks, dashboard development). Not planning: every field of the trial record gets a value
+// drawn from a seeded RNG by its type and unit, so the same arguments give the same database.
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <random>
 
 #include "cli/command.hpp"
 #include "mpbench/backend/registry.hpp"
+#include "mpbench/db/compress.hpp"
 #include "mpbench/db/database.hpp"
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/maps.hpp"
@@ -101,6 +103,7 @@ void apply_outcome(mpb::TrialRecord& r, bool frontend_ok, bool backend_ok) {
   }
 }
 
+// The viewer's artifacts of a successful fixture trial (the same for every one).
 json fixture_artifacts() {
   json path = {{1.0, 1.0, 1.5}, {10.0, 5.0, 1.5}, {19.0, 9.0, 1.5}};
   json traj = json::array(), flown = json::array();
@@ -115,113 +118,173 @@ json fixture_artifacts() {
           {"flown", flown}};
 }
 
-}  // namespace
-
-MPB_COMMAND(fixture,
-            "synthetic database for benchmarks and the dashboard: --db FILE [--maps 2000] "
-            "[--trials 20000] [--seed 1] [--name fixture]") {
-  const std::string db_path = args.required("db");
-  const long long maps = args.integer("maps", 2000);
-  const long long trials = args.integer("trials", 20000);
-  const long long seed = args.integer("seed", 1);
-  const std::string name = args.option_or("name", "fixture");
-  args.finish();
-  if (maps < 1 || maps > 1000000) throw mpb::cli::UsageError("--maps must be in [1, 1e6]");
-  if (trials < 0 || trials > 10000000) throw mpb::cli::UsageError("--trials must be in [0, 1e7]");
-
-  const std::vector<std::string> frontends = {"jps", "rrtstar", "mpl", "sst", "dispersion"};
-  const std::vector<std::string> backends = {"gcopter", "altro"};
-  const size_t pairs = frontends.size() * backends.size();
-  std::mt19937_64 rng(static_cast<uint64_t>(seed));
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-
-  mpb::db::Database db(db_path);
-  db.write([&](mpb::db::Connection& c) {
-    // One big transaction: a larger page cache keeps SQLite from spilling it to the WAL early.
-    c.exec("PRAGMA cache_size=-131072");
-    mpb::db::ExperimentRow e;
-    e.name = name;
-    e.spec = {{"name", name},
-              {"seed", seed},
-              {"fixture", true},
-              {"frontends", frontends},
-              {"backends", backends},
-              {"maps",
-               {{{"kind", "maze"}, {"count", (maps + 1) / 2}},
-                {{"kind", "obstacle"}, {"count", maps / 2}}}}};
-    e.status = "done";
-    e.started = e.finished = mpb::db::now_iso();
-    e.total_trials = trials;
-    mpb::db::insert_experiment(c, e);
-
-    std::vector<int64_t> map_ids;
-    std::vector<std::string> uids, kinds;
-    std::vector<mpb::EcsValue> ecs_of;
-    std::vector<json> map_params;
+// The fixture's maps and trials, the same whatever the output: the records walk maps x problems x
+// pairs (with 2,000 maps and 20,000 trials each map has one problem flown by all ten pairs).
+class Fixture {
+ public:
+  Fixture(long long maps, long long seed, std::string name) : rng_(static_cast<uint64_t>(seed)) {
     for (long long m = 0; m < maps; ++m) {
       mpb::db::MapRow row;
       row.kind = m % 2 == 0 ? "maze" : "obstacle";
       row.uid = row.kind + "-fixture-" + std::to_string(seed) + "-" + std::to_string(m);
       row.seed = m;
-      row.params = row.kind == "maze" ? json{{"p", u(rng)}} : json{{"cylinders", 10}};
-      const auto grid = fixture_voxels(rng, row.kind);
+      row.params = row.kind == "maze" ? json{{"p", u_(rng_)}} : json{{"cylinders", 10}};
       row.origin = {0, 0, 0};
       row.size = {20, 10, 5};
       row.resolution = 0.5;
       row.dims = {40, 20, 10};
       row.encoding = "mpmap";
-      row.data = mpb::encode_mpmap(grid);
-      const double density = 0.02 + 0.3 * u(rng);
+      const double density = 0.02 + 0.3 * u_(rng_);
       row.ecs = mpb::db::EcsRow{density,
-                                0.05 + 0.5 * u(rng),
-                                0.2 + 0.7 * u(rng),
+                                0.05 + 0.5 * u_(rng_),
+                                0.2 + 0.7 * u_(rng_),
                                 0.2,
                                 6250,
                                 static_cast<int64_t>(density * 6250)};
-      map_ids.push_back(mpb::db::upsert_map(c, row));
-      uids.push_back(row.uid);
-      kinds.push_back(row.kind);
-      ecs_of.push_back({row.ecs->density, row.ecs->clutter, row.ecs->structure});
-      map_params.push_back(row.params);
+      maps_.push_back(std::move(row));
     }
-    mpb::db::TrialInserter inserter(c);
-    std::vector<mpb::TrialRecord> templates;  // per pair: identity and resolved parameters
-    for (size_t pair = 0; pair < pairs; ++pair) {
-      mpb::TrialRecord r;
+    for (size_t pair = 0; pair < frontends_.size() * backends_.size(); ++pair) {
+      mpb::TrialRecord r;  // per pair: identity and resolved parameters
       r.experiment = name;
-      r.frontend = frontends[pair / backends.size()];
-      r.backend = backends[pair % backends.size()];
-      r.backend_index = static_cast<int64_t>(pair % backends.size());
+      r.frontend = frontends_[pair / backends_.size()];
+      r.backend = backends_[pair % backends_.size()];
+      r.backend_index = static_cast<int64_t>(pair % backends_.size());
       r.frontend_params = resolved(mpb::frontend_params(r.frontend), r.frontend);
       r.backend_params = resolved(mpb::backend_params(r.backend), r.backend);
       r.robot = mpb::to_json(mpb::RobotLimits{});
       r.sim_params = {{"rate_hz", 500}, {"fixture", true}};
-      templates.push_back(std::move(r));
+      templates_.push_back(std::move(r));
     }
+  }
+
+  std::vector<mpb::db::MapRow>& maps() { return maps_; }
+  // A voxel grid for map m (drawn when the map is stored).
+  mpb::VoxelMap voxels(size_t m) { return fixture_voxels(rng_, maps_[m].kind); }
+  json spec(const std::string& name, long long seed) const {
+    const auto n = static_cast<long long>(maps_.size());
+    return {
+        {"name", name},
+        {"seed", seed},
+        {"fixture", true},
+        {"frontends", frontends_},
+        {"backends", backends_},
+        {"maps",
+         {{{"kind", "maze"}, {"count", (n + 1) / 2}}, {{"kind", "obstacle"}, {"count", n / 2}}}}};
+  }
+
+  // Trial t: every field of the record drawn by its type, then the pipeline's shape.
+  mpb::TrialRecord record(long long t, bool with_grid) {
+    const size_t pair = static_cast<size_t>(t) % templates_.size();
+    const long long task = t / static_cast<long long>(templates_.size());
+    const long long n = static_cast<long long>(maps_.size());
+    const size_t m = static_cast<size_t>(task % n);
+    const mpb::db::MapRow& map = maps_[m];
+    mpb::TrialRecord r = templates_[pair];
+    fill_every_field(r, rng_);
+    r.task_index = task;
+    r.map_index = static_cast<int64_t>(m);
+    r.map_uid = map.uid;
+    r.map_kind = map.kind;
+    r.map_params = map.params;
+    r.map_seed = map.seed;
+    r.ecs = mpb::EcsValue{map.ecs->density, map.ecs->clutter, map.ecs->structure};
+    r.map_origin = map.origin;
+    r.map_size = map.size;
+    // Result lines without a grid: the fixture's maps are not a generator's, so an import must
+    // not try to regenerate them.
+    if (with_grid)
+      r.resolution = map.resolution;
+    else
+      r.resolution.reset();
+    r.problem_index = task / n;
+    r.start = std::array<double, 3>{1.0, 1.0, 1.5};
+    r.goal = std::array<double, 3>{19.0, 9.0, 1.5};
+    r.seed = 1000 + task;
+    const bool frontend_ok = u_(rng_) < 0.9;
+    apply_outcome(r, frontend_ok, u_(rng_) < 0.8);
+    return r;
+  }
+
+ private:
+  const std::vector<std::string> frontends_ = {"jps", "rrtstar", "mpl", "sst", "dispersion"};
+  const std::vector<std::string> backends_ = {"gcopter", "altro"};
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> u_{0.0, 1.0};
+  std::vector<mpb::db::MapRow> maps_;
+  std::vector<mpb::TrialRecord> templates_;
+};
+
+int write_database(Fixture& fixture, const std::string& path, const std::string& name,
+                   long long seed, long long trials) {
+  // The artifacts are the same for every successful trial: compressed once.
+  const std::string raw = fixture_artifacts().dump();
+  const std::string compressed = mpb::db::deflate_bytes(raw);
+  mpb::db::Database db(path);
+  db.write([&](mpb::db::Connection& c) {
+    // One big transaction: a larger page cache keeps SQLite from spilling it to the WAL early.
+    c.exec("PRAGMA cache_size=-131072");
+    mpb::db::ExperimentRow e;
+    e.name = name;
+    e.spec = fixture.spec(name, seed);
+    e.status = "done";
+    e.started = e.finished = mpb::db::now_iso();
+    e.total_trials = trials;
+    mpb::db::insert_experiment(c, e);
+    std::vector<int64_t> map_ids;
+    for (size_t m = 0; m < fixture.maps().size(); ++m) {
+      auto& row = fixture.maps()[m];
+      row.data = mpb::encode_mpmap(fixture.voxels(m));
+      map_ids.push_back(mpb::db::upsert_map(c, row));
+      row.data.clear();
+    }
+    mpb::db::TrialInserter inserter(c);
+    mpb::db::Statement artifacts(
+        c, "INSERT OR REPLACE INTO trajectories (trial_id, raw_size, data) VALUES (?,?,?)");
     for (long long t = 0; t < trials; ++t) {
-      // Trials walk maps x problems x pairs; with 2,000 maps and 20,000 trials each map has one
-      // problem flown by all ten pairs.
-      const size_t pair = static_cast<size_t>(t) % pairs;
-      const long long task = t / static_cast<long long>(pairs);
-      const size_t m = static_cast<size_t>(task % maps);
-      mpb::TrialRecord r = templates[pair];
-      fill_every_field(r, rng);
-      r.task_index = task;
-      r.map_index = static_cast<int64_t>(m);
-      r.map_uid = uids[m];
-      r.map_kind = kinds[m];
-      r.map_params = map_params[m];
-      r.map_seed = static_cast<int64_t>(m);
-      r.ecs = ecs_of[m];
-      r.problem_index = task / maps;
-      r.start = std::array<double, 3>{1.0, 1.0, 1.5};
-      r.goal = std::array<double, 3>{19.0, 9.0, 1.5};
-      r.seed = 1000 + task;
-      apply_outcome(r, u(rng) < 0.9, u(rng) < 0.8);
-      auto id = inserter.insert(e.id, std::nullopt, map_ids[m], r);
-      if (id && r.success) mpb::db::put_trajectory(c, *id, fixture_artifacts());
+      const mpb::TrialRecord r = fixture.record(t, true);
+      auto id = inserter.insert(e.id, std::nullopt, map_ids[static_cast<size_t>(r.map_index)], r);
+      if (!id || !r.success) continue;
+      artifacts.reset();
+      artifacts.bind(1, *id).bind(2, static_cast<int64_t>(raw.size())).bind_blob(3, compressed);
+      artifacts.run();
     }
   });
-  std::cout << "fixture: " << maps << " maps and " << trials << " trials in " << db_path << "\n";
   return 0;
+}
+
+// The same trials as result lines, for benchmarks of `mpbench import`.
+int write_lines(Fixture& fixture, const std::string& path, long long trials) {
+  std::ofstream out(path, std::ios::trunc);
+  if (!out) {
+    std::cerr << "mpbench fixture: cannot write '" << path << "'\n";
+    return 1;
+  }
+  for (long long t = 0; t < trials; ++t)
+    out << mpb::to_json(fixture.record(t, false)).dump() << '\n';
+  return out ? 0 : 1;
+}
+
+}  // namespace
+
+MPB_COMMAND(fixture,
+            "synthetic results for benchmarks and the dashboard: --db FILE (a database) or "
+            "--jsonl FILE (result lines) [--maps 2000] [--trials 20000] [--seed 1] "
+            "[--name fixture]") {
+  const auto db_path = args.option("db");
+  const auto jsonl_path = args.option("jsonl");
+  const long long maps = args.integer("maps", 2000);
+  const long long trials = args.integer("trials", 20000);
+  const long long seed = args.integer("seed", 1);
+  const std::string name = args.option_or("name", "fixture");
+  args.finish();
+  if (!db_path == !jsonl_path) throw mpb::cli::UsageError("give one of --db FILE or --jsonl FILE");
+  if (maps < 1 || maps > 1000000) throw mpb::cli::UsageError("--maps must be in [1, 1e6]");
+  if (trials < 0 || trials > 10000000) throw mpb::cli::UsageError("--trials must be in [0, 1e7]");
+  Fixture fixture(maps, seed, name);
+  const int code = db_path ? write_database(fixture, *db_path, name, seed, trials)
+                           : write_lines(fixture, *jsonl_path, trials);
+  if (code == 0)
+    std::cout << "fixture: " << maps << " maps and " << trials << " trials in "
+              << (db_path ? *db_path : *jsonl_path) << "\n";
+  return code;
 }

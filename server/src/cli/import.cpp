@@ -1,4 +1,6 @@
 // mpbench import: load runner or shard output (JSONL) into a results database, idempotently.
+// Files are streamed: one line in memory at a time, one transaction per file (a file is
+// imported whole or not at all).
 #include <filesystem>
 #include <iostream>
 
@@ -8,7 +10,7 @@
 #include "mpbench/experiment/jsonl.hpp"
 
 namespace {
-struct BadLine {
+struct BadFile {
   std::string message;
 };
 }  // namespace
@@ -20,29 +22,36 @@ MPB_COMMAND(import, "load results.jsonl into a database: FILE... --db DB [--name
   const auto name = args.option("name");
   args.finish();
   if (files.empty()) throw mpb::cli::UsageError("missing results file(s) to import");
-  mpb::db::Database db(db_path);
-  for (const auto& file : files) {
-    auto lines = mpb::read_jsonl(file);
-    if (!lines) {
-      std::cerr << "mpbench import: " << lines.error().message << "\n";
+  for (const auto& file : files)
+    if (!std::filesystem::is_regular_file(file)) {
+      std::cerr << "mpbench import: cannot open '" << file << "'\n";
       return 1;
     }
+  mpb::db::Database db(db_path);
+  for (const auto& file : files) {
     const std::string fallback = name ? *name : std::filesystem::path(file).stem().string();
-    // One transaction per file: a file is imported whole or not at all.
     mpb::db::ImportCounts n;
     try {
       n = db.write([&](mpb::db::Connection& c) {
-        auto counts = mpb::db::import_lines(c, *lines, fallback);
-        if (!counts) throw BadLine{counts.error().message};  // rolls the file back
-        return *counts;
+        // One transaction per file: a large page cache keeps SQLite from spilling it early.
+        c.exec("PRAGMA cache_size=-262144");
+        mpb::db::ResultImporter importer(c, fallback);
+        auto read = mpb::for_each_trial_line(file, [&](mpb::TrialLine&& line) -> mpb::Status {
+          auto added = importer.add(line);
+          if (!added) return added.error();
+          return mpb::Ok{};
+        });
+        if (!read) throw BadFile{read.error().message};  // rolls the file back
+        return importer.finish();
       });
-    } catch (const BadLine& bad) {
-      std::cerr << "mpbench import: " << file << ": " << bad.message << " (nothing imported)\n";
+    } catch (const BadFile& bad) {
+      std::cerr << "mpbench import: " << bad.message << " (nothing of it imported)\n";
       return 1;
     }
-    std::cout << file << ": " << n.lines << " lines, " << n.added << " trials added, "
-              << n.duplicates << " already present, " << n.experiments_created
-              << " experiments and " << n.maps_created << " maps created\n";
+    std::cout << file << ": " << n.lines << " lines, " << n.added << " trials added ("
+              << n.artifacts << " with artifacts), " << n.duplicates << " already present, "
+              << n.experiments_created << " experiments and " << n.maps_created
+              << " maps created\n";
   }
   return 0;
 }

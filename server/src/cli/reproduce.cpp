@@ -15,10 +15,10 @@
 
 #include "cli/command.hpp"
 #include "mpbench/core/stopwatch.hpp"
+#include "mpbench/db/summary.hpp"
 #include "mpbench/experiment/paper_comparison.hpp"
 #include "mpbench/experiment/runner.hpp"
 #include "mpbench/experiment/spec.hpp"
-#include "mpbench/experiment/summary.hpp"
 #include "mpbench/map/mpmap_io.hpp"
 
 namespace {
@@ -150,12 +150,11 @@ MPB_COMMAND(reproduce,
   if (!quiet) run.on_progress = [&](const mpb::RunProgress& p) { progress(p); };
   g_stop = false;
   auto previous = std::signal(SIGINT, on_reproduce_interrupt);
-  std::vector<json> lines;
+  std::vector<mpb::TrialRecord> records;
   const mpb::Stopwatch clock;
   const size_t done = mpb::run_experiment(*spec, run, [&](const mpb::TrialResult& r) {
-    const json line = mpb::to_json(r.record);
-    results << line.dump() << '\n';
-    lines.push_back(line);
+    results << mpb::to_json(r.record).dump() << '\n';
+    records.push_back(r.record);
   });
   const double wall_s = clock.elapsed_ms() / 1000;
   std::signal(SIGINT, previous);
@@ -167,7 +166,7 @@ MPB_COMMAND(reproduce,
     return 130;
   }
 
-  const json summary = mpb::summarize_lines(lines);
+  const json summary = mpb::db::summarize_records(records);  // the server's SQL summary
   const mpb::PaperComparison comparison = mpb::compare_with_paper(summary);
   const int used_threads =
       threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());

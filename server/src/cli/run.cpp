@@ -1,4 +1,5 @@
 // mpbench run SPEC.json --out results.jsonl [--threads N] [--shard k/N] [--quiet] [--db FILE]
+//   [--artifacts]
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -10,15 +11,17 @@
 #include "mpbench/db/stored_maps.hpp"
 #include "mpbench/experiment/spec.hpp"
 
-MPB_COMMAND(run,
-            "run an experiment spec; one JSON line per trial (--out, --threads, --shard k/N, "
-            "--db FILE for maps of kind \"db\")") {
+MPB_COMMAND(
+    run,
+    "run an experiment spec; one JSON line per trial (--out, --threads, --shard k/N, "
+    "--db FILE for maps of kind \"db\", --artifacts: paths and trajectories in each line)") {
   const std::string spec_path = args.required_positional("experiment spec (SPEC.json)");
   mpb::cli::RunToFileOptions options;
   options.out = args.required("out");
   options.threads = static_cast<int>(args.integer("threads", 0));
   if (auto shard = args.option("shard")) options.shard = mpb::cli::parse_shard(*shard);
   options.quiet = args.flag("quiet");
+  options.artifacts = args.flag("artifacts");
   const auto db_path = args.option("db");
   args.finish();
   if (options.threads < 0) throw mpb::cli::UsageError("--threads must be >= 0");

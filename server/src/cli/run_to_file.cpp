@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "cli/args.hpp"
+#include "mpbench/db/compress.hpp"
 
 namespace mpb::cli {
 namespace {
@@ -68,7 +69,10 @@ int run_to_file(const ExperimentSpec& spec, const RunToFileOptions& options) {
               << " -> " << options.out << "\n";
   bool write_failed = false;
   const size_t done = run_experiment(spec, run, [&](const TrialResult& r) {
-    out << to_json(r.record).dump() << '\n';
+    nlohmann::json line = to_json(r.record);
+    if (options.artifacts)
+      line["artifacts_deflated"] = db::pack_artifacts(artifacts_to_json(r.artifacts));
+    out << line.dump() << '\n';
     out.flush();  // every finished line is on disk, whatever happens next
     write_failed = write_failed || !out;
   });

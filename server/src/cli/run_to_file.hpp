@@ -12,6 +12,9 @@ struct RunToFileOptions {
   int threads = 0;
   Shard shard;
   bool quiet = false;
+  // Each line also carries its artifacts (paths, corridor, trajectory, flown path) deflated,
+  // for `mpbench import` on a cluster's shards (key "artifacts_deflated").
+  bool artifacts = false;
   StoredMapLoader load_stored;  // map sets of kind "db" (run --db FILE)
 };
 

@@ -7,7 +7,7 @@
 // through its form, the stored list, newest first), servers with tokens (the 401 message and
 // the header's token control; --private pages and live progress once it is set), cancel and
 // delete.
-import { execFileSync } from 'node:child_process';
+import { execFileSync, spawn } from 'node:child_process';
 import { randomBytes } from 'node:crypto';
 import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -140,24 +140,67 @@ export async function functionalChecks({ suite, browser, artifacts, base, api, b
   await mapsPageChecks({ suite, page, base, api, artifacts, binary, work, startServer, servers });
   await tokenChecks({ suite, page, api, artifacts, fillForm, binary, work, startServer, servers, pageErrors });
 
-  await suite.check('cancel and delete from the list', async () => {
-    // A bigger experiment so it is still queued or running when cancelled.
-    const spec = {
-      name: 'e2e-cancel', seed: 5, maps: [{ kind: 'maze', count: 50, params: smallMaze }], problems_per_map: 2,
+  // The list patches its rows in place (keyed by id), so a running experiment's Cancel stays the
+  // same element while progress streams in: ten running experiments in a row, each cancelled by
+  // a click, with a busy loop eating a core beside the browser and the server. Then the last
+  // one is deleted through the list.
+  await suite.check('cancel a running experiment from the list, ten times in a row under CPU load', async () => {
+    const spec = (i) => ({
+      name: `e2e-cancel-${i}`, seed: 5 + i, maps: [{ kind: 'maze', count: 200, params: smallMaze }], problems_per_map: 2,
       frontends: ['jps'], backends, budget_ms: 200,
-    };
-    const posted = await api(base, '/api/experiments', { method: 'POST', body: JSON.stringify(spec) });
-    assertEq(posted.status, 202, 'submit status');
-    const id = posted.body.id;
-    await openPage(page, base, '#/experiments', 'experiments');
+    });
+    const busy = spawn(process.execPath, ['-e', 'for (;;) {}'], { stdio: 'ignore' });
+    let id = null;
+    try {
+      await openPage(page, base, '#/experiments', 'experiments');
+      for (let i = 1; i <= 10; i++) {
+        const posted = await api(base, '/api/experiments', { method: 'POST', body: JSON.stringify(spec(i)) });
+        assertEq(posted.status, 202, `submit status (${i})`);
+        id = posted.body.id;
+        const row = `tr[data-experiment-id="${id}"]`;
+        await page.waitForSelector(`${row} td.status[data-status=running]`, { timeout: 60_000 });
+        const before = await page.locator(`${row} button[data-action=cancel]`).elementHandle();
+        await page.locator(`${row} button[data-action=cancel]`).click({ timeout: 15_000 });
+        await page.waitForSelector(`${row} td.status[data-status=cancelled]`, { timeout: 30_000 });
+        assertEq((await api(base, `/api/experiments/${id}`)).body.status, 'cancelled', `API status after cancel ${i}`);
+        // The button clicked was the one first drawn: the row was patched, not rebuilt.
+        assert(await before.evaluate((b) => !b.isConnected), `cancel ${i}: the Cancel button is gone once cancelled`);
+        if (i < 10) assertEq((await api(base, `/api/experiments/${id}`, { method: 'DELETE' })).status, 204, `delete ${i}`);
+      }
+    } finally {
+      busy.kill('SIGKILL');
+    }
     const row = `tr[data-experiment-id="${id}"]`;
-    await page.locator(`${row} button[data-action=cancel]`).click();
-    await page.waitForSelector(`${row} td.status[data-status=cancelled]`, { timeout: 30_000 });
-    assertEq((await api(base, `/api/experiments/${id}`)).body.status, 'cancelled', 'API status after cancel');
     await page.locator(`${row} button[data-action=delete]`).click();
     await page.locator(`${row} button[data-action=confirm-delete]`).click();
     await page.waitForSelector(row, { state: 'detached', timeout: 20_000 });
     assertEq((await api(base, `/api/experiments/${id}`)).status, 404, 'API status of the deleted experiment');
+  });
+
+  // Progress patches the row: the same <tr> and Cancel element before and after an event.
+  await suite.check('the list keeps its row elements while progress arrives', async () => {
+    const posted = await api(base, '/api/experiments', {
+      method: 'POST',
+      body: JSON.stringify({ name: 'e2e-in-place', seed: 9, maps: [{ kind: 'maze', count: 100, params: smallMaze }], frontends: ['jps'], backends, budget_ms: 200 }),
+    });
+    const id = posted.body.id;
+    await openPage(page, base, '#/experiments', 'experiments');
+    const row = `tr[data-experiment-id="${id}"]`;
+    await page.waitForSelector(`${row} td.status[data-status=running]`, { timeout: 60_000 });
+    const marked = await page.$eval(row, (tr) => {
+      tr.dataset.mark = 'first';
+      tr.querySelector('button[data-action=cancel]').dataset.mark = 'first';
+      return Number(tr.querySelector('td.progress').dataset.done);
+    });
+    // Wait for the progress shown to move (a state, not a time).
+    await page.waitForFunction(({ row, marked }) => {
+      const cell = document.querySelector(`${row} td.progress`);
+      return cell && Number(cell.dataset.done) > marked;
+    }, { row, marked }, { timeout: 60_000 });
+    assertEq(await page.$eval(row, (tr) => [tr.dataset.mark, tr.querySelector('button[data-action=cancel]')?.dataset.mark]),
+      ['first', 'first'], 'row and Cancel button after progress');
+    await api(base, `/api/experiments/${id}/cancel`, { method: 'POST' });
+    await api(base, `/api/experiments/${id}`, { method: 'DELETE' });
   });
 
   await suite.check('no uncaught errors in the pages', async () => {

@@ -27,7 +27,6 @@ export function mount(root, initialView) {
   let view = initialView;
   const id = view.id;
   let experiment = null;
-  let trialsOffset = 0;
   let refused = false; // the last load was refused with 401
 
   const headEl = h('div', { class: 'experiment-head' }, h('p', { class: 'loading' }, 'Loading…'));
@@ -109,7 +108,13 @@ export function mount(root, initialView) {
   }
 
   // Tables now; the failures chart when Plotly is there (it loads after the tables are up).
+  let shownSummary = '';
   function renderSummary(summary) {
+    // While a job runs the page asks every few seconds; unchanged numbers (the server answers
+    // 304 to the browser's revalidation) leave the tables as they are.
+    const text = JSON.stringify(summary);
+    if (text === shownSummary) return;
+    shownSummary = text;
     replaceChildren(successEl, renderTable(successTableModel(summary), { empty: 'No trials yet.' }));
     replaceChildren(perfEl, renderTable(performanceTableModel(summary), { empty: 'No successful trials yet.' }));
     const failures = summary.failures ?? [];
@@ -136,29 +141,87 @@ export function mount(root, initialView) {
     }
   }
 
-  async function loadTrials() {
+  // Trials by keyset pages (GET .../trials?after=<last id>): any page costs the same, and while
+  // the experiment runs only the trials after the last one shown are fetched and appended.
+  // Rows are keyed by trial id; a row once drawn is not drawn again.
+  const pageStarts = [0]; // the `after` of each page visited, for "prev"
+  const trialRows = new Map(); // id -> <tr>
+  const trialsBody = h('tbody', {});
+  const pagerText = h('span', { class: 'pager-text' });
+  const prevButton = h('button', { type: 'button', onclick: () => { if (pageStarts.length > 1) { pageStarts.pop(); showPage(); } } }, '‹ prev');
+  const nextButton = h('button', { type: 'button', onclick: () => { const last = [...trialRows.keys()].pop(); if (last) { pageStarts.push(last); showPage(); } } }, 'next ›');
+  let trialsTotal = 0;
+  let trialsShell = false;
+
+  function trialRow(t) {
+    return h('tr', { 'data-trial-id': t.id },
+      h('td', {}, String(t.id)),
+      h('td', {}, h('a', { href: mapLink(t.map_id, { experiment: id }) }, `map ${t.map_id}`)),
+      h('td', {}, displayName(t.map_kind)),
+      h('td', {}, String(t.problem_index)),
+      h('td', {}, `${displayName(t.frontend)} + ${displayName(t.backend)}`),
+      h('td', { class: t.success ? 'ok' : 'fail' }, t.success ? 'success' : `${t.failure_stage}: ${t.failure_reason}`),
+      h('td', {}, formatSeconds(t.duration_s)),
+      h('td', {}, h('a', { href: mapLink(t.map_id, { experiment: id, trials: [t.id], selected: t.id }), 'data-action': 'view-trial' }, 'view')));
+  }
+
+  function renderPager() {
+    const first = (pageStarts.length - 1) * pageSize;
+    pagerText.textContent = ` ${trialRows.size ? first + 1 : 0}–${first + trialRows.size} of ${trialsTotal} `;
+    prevButton.disabled = pageStarts.length <= 1;
+    nextButton.disabled = trialRows.size < pageSize || first + trialRows.size >= trialsTotal;
+    trialsEl.dataset.total = String(trialsTotal);
+  }
+
+  // Appends the trials after `after` (up to the page's free rows) to the shown page.
+  async function fetchTrials(after, limit) {
+    const { trials, total } = await listTrials(id, { ...filters(), limit, after });
+    trialsTotal = total;
+    if (!trialsShell) {
+      trialsShell = true;
+      replaceChildren(trialsEl, h('p', { class: 'pager' }, prevButton, pagerText, nextButton),
+        h('table', { class: 'data trials' },
+          h('thead', {}, h('tr', {}, ['Trial', 'Map', 'Kind', 'Problem', 'Pair', 'Result', 'Traj. time (s)', ''].map((t) => h('th', {}, t)))),
+          trialsBody));
+    }
+    for (const t of trials) {
+      if (trialRows.has(t.id)) continue;
+      const tr = trialRow(t);
+      trialRows.set(t.id, tr);
+      trialsBody.append(tr);
+    }
+    renderPager();
+  }
+
+  async function guardedTrials(call) {
     try {
-      const { trials, total } = await listTrials(id, { ...filters(), limit: pageSize, offset: trialsOffset });
-      const pager = h('p', { class: 'pager' },
-        h('button', { type: 'button', disabled: trialsOffset === 0, onclick: () => { trialsOffset = Math.max(0, trialsOffset - pageSize); loadTrials(); } }, '‹ prev'),
-        ` ${total ? trialsOffset + 1 : 0}–${Math.min(total, trialsOffset + pageSize)} of ${total} `,
-        h('button', { type: 'button', disabled: trialsOffset + pageSize >= total, onclick: () => { trialsOffset += pageSize; loadTrials(); } }, 'next ›'));
-      replaceChildren(trialsEl, pager, h('table', { class: 'data trials' },
-        h('thead', {}, h('tr', {}, ['Trial', 'Map', 'Kind', 'Problem', 'Pair', 'Result', 'Traj. time (s)', ''].map((t) => h('th', {}, t)))),
-        h('tbody', {}, trials.map((t) => h('tr', { 'data-trial-id': t.id },
-          h('td', {}, String(t.id)),
-          h('td', {}, h('a', { href: mapLink(t.map_id, { experiment: id }) }, `map ${t.map_id}`)),
-          h('td', {}, displayName(t.map_kind)),
-          h('td', {}, String(t.problem_index)),
-          h('td', {}, `${displayName(t.frontend)} + ${displayName(t.backend)}`),
-          h('td', { class: t.success ? 'ok' : 'fail' }, t.success ? 'success' : `${t.failure_stage}: ${t.failure_reason}`),
-          h('td', {}, formatSeconds(t.duration_s)),
-          h('td', {}, h('a', { href: mapLink(t.map_id, { experiment: id, trials: [t.id], selected: t.id }), 'data-action': 'view-trial' }, 'view')))))));
+      await call();
     } catch (err) {
+      trialsShell = false;
       replaceChildren(trialsEl, isUnauthorized(err)
         ? unauthorizedNotice(err, { then: 'the trials load', testid: 'trials-token-needed' })
         : h('p', { class: 'error' }, err.message));
     }
+  }
+
+  // The page that starts after pageStarts' last entry, drawn afresh.
+  function showPage() {
+    trialRows.clear();
+    trialsBody.replaceChildren();
+    return guardedTrials(() => fetchTrials(pageStarts[pageStarts.length - 1], pageSize));
+  }
+
+  // While it runs: only what is new, and only if the shown page has room for it.
+  function moreTrials() {
+    if (!trialsShell) return showPage();
+    const room = pageSize - trialRows.size;
+    if (room <= 0) return guardedTrials(async () => {
+      const { total } = await listTrials(id, { ...filters(), limit: 1, after: [...trialRows.keys()].pop() });
+      trialsTotal = total;
+      renderPager();
+    });
+    const last = trialRows.size ? [...trialRows.keys()].pop() : pageStarts[pageStarts.length - 1];
+    return guardedTrials(() => fetchTrials(last, room));
   }
 
   async function load({ withExperiment }) {
@@ -189,7 +252,7 @@ export function mount(root, initialView) {
   plots.prefetch(view); // the server aggregates while the tables are drawn
   load({ withExperiment: true }).then(() => {
     markDrawn('experiment');
-    if (!refused) loadTrials();
+    if (!refused) showPage();
     if (!refused) plots.load(view);
   });
 
@@ -200,7 +263,7 @@ export function mount(root, initialView) {
     refreshTimer = setTimeout(async () => {
       refreshTimer = null;
       await load({ withExperiment });
-      loadTrials();
+      moreTrials();
       plots.load(view, { force: true }); // new trials: new aggregates, drawn in place
     }, 2000);
   };
@@ -222,9 +285,9 @@ export function mount(root, initialView) {
   return {
     update(next) {
       view = next;
-      trialsOffset = 0;
+      pageStarts.splice(1);
       load({ withExperiment: false }).then(() => {
-        loadTrials();
+        showPage();
         plots.load(view);
       });
     },

@@ -35,35 +35,102 @@ export function mount(root, view) {
   };
   const counted = () => { lastEventAt = Date.now(); listEl.dataset.events = String(++events); };
 
-  function row(e) {
-    const { done = 0, total = 0 } = e.progress ?? {};
-    const fraction = total > 0 ? done / total : 0;
-    const deleting = pendingDelete.has(e.id);
-    return h('tr', { 'data-experiment-id': e.id, class: `status-${e.status}` },
+  // Rows are keyed by experiment id and patched in place: a progress event changes a number and
+  // a bar, never the row's buttons, so a Cancel stays the same element (clickable) however many
+  // events stream in. Only what changed is touched.
+  const rows = new Map(); // id -> {tr, status, progress, bar, text, actions, state}
+  let table = null;
+  let tbody = null;
+
+  function statusCell(cell, e) {
+    cell.dataset.status = e.status;
+    replaceChildren(cell, h('span', { class: `badge ${e.status}` }, e.status),
+      e.error ? h('span', { class: 'error-text', title: e.error }, ' ⚠') : null);
+  }
+
+  // The actions for a state: Cancel while active, then Delete or its confirmation.
+  const actionsState = (e) => `${active(e) ? 'active' : 'final'}/${pendingDelete.has(e.id) ? 'confirm' : 'delete'}`;
+  function actionsCell(cell, e) {
+    replaceChildren(cell,
+      active(e) ? h('button', { type: 'button', 'data-action': 'cancel', onclick: () => act(cancelExperiment, e.id) }, 'Cancel') : null,
+      pendingDelete.has(e.id)
+        ? h('button', { type: 'button', class: 'danger', 'data-action': 'confirm-delete', onclick: () => remove(e.id) }, 'Confirm delete')
+        : h('button', { type: 'button', 'data-action': 'delete', onclick: () => { pendingDelete.add(e.id); render(); } }, 'Delete'));
+  }
+
+  function makeRow(e) {
+    const bar = h('progress', { max: 1, value: 0 });
+    const text = h('span', { class: 'progress-text' });
+    const r = {
+      tr: null,
+      status: h('td', { class: 'status' }),
+      progress: h('td', { class: 'progress' }, bar, ' ', text),
+      bar, text,
+      name: h('a', { href: experimentLink(e.id) }),
+      actions: h('td', { class: 'actions' }),
+      key: {},
+    };
+    r.tr = h('tr', { 'data-experiment-id': e.id },
       h('td', {}, h('a', { href: experimentLink(e.id) }, `#${e.id}`)),
-      h('td', {}, h('a', { href: experimentLink(e.id) }, e.name ?? '')),
-      h('td', { class: 'status', 'data-status': e.status }, h('span', { class: `badge ${e.status}` }, e.status),
-        e.error ? h('span', { class: 'error-text', title: e.error }, ' ⚠') : null),
-      h('td', { class: 'progress', 'data-done': done, 'data-total': total },
-        h('progress', { max: 1, value: fraction }), ' ', h('span', { class: 'progress-text' }, formatProgress(e.progress))),
+      h('td', {}, r.name),
+      r.status, r.progress,
       h('td', {}, formatDate(e.created)),
-      h('td', { class: 'actions' },
-        active(e) ? h('button', { type: 'button', 'data-action': 'cancel', onclick: () => act(cancelExperiment, e.id) }, 'Cancel') : null,
-        deleting
-          ? h('button', { type: 'button', class: 'danger', 'data-action': 'confirm-delete', onclick: () => remove(e.id) }, 'Confirm delete')
-          : h('button', { type: 'button', 'data-action': 'delete', onclick: () => { pendingDelete.add(e.id); render(); } }, 'Delete')));
+      r.actions);
+    return r;
+  }
+
+  function patchRow(r, e) {
+    const { done = 0, total = 0 } = e.progress ?? {};
+    const set = (what, value, apply) => {
+      if (r.key[what] === value) return;
+      r.key[what] = value;
+      apply();
+    };
+    set('class', e.status, () => { r.tr.className = `status-${e.status}`; });
+    set('name', e.name ?? '', () => { r.name.textContent = e.name ?? ''; });
+    set('status', `${e.status}/${e.error ?? ''}`, () => statusCell(r.status, e));
+    set('progress', `${done}/${total}`, () => {
+      r.progress.dataset.done = String(done);
+      r.progress.dataset.total = String(total);
+      r.bar.value = total > 0 ? done / total : 0;
+      r.text.textContent = formatProgress(e.progress);
+    });
+    set('actions', actionsState(e), () => actionsCell(r.actions, e));
   }
 
   function renderNow() {
     renderQueued = false;
     const list = [...experiments.values()].sort((a, b) => b.id - a.id);
     if (!list.length) {
+      rows.clear();
+      table = tbody = null;
       replaceChildren(listEl, h('p', { class: 'empty' }, 'No experiments yet: submit one below.'));
       return;
     }
-    replaceChildren(listEl, h('table', { class: 'data' },
-      h('thead', {}, h('tr', {}, ['Id', 'Name', 'Status', 'Progress', 'Created', ''].map((t) => h('th', {}, t)))),
-      h('tbody', {}, list.map(row))));
+    if (!table) {
+      tbody = h('tbody', {});
+      table = h('table', { class: 'data' },
+        h('thead', {}, h('tr', {}, ['Id', 'Name', 'Status', 'Progress', 'Created', ''].map((t) => h('th', {}, t)))),
+        tbody);
+      replaceChildren(listEl, table);
+    }
+    const keep = new Set(list.map((e) => e.id));
+    for (const [id, r] of rows) {
+      if (!keep.has(id)) {
+        r.tr.remove();
+        rows.delete(id);
+      }
+    }
+    // In order, newest first: a row is moved only when it is not already in its place.
+    let previous = null;
+    for (const e of list) {
+      let r = rows.get(e.id);
+      if (!r) rows.set(e.id, (r = makeRow(e)));
+      patchRow(r, e);
+      const wanted = previous ? previous.nextSibling : tbody.firstChild;
+      if (r.tr !== wanted) tbody.insertBefore(r.tr, wanted);
+      previous = r.tr;
+    }
   }
   // Progress events can come several times a second per experiment: coalesce into one frame.
   function render() {

@@ -1,6 +1,5 @@
 #pragma once
-// The ECS scatter, aggregated in SQL. (Tables I and II come from the engine's
-// summarize_lines over trial_lines(), so the CLI and the server report the same numbers.)
+// The ECS scatter, aggregated in SQL (Tables I and II: db/summary.hpp).
 #include <cstdint>
 #include <string>
 

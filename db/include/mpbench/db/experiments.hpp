@@ -22,7 +22,7 @@ struct ExperimentRow {
   std::string created;
   std::optional<std::string> started, finished, error;
   int64_t total_trials = 0;
-  int64_t done_trials = 0;  // filled by get/list: COUNT of its trials
+  int64_t done_trials = 0;  // filled by get/list: its trials (a count kept by a trigger)
 };
 
 int64_t insert_experiment(Connection& c, ExperimentRow& e);

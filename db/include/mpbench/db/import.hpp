@@ -12,12 +12,14 @@
 #include "mpbench/core/result.hpp"
 #include "mpbench/db/sqlite.hpp"
 #include "mpbench/db/trials.hpp"
+#include "mpbench/experiment/jsonl.hpp"
 #include "mpbench/experiment/trial_record.hpp"
 
 namespace mpb::db {
 
 struct ImportCounts {
   int64_t lines = 0, added = 0, duplicates = 0, experiments_created = 0, maps_created = 0;
+  int64_t artifacts = 0;  // trials stored with their artifacts
 };
 
 // Adds records one at a time inside one transaction (Database::write). Each goes to the
@@ -26,8 +28,11 @@ struct ImportCounts {
 class ResultImporter {
  public:
   ResultImporter(Connection& c, std::string default_name);
-  // The new trial's id, or nullopt for a trial already present.
-  std::optional<int64_t> add(const TrialRecord& r);
+  // The new trial's id, or nullopt for a trial already present. `artifacts` (artifacts_to_json's
+  // shape; null for none) are stored with a new trial.
+  std::optional<int64_t> add(const TrialRecord& r, const nlohmann::json& artifacts = nullptr);
+  // A line as read from a result file, its artifacts unpacked; an error for malformed artifacts.
+  Result<std::optional<int64_t>> add(const TrialLine& line);
   // Sets each touched experiment's total to what it holds (a shard's spec is not known).
   ImportCounts finish();
 

@@ -29,9 +29,12 @@ struct MapRow {
   std::array<double, 3> size{0, 0, 0};
   double resolution = 0;
   std::array<int64_t, 3> dims{0, 0, 0};
-  std::string encoding = "none";  // "mpmap" when `data` holds an encoded .mpmap
-  std::string data;               // loaded only by get_map(..., with_data = true)
-  std::string cloud;              // source cloud bytes of a real map (same)
+  // "mpmap": `data` holds an encoded .mpmap; "generator": no voxels yet, but kind, params, seed
+  // and resolution regenerate them (a map imported from result lines, stored_maps.hpp);
+  // "none": no voxels.
+  std::string encoding = "none";
+  std::string data;   // loaded only by get_map(..., with_data = true)
+  std::string cloud;  // source cloud bytes of a real map (same)
   std::string cloud_format;
   std::string created;
   std::optional<EcsRow> ecs;
@@ -47,6 +50,8 @@ struct MapFilter {
 // Inserts `m` (id and created are filled in) unless a map with its uid exists; returns the id
 // either way. Writes the ECS row too when m.ecs is set.
 int64_t upsert_map(Connection& c, MapRow& m);
+// Stores a map's encoded voxels (encoding becomes "mpmap").
+void set_map_voxels(Connection& c, int64_t id, const std::string& mpmap);
 void put_ecs(Connection& c, int64_t map_id, const EcsRow& e);
 std::optional<MapRow> get_map(Connection& c, int64_t id, bool with_data = false);
 std::optional<int64_t> find_map_id(Connection& c, const std::string& uid);

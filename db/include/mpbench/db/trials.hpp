@@ -4,6 +4,7 @@
 // map uid, problem index, front-end, back-end, seed): the table refuses a second row with the
 // same identity, which makes imports idempotent.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -46,9 +47,11 @@ class TrialInserter {
 
  private:
   int64_t intern(const std::string& json_text);
+  int64_t object_id(size_t column, const nlohmann::json& value);
   Connection& c_;
   Statement insert_, intern_, find_json_;
   std::unordered_map<std::string, int64_t> json_ids_;
+  std::map<size_t, std::vector<std::pair<nlohmann::json, int64_t>>> recent_objects_;
 };
 
 // One insert (see TrialInserter).

@@ -1,19 +1,14 @@
 #pragma once
-// The paper's Table I (success by map kind) and Table II (performance over successful runs),
-// computed from result lines. The CLI's `summarize` and the server's summary endpoint share it.
+// The paper's Table I (success by map kind) and Table II (performance over successful runs) as
+// text. The numbers are aggregated in SQL (db/summary.hpp): the CLI's `summarize`, `demo` and
+// the server's summary endpoint share that one implementation.
 #include <string>
-#include <vector>
 
 #include <nlohmann/json.hpp>
 
 namespace mpb {
 
-// Shape of docs/api.md "Summary" (without experiment_id): {"trials", "success": [...],
-// "performance": [...], "failures": [...]}. Rows follow the order in which front-ends, back-ends
-// and map kinds first appear in `lines`.
-nlohmann::json summarize_lines(const std::vector<nlohmann::json>& lines);
-
-// Fixed-width text tables for a terminal.
+// Fixed-width text tables for a terminal, from a summary (docs/api.md "Summary").
 std::string format_summary_text(const nlohmann::json& summary);
 
 }  // namespace mpb

@@ -14,8 +14,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "mpbench/core/result.hpp"
-
 namespace mpb {
 
 // The value types a field may have. Each has one JSON form and one flat (tabular) form:
@@ -52,6 +50,11 @@ enum class FieldRole { none, mean, timing };
   X(map_params,           Object,   "",          none,   "the map's generator parameters as drawn (ranges resolved)") \
   X(map_seed,             Int,      "",          none,   "the map's generator seed") \
   X(ecs,                  OptEcs,   "",          none,   "ECS of the map at the robot radius; null when the map could not be made") \
+  X(map_origin,           OptPoint, "m",         none,   "the map's lower corner; null when the map could not be made") \
+  X(map_size,             OptPoint, "m",         none,   "the map's extent along x, y, z") \
+  X(resolution,           OptReal,  "m",         none,   "planning grid the map was rasterised at (with kind, params and seed it regenerates the map)") \
+  X(inflation,            OptReal,  "m",         none,   "obstacle inflation of the front-end's and the corridor's map") \
+  X(goal_threshold,       OptReal,  "m",         none,   "distance at which a front-end path reaches the goal") \
   X(problem_index,        Int,      "",          none,   "start/goal pair of the map (maze: 0 is the fixed pair)") \
   X(start,                OptPoint, "m",         none,   "start position; null when the map has no such problem") \
   X(goal,                 OptPoint, "m",         none,   "goal position; null when the map has no such problem") \
@@ -138,9 +141,7 @@ bool set_flat_value(TrialRecord& r, const FlatColumn& column, const FlatValue& v
 
 // The result line: every field, in table order, null where a stage did not run.
 nlohmann::json to_json(const TrialRecord& r);
-// A result line back into a record. Missing keys keep their defaults (lines written before a
-// field existed); a key of the wrong type is an error naming it; unknown keys are ignored.
-Result<TrialRecord> trial_record_from_json(const nlohmann::json& line);
+// (Reading a line back into a record: jsonl.hpp, TrialLineReader.)
 
 // JSON Schema (OpenAPI 3 flavour) of the result line, with each field's unit and description.
 nlohmann::json trial_json_schema();

@@ -1,8 +1,11 @@
 #pragma once
-// Memoised response bodies keyed by request, valid while a version fingerprint (e.g. the
-// trials' count and max id) is unchanged. The fingerprint is read from the database on every
-// request, so writes by other processes (an `mpbench import`) invalidate entries too.
+// Memoised response bodies keyed by request, valid while a version fingerprint (one
+// experiment's largest trial id, say) is unchanged. The fingerprint is read from the database
+// on every request, so writes by other processes (an `mpbench import`) invalidate entries too.
+// Misses are computed once: concurrent requests for the same key and version wait for the first
+// one's answer (single flight) rather than all recomputing it.
 #include <functional>
+#include <future>
 #include <map>
 #include <mutex>
 #include <string>
@@ -12,7 +15,8 @@ namespace mpb::server {
 class ResponseCache {
  public:
   explicit ResponseCache(size_t max_entries = 512) : max_entries_(max_entries) {}
-  // The cached body for key at version, or compute() stored and returned.
+  // The cached body for key at version, or compute() stored and returned. An exception of
+  // compute() reaches every request that waited for it; nothing is stored then.
   std::string get(const std::string& key, const std::string& version,
                   const std::function<std::string()>& compute);
   void clear();
@@ -24,6 +28,7 @@ class ResponseCache {
   size_t max_entries_;
   std::mutex mutex_;
   std::map<std::string, Entry> entries_;
+  std::map<std::string, std::shared_future<std::string>> in_flight_;  // key + version
 };
 
 }  // namespace mpb::server

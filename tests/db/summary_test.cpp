@@ -1,0 +1,183 @@
+// The SQL aggregates of db/summary.hpp against the reference summary (reference_summary.hpp) on
+// seeded random records: the same Tables I and II and failure table, with and without filters,
+// from a database file and from result records alone.
+#include "mpbench/db/summary.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "db/reference_summary.hpp"
+#include "db/temp_dir.hpp"
+#include "mpbench/db/database.hpp"
+#include "mpbench/db/experiments.hpp"
+#include "mpbench/db/maps.hpp"
+#include "mpbench/db/trials.hpp"
+
+namespace mpb::db {
+namespace {
+
+using nlohmann::json;
+using testing_support::reference_summary;
+using testing_support::TempDir;
+
+// Equal JSON, numbers to a relative 1e-9 (sums run in another order in SQL).
+::testing::AssertionResult same(const json& a, const json& b, const std::string& path = "") {
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    if (std::fabs(x - y) <= 1e-9 * std::max({1.0, std::fabs(x), std::fabs(y)}))
+      return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << path << ": " << a << " != " << b;
+  }
+  if (a.type() != b.type())
+    return ::testing::AssertionFailure() << path << ": " << a.dump() << " != " << b.dump();
+  if (a.is_array()) {
+    if (a.size() != b.size())
+      return ::testing::AssertionFailure()
+             << path << ": " << a.size() << " vs " << b.size() << " entries\n"
+             << a.dump() << "\n"
+             << b.dump();
+    for (size_t i = 0; i < a.size(); ++i)
+      if (auto r = same(a[i], b[i], path + "[" + std::to_string(i) + "]"); !r) return r;
+    return ::testing::AssertionSuccess();
+  }
+  if (a.is_object()) {
+    if (a.size() != b.size())
+      return ::testing::AssertionFailure() << path << ": keys " << a.dump() << " vs " << b.dump();
+    for (const auto& [k, v] : a.items()) {
+      if (!b.contains(k)) return ::testing::AssertionFailure() << path << "." << k << " missing";
+      if (auto r = same(v, b[k], path + "." + k); !r) return r;
+    }
+    return ::testing::AssertionSuccess();
+  }
+  if (a == b) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << path << ": " << a.dump() << " != " << b.dump();
+}
+
+// Records of the pipeline's shape with every outcome: front-end failures, back-end failures
+// with detailed reasons, collisions, metrics sometimes missing even on success.
+std::vector<TrialRecord> random_records(uint64_t seed, int maps, int trials) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  const char* kinds[] = {"obstacle", "maze", "real"};
+  const char* frontends[] = {"rrtstar", "jps", "mpl"};
+  const char* backends[] = {"gcopter", "altro"};
+  const char* reasons[] = {"timeout", "no_path: search exhausted", "infeasible: corridor violated",
+                           "infeasible", "collision: first contact at t = 1.20 s"};
+  std::vector<TrialRecord> out;
+  for (int t = 0; t < trials; ++t) {
+    TrialRecord r;
+    const int m = static_cast<int>(rng() % maps);
+    r.experiment = "random";
+    r.map_uid = "map-" + std::to_string(m);
+    r.map_kind = kinds[m % 3];
+    r.problem_index = t;
+    r.frontend = frontends[rng() % 3];
+    r.backend = backends[rng() % 2];
+    r.seed = t;
+    r.frontend_success = u(rng) < 0.8;
+    r.frontend_ms = u(rng) < 0.95 ? std::optional<double>(200 * u(rng)) : std::nullopt;
+    if (*r.frontend_success) {
+      r.corridor_ms = u(rng) < 0.9 ? std::optional<double>(3 * u(rng)) : std::nullopt;
+      r.backend_ms = 100 * u(rng);
+      r.success = u(rng) < 0.7;
+    }
+    if (r.success) {
+      for (const auto& f : trial_fields())
+        if (f.role == FieldRole::mean)
+          r.*std::get<OptReal TrialRecord::*>(f.member) =
+              u(rng) < 0.9 ? std::optional<double>(1e3 * u(rng)) : std::nullopt;
+    } else {
+      r.failure_stage = *r.frontend_success ? (u(rng) < 0.5 ? "backend" : "collision") : "frontend";
+      r.failure_reason = reasons[rng() % 5];
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+class SummaryTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    db_ = std::make_unique<Database>(dir_.file("s.db"));
+    records_ = random_records(17, 30, 3000);
+    db_->write([&](Connection& c) {
+      ExperimentRow e;
+      e.name = "random";
+      id_ = insert_experiment(c, e);
+      ExperimentRow other;  // trials of another experiment must not leak in
+      other.name = "other";
+      other_ = insert_experiment(c, other);
+      TrialInserter inserter(c);
+      for (const auto& r : records_) {
+        MapRow m;
+        m.uid = r.map_uid;
+        m.kind = r.map_kind;
+        map_ids_[r.map_uid] = upsert_map(c, m);
+        inserter.insert(id_, std::nullopt, map_ids_[r.map_uid], r);
+      }
+      for (const auto& r : random_records(5, 4, 200))
+        inserter.insert(other_, std::nullopt, std::nullopt, r);
+    });
+  }
+  std::vector<TrialRecord> where(const std::function<bool(const TrialRecord&)>& keep) const {
+    std::vector<TrialRecord> out;
+    for (const auto& r : records_)
+      if (keep(r)) out.push_back(r);
+    return out;
+  }
+  json sql(const TrialFilter& f = {}) {
+    return db_->read([&](Connection& c) { return experiment_summary(c, id_, f); });
+  }
+  TempDir dir_;
+  std::unique_ptr<Database> db_;
+  std::vector<TrialRecord> records_;
+  std::map<std::string, int64_t> map_ids_;
+  int64_t id_ = 0, other_ = 0;
+};
+
+TEST_F(SummaryTest, SqlEqualsTheReferenceOnRandomRecords) {
+  const json expected = reference_summary(records_);
+  ASSERT_EQ(expected["trials"], 3000);
+  EXPECT_TRUE(same(sql(), expected));
+  // The reference is not trivially empty: every table has rows and means.
+  EXPECT_EQ(expected["success"].size(), 9u);
+  EXPECT_GT(expected["failures"].size(), 10u);
+  EXPECT_TRUE(expected["performance"][0]["backends"]["gcopter"]["duration_s"].is_number());
+}
+
+TEST_F(SummaryTest, FiltersNarrowToTheSameTrialsAsTheReference) {
+  TrialFilter maze;
+  maze.map_kind = "maze";
+  EXPECT_TRUE(
+      same(sql(maze), reference_summary(where([](auto& r) { return r.map_kind == "maze"; }))));
+  TrialFilter pair;
+  pair.frontend = "jps";
+  pair.backend = "altro";
+  EXPECT_TRUE(same(sql(pair), reference_summary(where([](auto& r) {
+                     return r.frontend == "jps" && r.backend == "altro";
+                   }))));
+  TrialFilter one_map;
+  one_map.map_id = map_ids_.at("map-4");
+  EXPECT_TRUE(
+      same(sql(one_map), reference_summary(where([](auto& r) { return r.map_uid == "map-4"; }))));
+}
+
+TEST_F(SummaryTest, ResultRecordsWithoutADatabaseGiveTheSameSummary) {
+  EXPECT_TRUE(same(summarize_records(records_), reference_summary(records_)));
+}
+
+TEST(Summary, EmptyExperimentHasEmptyTables) {
+  TempDir dir;
+  Database db(dir.file("e.db"));
+  ExperimentRow e;
+  e.name = "empty";
+  const int64_t id = db.write([&](Connection& c) { return insert_experiment(c, e); });
+  const json s = db.read([&](Connection& c) { return experiment_summary(c, id); });
+  EXPECT_TRUE(same(s, reference_summary({})));
+  EXPECT_EQ(s["trials"], 0);
+}
+
+}  // namespace
+}  // namespace mpb::db
