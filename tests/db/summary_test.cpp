@@ -89,7 +89,8 @@ std::vector<TrialRecord> random_records(uint64_t seed, int maps, int trials) {
           r.*std::get<OptReal TrialRecord::*>(f.member) =
               u(rng) < 0.9 ? std::optional<double>(1e3 * u(rng)) : std::nullopt;
     } else {
-      r.failure_stage = *r.frontend_success ? (u(rng) < 0.5 ? "backend" : "collision") : "frontend";
+      const char* late[] = {"backend", "collision", "flight"};  // flight: the simulator's check
+      r.failure_stage = *r.frontend_success ? late[rng() % 3] : "frontend";
       r.failure_reason = reasons[rng() % 5];
     }
     out.push_back(std::move(r));
@@ -145,6 +146,19 @@ TEST_F(SummaryTest, SqlEqualsTheReferenceOnRandomRecords) {
   EXPECT_EQ(expected["success"].size(), 9u);
   EXPECT_GT(expected["failures"].size(), 10u);
   EXPECT_TRUE(expected["performance"][0]["backends"]["gcopter"]["duration_s"].is_number());
+}
+
+TEST_F(SummaryTest, TableTwoCarriesThePapersColumnsAndFlightFailures) {
+  const json s = sql();
+  // The paper's Table II columns by their definitions (docs/simulator.md): trajectory time,
+  // jerk integral, time-mean tracking error, and RPM^3 as the integral of the rotor speeds cubed.
+  const json& cell = s["performance"][0]["backends"]["gcopter"];
+  for (const char* key : {"total_ms", "duration_s", "jerk_integral", "tracking_error_m",
+                          "rotor_cubed_integral", "rpm3_mean"})
+    EXPECT_TRUE(cell[key].is_number()) << key;
+  bool flight = false;
+  for (const auto& f : s["failures"]) flight |= f["stage"] == "flight";
+  EXPECT_TRUE(flight);
 }
 
 TEST_F(SummaryTest, FiltersNarrowToTheSameTrialsAsTheReference) {

@@ -12,6 +12,7 @@
 #include "mpbench/db/stored_maps.hpp"
 #include "mpbench/db/tasks.hpp"
 #include "mpbench/db/trials.hpp"
+#include "mpbench/experiment/jsonl.hpp"
 #include "mpbench/experiment/spec.hpp"
 #include "mpbench/experiment/trial.hpp"
 #include "mpbench/server/api_error.hpp"

@@ -17,6 +17,7 @@
 #include "mpbench/frontend/registry.hpp"
 #include "mpbench/map/mpmap_io.hpp"
 #include "mpbench/map/voxel_map.hpp"
+#include "mpbench/sim/sim_settings.hpp"
 
 namespace {
 
@@ -152,7 +153,9 @@ class Fixture {
       r.frontend_params = resolved(mpb::frontend_params(r.frontend), r.frontend);
       r.backend_params = resolved(mpb::backend_params(r.backend), r.backend);
       r.robot = mpb::to_json(mpb::RobotLimits{});
-      r.sim_params = {{"rate_hz", 500}, {"fixture", true}};
+      // The simulator's default settings, as a real line records them.
+      r.sim_params = mpb::sim_options_to_json(mpb::SimOptions{});
+      r.sim_params["fixture"] = true;
       templates_.push_back(std::move(r));
     }
   }
