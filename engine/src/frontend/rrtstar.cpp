@@ -133,7 +133,7 @@ ParamSpecs RrtStarFrontEnd::param_specs() {
        {}},
       {"delay_cc", 1, 0, 1, "1: sort neighbours by cost before collision checks", true, {}},
       {"informed_share",
-       0.13,
+       0.0,
        0.0,
        1.0,
        "share of position samples drawn from the geodesic informed set (0: uniform only)",

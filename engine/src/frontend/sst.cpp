@@ -281,7 +281,7 @@ ParamSpecs SstFrontEnd::param_specs() {
       {"min_steps", 18, 1, 1000, "shortest control duration, in steps", true, {}},
       {"max_steps", 65, 1, 1000, "longest control duration, in steps", true, {}},
       {"informed_share",
-       0.61,
+       0.0,
        0.0,
        1.0,
        "share of position samples drawn from the geodesic informed set (0: uniform only)",
