@@ -10,6 +10,7 @@
 #include "mpbench/backend/altro.hpp"
 #include "mpbench/backend/altro_dynamics.hpp"
 #include "mpbench/backend/altro_reference.hpp"
+#include "mpbench/backend/altro_retiming.hpp"
 #include "mpbench/backend/registry.hpp"
 #include "mpbench/corridor/corridor.hpp"
 
@@ -178,7 +179,10 @@ Problem1 bend_problem() {
 
 TEST(AltroReference, GeometricPathGetsTrapezoidTimingAndItsPolytopes) {
   const Problem1 p = bend_problem();  // 14 m: T = 14 / 1.8 + 0.9 = 8.68 s -> 87 intervals
-  const auto ref = build_altro_reference(p.frontend, p.corridor, RobotLimits{}, {});
+  AltroHorizonOptions no_turn_limit;
+  no_turn_limit.turn_window = 0;
+  no_turn_limit.cruise_fraction = 0.6;
+  const auto ref = build_altro_reference(p.frontend, p.corridor, RobotLimits{}, no_turn_limit);
   ASSERT_TRUE(ref.ok()) << ref.error().message;
   EXPECT_EQ(ref->knots(), 88);
   EXPECT_FALSE(ref->has_velocity);
@@ -194,6 +198,37 @@ TEST(AltroReference, GeometricPathGetsTrapezoidTimingAndItsPolytopes) {
   }
   EXPECT_EQ(ref->polytope.front(), 0);
   EXPECT_EQ(ref->polytope.back(), 1);
+}
+
+// The turn-limited speed profile: the trapezoid on a straight path; at a 90 degree corner seen
+// over 1 m chords (curvature (pi / 2) / 1 m) at most sqrt(2 / (pi / 2)) = 1.128 m/s; speed
+// changes within a_max everywhere; time and arc length are inverse functions.
+TEST(AltroReference, PathTimingSlowsForTurnsWithinTheAccelerationLimit) {
+  const double vc = 1.8, a = 2.0;
+  const PathTiming straight({{0, 0, 1}, {10, 0, 1}}, vc, a, 1.0);
+  EXPECT_NEAR(straight.duration(), 10 / vc + vc / a, 1e-3);
+  EXPECT_NEAR(straight.arc_length_at(straight.duration() / 2), 5.0, 1e-3);
+  const std::vector<Eigen::Vector3d> bend = {{1, 1, 1.5}, {9, 1, 1.5}, {9, 7, 1.5}};
+  const PathTiming flat(bend, vc, a, 0.0), turning(bend, vc, a, 1.0);
+  EXPECT_NEAR(flat.duration(), 14 / vc + vc / a, 1e-3);
+  EXPECT_GT(turning.duration(), flat.duration() + 0.2);
+  const double corner_speed_limit = std::sqrt(a / (M_PI / 2));
+  const double h = 0.01;
+  const double at_corner = turning.time_at(8.0);
+  const double corner_speed =
+      (turning.arc_length_at(at_corner + h) - turning.arc_length_at(at_corner - h)) / (2 * h);
+  EXPECT_LT(corner_speed, corner_speed_limit + 0.01);
+  EXPECT_GT(corner_speed, 0.9 * corner_speed_limit);
+  // Mean speeds over 0.2 s windows (the table is linear in time within each 1 cm slice).
+  auto mean_speed = [&](double t) {
+    return (turning.arc_length_at(t + 0.1) - turning.arc_length_at(t - 0.1)) / 0.2;
+  };
+  for (double t = 0.1; t + 0.1 + h <= turning.duration(); t += h) {
+    EXPECT_LE(mean_speed(t), vc + 1e-6) << t;
+    EXPECT_LE(std::abs(mean_speed(t + h) - mean_speed(t)), a * h + 0.005) << t;
+  }
+  for (double s : {0.0, 2.5, 8.0, 13.9})
+    EXPECT_NEAR(turning.arc_length_at(turning.time_at(s)), s, 1e-9) << s;
 }
 
 // A rest-to-rest plan within both limits keeps its own clock, and sparse states (one per
@@ -276,10 +311,10 @@ TEST(Altro, StraightCorridorConvergesFeasibleAndArrives) {
   const double T = r.trajectory.duration();
   EXPECT_LT((r.trajectory.position(T) - p.frontend.path.back()).norm(), 0.1);
   EXPECT_LT(r.trajectory.velocity(T).norm(), 0.2);
-  // Geometric rule: 10 m at 0.6 v_max = 1.8 m/s plus 0.9 s to speed up and slow down.
-  EXPECT_NEAR(T, 10 / 1.8 + 1.8 / 2.0, 0.1 + 1e-9);
+  // Geometric rule: 10 m at 0.7 v_max = 2.1 m/s plus 1.05 s to speed up and slow down.
+  EXPECT_NEAR(T, 10 / 2.1 + 2.1 / 2.0, 0.1 + 1e-9);
   // It flies: halfway through it is near cruise speed along +x.
-  EXPECT_GT(r.trajectory.velocity(T / 2).x(), 1.2);
+  EXPECT_GT(r.trajectory.velocity(T / 2).x(), 1.4);
 }
 
 TEST(Altro, BendStaysInsideThePolytopesAtTheKnots) {
@@ -299,14 +334,16 @@ TEST(Altro, AugmentedLagrangianEnforcesTheCorridorAgainstTracking) {
   p.frontend.path = {{1, 1, 1.5}, {6, 1, 2.0}, {11, 1, 1.5}};
   p.corridor.path = p.frontend.path;
   p.corridor.polytopes = {box({0.5, 0.5, 1.0}, {11.5, 1.5, 1.7})};
-  AltroOptions weak;
+  AltroOptions tracking;  // follows the bulge closely enough to break the ceiling by > 0.1 m
+  tracking.weights.position = 1;
+  AltroOptions weak = tracking;
   weak.penalty.initial = 1e-4;  // constraints barely priced, never updated
   weak.max_outer_iterations = 1;
   const AltroSolution loose = AltroBackEnd{weak}.solve(p.request());
   EXPECT_GT(loose.result.max_violation, 0.1) << "the test needs an active corridor";
   EXPECT_NE(loose.result.status, BackEndStatus::solved);
 
-  const AltroSolution s = AltroBackEnd{AltroOptions{}}.solve(p.request());
+  const AltroSolution s = AltroBackEnd{tracking}.solve(p.request());
   ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
   EXPECT_LT(s.result.max_violation, 1e-3);
   expect_feasible_solution(p, s);
@@ -345,6 +382,33 @@ TEST(Altro, KinodynamicReferenceUsesItsDurationAndSpeedBoundHolds) {
   EXPECT_GT(top, 2.9) << "the speed bound should be active";
 }
 
+// With a turn window the retimed reference changes speed within a_max: a plan that jumps to
+// 3 m/s at once ramps up instead (and still ends at rest at the plan's end).
+TEST(AltroReference, RetimingSoftensAPlansSpeedStepToAMax) {
+  FrontEndResult plan;
+  plan.status = FrontEndStatus::solved;
+  for (int i = 0; i <= 30; ++i) {
+    const double t = 0.1 * i;
+    const double z = std::min(1.0 + 3.0 * t, 6.0);
+    plan.states.push_back(timed(t, {1, 1, z}, {0, 0, i > 0 && z < 6.0 ? 3.0 : 0.0}));
+  }
+  plan.duration_s = 3.0;
+  plan.path = {{1, 1, 1}, {1, 1, 6}};
+  Corridor corridor;
+  corridor.path = plan.path;
+  corridor.polytopes = {box({0.5, 0.5, 0.5}, {1.5, 1.5, 6.5})};
+  const RobotLimits limits;
+  const auto ref = build_altro_reference(plan, corridor, limits, {});
+  ASSERT_TRUE(ref.ok()) << ref.error().message;
+  double top = 0;
+  for (int k = 1; k < ref->knots(); ++k) {
+    EXPECT_LE((ref->v[k] - ref->v[k - 1]).norm(), limits.a_max * ref->dt + 0.05) << k;
+    top = std::max(top, ref->v[k].norm());
+  }
+  EXPECT_GT(top, 2.5);  // it still flies the plan's speed where it can
+  EXPECT_LT((ref->p.back() - Eigen::Vector3d(1, 1, 6)).norm(), 1e-9);
+}
+
 // An input step the rotors cannot follow: a plan that jumps to 3 m/s upwards immediately.
 TEST(Altro, ThrustBoundsHoldWhenTheReferenceAsksForMore) {
   Problem1 p;
@@ -360,6 +424,8 @@ TEST(Altro, ThrustBoundsHoldWhenTheReferenceAsksForMore) {
   p.corridor.polytopes = {box({0.5, 0.5, 0.5}, {1.5, 1.5, 6.5})};
   AltroOptions cheap_rates;  // thrust may change fast, so the bound is what stops it
   cheap_rates.weights.thrust_rate = 1e-6;
+  cheap_rates.horizon.turn_window = 0;  // keep the plan's step (the retiming would soften it)
+  cheap_rates.weights.velocity = 1;     // and track its velocity closely
   const AltroSolution s = AltroBackEnd{cheap_rates}.solve(p.request());
   ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
   expect_feasible_solution(p, s);
@@ -373,7 +439,9 @@ TEST(Altro, ThrustBoundsHoldWhenTheReferenceAsksForMore) {
 // acceleration is continuous across knots (no thrust steps).
 TEST(AltroTrajectory, IsTheFlownDynamicsBetweenKnots) {
   const Problem1 p = bend_problem();
-  const AltroSolution s = AltroBackEnd{AltroOptions{}}.solve(p.request());
+  AltroOptions fast_corner;  // the trapezoid's clock: takes the corner at speed, thrusts ramp fast
+  fast_corner.horizon.turn_window = 0;
+  const AltroSolution s = AltroBackEnd{fast_corner}.solve(p.request());
   ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
   const Trajectory& traj = s.result.trajectory;
   const QuadrotorParams P;
@@ -472,9 +540,9 @@ TEST(Altro, RegisteredByName) {
   const Problem1 p = straight_problem();
   const BackEndResult r = (*made)->optimize(p.request());
   EXPECT_EQ(r.status, BackEndStatus::solved) << r.reason;
-  // dt = 0.05 doubles the knots of the default spacing: 6.46 s -> 130 intervals.
-  EXPECT_NEAR(r.trajectory.duration(), 6.5, 1e-9);
-  EXPECT_EQ(r.trajectory.pieces(), 130);
+  // dt = 0.05 doubles the knots of the default spacing: 10 / 2.1 + 1.05 = 5.81 s -> 117.
+  EXPECT_NEAR(r.trajectory.duration(), 5.85, 1e-9);
+  EXPECT_EQ(r.trajectory.pieces(), 117);
   EXPECT_FALSE(make_backend("altro", {{"no_such_knob", 1}}).ok());
 }
 

@@ -27,6 +27,14 @@ ParamSpecs AltroBackEnd::param_specs() {
        "share of v_max at which geometric paths are timed",
        false,
        {}},
+      {"turn_window",
+       d.horizon.turn_window,
+       0,
+       10,
+       "m; geometric paths slow to sqrt(a_max / curvature) over turns measured on this scale "
+       "(0: no turn limit)",
+       false,
+       {}},
       {"smooth_geometric",
        d.horizon.smooth_geometric ? 1.0 : 0.0,
        0,
@@ -123,6 +131,7 @@ ParamSpecs AltroBackEnd::param_specs() {
 AltroBackEnd::AltroBackEnd(const ParamValues& v) {
   options_.horizon.dt = v.get("dt");
   options_.horizon.cruise_fraction = v.get("cruise_fraction");
+  options_.horizon.turn_window = v.get("turn_window");
   options_.substeps = v.get_int("substeps");
   options_.horizon.max_knots = v.get_int("max_knots");
   options_.horizon.smooth_geometric = v.get_int("smooth_geometric") != 0;

@@ -31,31 +31,6 @@ std::vector<double> cumulative_lengths(const std::vector<Eigen::Vector3d>& path)
   return cum;
 }
 
-// Trapezoidal arc-length profile: distance covered after time t of a rest-to-rest move of
-// length L at cruise speed vc and acceleration a, whose total time is `total`.
-double trapezoid(double t, double L, double vc, double a, double total) {
-  const double ta = vc / a;
-  if (2 * ta >= total) {  // triangular: never reaches vc
-    if (t <= total / 2) return 0.5 * a * t * t;
-    const double r = std::max(0.0, total - t);
-    return L - 0.5 * a * r * r;
-  }
-  if (t <= ta) return 0.5 * a * t * t;
-  if (t <= total - ta) return 0.5 * a * ta * ta + vc * (t - ta);
-  const double r = total - t;
-  return std::max(0.0, L - 0.5 * a * r * r);
-}
-
-// Time at which the trapezoidal profile has covered arc length s (bisection: it is monotone).
-double profile_time(double s, double L, double vc, double a, double total) {
-  double lo = 0, hi = total;
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (trapezoid(mid, L, vc, a, total) < s ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
 // The minimum-jerk spline (MINCO, s = 3), rest to rest, through points `spacing` apart in arc
 // length along the path, each reached when the timing `time_at(arc length)` says: a smooth
 // reference on the same clock as the trapezoid rule, without the polyline's corners. Through the
@@ -148,7 +123,7 @@ Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
       if (frontend.states[i].t < frontend.states[i - 1].t)
         return invalid_argument("altro: front-end states are not in time order");
     const PlanCurve plan(frontend.states);
-    const PlanRetiming retiming(plan, limits.v_max, limits.a_max);
+    const PlanRetiming retiming(plan, limits.v_max, limits.a_max, options.turn_window);
     const double horizon = retiming.duration();
     const double N = std::ceil(horizon / options.dt - 1e-9);
     if (N + 1 > options.max_knots)
@@ -174,8 +149,9 @@ Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
     const std::vector<double> cum = cumulative_lengths(path);
     const double L = cum.back();
     if (!(L > 1e-6)) return invalid_argument("altro: path has zero length (zero duration)");
-    const double vc = options.cruise_fraction * limits.v_max, a = limits.a_max;
-    const double T = L >= vc * vc / a ? L / vc + vc / a : 2 * std::sqrt(L / a);
+    const PathTiming timing(path, options.cruise_fraction * limits.v_max, limits.a_max,
+                            options.turn_window);
+    const double T = timing.duration();
     const int N = static_cast<int>(std::ceil(T / options.dt - 1e-9));
     if (N + 1 > options.max_knots)
       return invalid_argument("altro: horizon of " + std::to_string(N + 1) +
@@ -183,7 +159,7 @@ Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
     const double stretch = T / (N * options.dt);  // profile time per horizon time
     if (options.smooth_geometric) {
       const Trajectory spline = smoothed_path(path, cum, options.smoothing_spacing, [&](double s) {
-        return profile_time(s, L, vc, a, T) / stretch;
+        return timing.time_at(s) / stretch;
       });
       for (int k = 0; k <= N; ++k) {
         ref.p.push_back(spline.position(k * options.dt));
@@ -192,8 +168,7 @@ Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
       ref.has_velocity = true;
     } else {
       for (int k = 0; k <= N; ++k) {
-        const double s = trapezoid(k * options.dt * stretch, L, vc, a, T);
-        ref.p.push_back(at_arc_length(path, cum, s));
+        ref.p.push_back(at_arc_length(path, cum, timing.arc_length_at(k * options.dt * stretch)));
         ref.v.push_back(Eigen::Vector3d::Zero());
       }
     }

@@ -2,8 +2,85 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mpb {
+namespace {
+
+// Linear interpolation of y over increasing x at value v (clamped to the ends).
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double v) {
+  if (v <= x.front()) return y.front();
+  if (v >= x.back()) return y.back();
+  const size_t j = static_cast<size_t>(std::upper_bound(x.begin(), x.end(), v) - x.begin()) - 1;
+  const double f = x[j + 1] > x[j] ? (v - x[j]) / (x[j + 1] - x[j]) : 0.0;
+  return y[j] + f * (y[j + 1] - y[j]);
+}
+
+Eigen::Vector3d point_at(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& cum,
+                         double s) {
+  if (s <= 0) return path.front();
+  if (s >= cum.back()) return path.back();
+  const size_t i = static_cast<size_t>(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
+  const double seg = cum[i] - cum[i - 1];
+  const double f = seg > 0 ? (s - cum[i - 1]) / seg : 0.0;
+  return path[i - 1] + f * (path[i] - path[i - 1]);
+}
+
+// sqrt(a / kappa) at arc length s of a polyline, kappa its turning over `window` metres either
+// side (PathTiming's comment); +inf on a straight stretch.
+double turn_speed_limit(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& cum,
+                        double s, double window, double a) {
+  const double L = cum.back();
+  const Eigen::Vector3d p = point_at(path, cum, s);
+  const Eigen::Vector3d in = p - point_at(path, cum, std::max(0.0, s - window));
+  const Eigen::Vector3d out = point_at(path, cum, std::min(L, s + window)) - p;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (in.norm() < 1e-9 || out.norm() < 1e-9) return kInf;
+  const double kappa =
+      std::atan2(in.cross(out).norm(), in.dot(out)) / (0.5 * (in.norm() + out.norm()));
+  return kappa > 1e-9 ? std::sqrt(a / kappa) : kInf;
+}
+
+// Speeds along arc length (v[j] at s[j]) lowered until v^2 changes by at most 2 a ds per slice,
+// forwards and backwards: the fastest profile below v that accelerates and brakes within a.
+void limit_acceleration(const std::vector<double>& s, double a, std::vector<double>& v) {
+  for (size_t j = 1; j < v.size(); ++j)
+    v[j] = std::min(v[j], std::sqrt(v[j - 1] * v[j - 1] + 2 * a * (s[j] - s[j - 1])));
+  for (size_t j = v.size() - 1; j-- > 0;)
+    v[j] = std::min(v[j], std::sqrt(v[j + 1] * v[j + 1] + 2 * a * (s[j + 1] - s[j])));
+}
+
+}  // namespace
+
+PathTiming::PathTiming(const std::vector<Eigen::Vector3d>& path, double v_cruise, double a_max,
+                       double turn_window, double step) {
+  std::vector<double> cum(path.size(), 0.0);
+  for (size_t i = 1; i < path.size(); ++i) cum[i] = cum[i - 1] + (path[i] - path[i - 1]).norm();
+  const double L = cum.back();
+  const int M = std::max(1, static_cast<int>(std::ceil(L / step - 1e-9)));
+  s_.resize(M + 1);
+  std::vector<double> v(M + 1, v_cruise);
+  for (int j = 0; j <= M; ++j) {
+    s_[j] = L * j / M;
+    if (turn_window > 0)
+      v[j] = std::min(v[j], turn_speed_limit(path, cum, s_[j], turn_window, a_max));
+  }
+  // At rest at both ends; speed changes of at most a_max per metre (v^2 grows by 2 a ds).
+  v.front() = v.back() = 0;
+  limit_acceleration(s_, a_max, v);
+  const double ds = L / M;
+  // Each slice at constant acceleration between its end speeds takes 2 ds / (v_j + v_j+1).
+  t_.assign(M + 1, 0.0);
+  for (int j = 0; j < M; ++j) t_[j + 1] = t_[j] + 2 * ds / std::max(v[j] + v[j + 1], 1e-9);
+}
+
+double PathTiming::arc_length_at(double t) const {
+  return interpolate(t_, s_, t);
+}
+
+double PathTiming::time_at(double s) const {
+  return interpolate(s_, t_, s);
+}
 
 void PlanCurve::evaluate(double tau, Eigen::Vector3d& p, Eigen::Vector3d& v) const {
   const std::vector<TimedState>& S = *s_;
@@ -30,27 +107,31 @@ void PlanCurve::evaluate(double tau, Eigen::Vector3d& p, Eigen::Vector3d& v) con
       h;
 }
 
-PlanRetiming::PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, double step) {
+PlanRetiming::PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, double turn_window,
+                           double step) {
   const double T = plan.end() - plan.start();
   const int M = std::max(1, static_cast<int>(std::ceil(T / step - 1e-9)));
   std::vector<double> speed(M + 1), length(M + 1, 0.0);
-  Eigen::Vector3d p, v, prev = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> points(M + 1);
+  Eigen::Vector3d v;
   for (int j = 0; j <= M; ++j) {
     tau_.push_back(plan.start() + std::min(j * step, T));
-    plan.evaluate(tau_[j], p, v);
+    plan.evaluate(tau_[j], points[j], v);
     speed[j] = v.norm();
-    if (j > 0) length[j] = length[j - 1] + (p - prev).norm();
-    prev = p;
+    if (j > 0) length[j] = length[j - 1] + (points[j] - points[j - 1]).norm();
   }
   // Profile u and rate u / |v|; where the plan is (nearly) at rest its clock runs unchanged.
   constexpr double kRest = 1e-6;
   std::vector<double> u(M + 1);
-  rate_.resize(M + 1);
   for (int j = 0; j <= M; ++j) {
     const double left = std::max(0.0, length[M] - length[j]);
     u[j] = std::min({speed[j], v_max, std::sqrt(2 * a_brake * left)});
-    rate_[j] = speed[j] > kRest ? u[j] / speed[j] : 1.0;
+    if (turn_window > 0)
+      u[j] = std::min(u[j], turn_speed_limit(points, length, length[j], turn_window, a_brake));
   }
+  if (turn_window > 0) limit_acceleration(length, a_brake, u);
+  rate_.resize(M + 1);
+  for (int j = 0; j <= M; ++j) rate_[j] = speed[j] > kRest ? u[j] / speed[j] : 1.0;
   // Retimed clock: each plan-time slice takes its length over the mean profile speed (finite at
   // the end, where u falls to zero like the square root of the distance left).
   t_.assign(M + 1, 0.0);

@@ -14,9 +14,9 @@ namespace mpb {
 
 struct AltroCostWeights {
   double position = 0.1;            // 1/m^2 per knot (loose: the corridor keeps it safe)
-  double velocity = 1.0;            // s^2/m^2 per knot; only when the reference has velocities
+  double velocity = 0.01;           // s^2/m^2 per knot; only when the reference has velocities
   double attitude = 1.0;            // on 1 - |q . level|
-  double rate = 3.0;                // s^2/rad^2 on body rates (jerk ~ g |w_xy|)
+  double rate = 10.0;               // s^2/rad^2 on body rates (jerk ~ g |w_xy|)
   double thrust = 0.1;              // 1/N^2 on each rotor's deviation from hover
   double thrust_rate = 0.1;         // s^2/N^2 on each rotor's thrust rate
   double terminal_position = 1000;  // at the goal

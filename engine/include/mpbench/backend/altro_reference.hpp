@@ -16,8 +16,11 @@ namespace mpb {
 
 struct AltroHorizonOptions {
   double dt = 0.1;               // s; fixed knot spacing (paper)
-  double cruise_fraction = 0.6;  // geometric paths are flown at this share of v_max
-  int max_knots = 1000;          // longer horizons are rejected as invalid input
+  double cruise_fraction = 0.7;  // geometric paths are flown at this share of v_max (off turns)
+  // m; geometric paths slow down for turns measured over this much arc length (PathTiming,
+  // altro_retiming.hpp); 0: the plain trapezoid.
+  double turn_window = 0.5;
+  int max_knots = 1000;  // longer horizons are rejected as invalid input
   // Geometric paths: true gives the minimum-jerk spline through the waypoints on the trapezoid
   // clock (positions and velocities); false the polyline itself (positions only).
   bool smooth_geometric = false;   // measured: more jerk than the polyline (docs/altro.md)
@@ -36,14 +39,14 @@ struct AltroReference {
   double duration() const { return dt * (knots() - 1); }
 };
 
-// Geometric rule: cruise speed v_c = cruise_fraction * v_max reached and left at a_max, so
-// T = L / v_c + v_c / a_max (or 2 sqrt(L / a_max) when the path is too short to reach v_c); the
-// path is resampled along that trapezoidal arc-length profile, stretched to a whole number of
-// knots. Kinodynamic rule: the plan's states, interpolated by cubic Hermite in p and v, on the
-// plan's own clock slowed where the speed exceeds v_max and braking to rest at a_max over its
-// end (altro_retiming.hpp); T is that retimed duration (the plan's duration_s when it already
-// keeps both limits).
-// Errors (invalid_argument) name the bad input: empty corridor, NaN, zero duration, ...
+// Geometric rule: cruise speed v_c = cruise_fraction * v_max reached and left at a_max, slower in
+// turns (PathTiming); with no turns T = L / v_c + v_c / a_max (or 2 sqrt(L / a_max) when the path
+// is too short to reach v_c). The path is resampled along that arc-length profile, stretched to a
+// whole number of knots. Kinodynamic rule: the plan's states, interpolated by cubic Hermite in p
+// and v, on the plan's own clock slowed where the speed exceeds v_max and braking to rest at a_max
+// over its end (altro_retiming.hpp); T is that retimed duration (the plan's duration_s when it
+// already keeps both limits). Errors (invalid_argument) name the bad input: empty corridor, NaN,
+// zero duration, ...
 Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
                                              const Corridor& corridor, const RobotLimits& limits,
                                              const AltroHorizonOptions& options);

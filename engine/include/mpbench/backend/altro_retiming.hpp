@@ -1,9 +1,11 @@
 #pragma once
-// The time a kinodynamic plan gives ALTRO, made flyable. Front-end plans (MPL, SST, Dispersion)
-// bound each velocity component, not the speed, and stop anywhere in the goal region at full
-// speed (MPL's end at 3-4.4 m/s); ALTRO flies a fixed horizon that must end at rest at the plan's
-// end with |v| <= v_max. A retiming keeps the plan's path and slows its clock where needed: with
-// tau the plan's time and t ALTRO's, dtau/dt = u / |v(tau)| for the speed profile
+// The clock of ALTRO's reference. Geometric paths (PathTiming): a speed profile along the path.
+// Kinodynamic plans (PlanRetiming): the time a kinodynamic plan gives ALTRO, made flyable.
+// Front-end plans (MPL, SST, Dispersion) bound each velocity component, not the speed, and stop
+// anywhere in the goal region at full speed (MPL's end at 3-4.4 m/s); ALTRO flies a fixed horizon
+// that must end at rest at the plan's end with |v| <= v_max. A retiming keeps the plan's path and
+// slows its clock where needed: with tau the plan's time and t ALTRO's, dtau/dt = u / |v(tau)| for
+// the speed profile
 //   u(tau) = min(|v(tau)|, v_max, sqrt(2 a_brake s_left(tau))),
 // s_left the arc length still to go. Where the plan is within both limits time is unchanged; at
 // the end the reference brakes to rest at a_brake along the plan's own path (no overshoot out of
@@ -30,10 +32,37 @@ class PlanCurve {
   const std::vector<TimedState>* s_;
 };
 
+// Speed profile of a geometric path, tabulated on arc length: the fastest one that starts and ends
+// at rest, never exceeds v_cruise, changes speed at no more than a_max per metre travelled
+// (v dv/ds <= a_max), and takes turns at v <= sqrt(a_max / kappa), kappa the path's turning
+// measured over `turn_window` metres: the angle between the chords from s - w to s and from s to
+// s + w, over their mean length. Why a window: grid paths zigzag in 0.1 m steps that the flight
+// cuts, so vertex angles say nothing about the turn the vehicle flies; a metre-scale chord sees
+// the corner itself (90 degrees over 1 m: 1.13 m/s at 2 m/s^2). ALTRO has no time allocation,
+// and a reference that enters a tight turn at cruise speed forces the turn's jerk (~ v^5) into a
+// fixed time; slowing down there is what a time allocation would do. turn_window = 0: no turn
+// limit, the trapezoid T = L / v_c + v_c / a_max.
+class PathTiming {
+ public:
+  PathTiming(const std::vector<Eigen::Vector3d>& path, double v_cruise, double a_max,
+             double turn_window, double step = 0.01);
+  double duration() const { return t_.back(); }
+  double length() const { return s_.back(); }
+  // Arc length reached at time t (clamped), and the time at which arc length s is reached.
+  double arc_length_at(double t) const;
+  double time_at(double s) const;
+
+ private:
+  std::vector<double> s_, t_;
+};
+
 class PlanRetiming {
  public:
-  // Tabulates the retiming on a grid of plan time `step` (s).
-  PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, double step = 0.01);
+  // Tabulates the retiming on a grid of plan time `step` (s). turn_window > 0 also caps u at
+  // PathTiming's turn limit sqrt(a_brake / kappa) and then keeps u's changes within a_brake
+  // (the plan's own acceleration steps, up to sqrt(3) a_max for per-axis bounds, are softened).
+  PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, double turn_window = 0,
+               double step = 0.01);
   double duration() const { return t_.back(); }  // the retimed horizon (s)
   // Plan time and its rate dtau/dt at retimed time t (clamped to [0, duration()]).
   void lookup(double t, double& tau, double& rate) const;
