@@ -27,9 +27,15 @@ export function experimentPlots({ id, go, spec, errorNode }) {
   let inFlight = null;
   let again = null; // a load asked for while one runs: the latest wins
   let drawn = false;
+  let lastLoadMs = 0; // how long the last load took (the server's aggregates, then drawing)
+  let lastLoadEnd = -Infinity;
+  let refreshTimer = null;
 
   async function run(view, options) {
+    const t0 = performance.now();
     await Promise.all(sections.map((s) => s.load(view, options)));
+    lastLoadEnd = performance.now();
+    lastLoadMs = lastLoadEnd - t0;
     if (!drawn) {
       drawn = true;
       performance.mark('mpbench:drawn:experiment-plots');
@@ -56,14 +62,32 @@ export function experimentPlots({ id, go, spec, errorNode }) {
     return inFlight;
   }
 
+  // New trials: a load with fresh aggregates, at most one per five times the last load took
+  // (a 1,000,000-trial experiment's cold aggregates take seconds of server CPU, so the plots
+  // then refresh every half minute or so rather than with every 2 s progress refresh, and a
+  // small experiment's every time); `final` (the experiment ended) refreshes at once.
+  function refresh(view, { final = false } = {}) {
+    clearTimeout(refreshTimer);
+    refreshTimer = null;
+    const wait = lastLoadEnd + 5 * lastLoadMs - performance.now();
+    if (final || wait <= 0) return load(view, { force: true });
+    refreshTimer = setTimeout(() => {
+      refreshTimer = null;
+      load(view, { force: true });
+    }, wait);
+    return inFlight ?? Promise.resolve();
+  }
+
   return {
     el,
+    refresh,
     // Asks for the aggregates that need no spec while the page's tables load; load() draws them.
     prefetch(view) {
       for (const s of sections) s.prefetch?.(view);
     },
     load,
     unmount() {
+      clearTimeout(refreshTimer);
       for (const s of sections) s.unmount();
     },
   };

@@ -264,7 +264,8 @@ export function mount(root, initialView) {
       refreshTimer = null;
       await load({ withExperiment });
       moreTrials();
-      plots.load(view, { force: true }); // new trials: new aggregates, drawn in place
+      // New trials: new aggregates, drawn in place (throttled by their cost; at once at the end).
+      plots.refresh(view, { final: ['done', 'failed', 'cancelled'].includes(experiment?.status) });
     }, 2000);
   };
   const closeEvents = subscribeEvents({
