@@ -48,6 +48,7 @@ nlohmann::json to_json(const QuantileSketch& s) {
 namespace {
 
 struct PairValues {
+  int64_t first_id = 0;  // the pair's first trial: groups are listed in that order
   std::string frontend, backend;
   int64_t trials = 0, successes = 0;
   std::vector<double> ok, failed;  // the successful and the failed trials' values
@@ -57,25 +58,31 @@ struct PairValues {
 
 nlohmann::json metric_distribution(Connection& c, int64_t experiment_id, const TrialFilter& f,
                                    const PlotMetric& metric) {
-  Statement st(c, "SELECT frontend, backend, success, " + metric.sql + " FROM trials" +
-                      trial_filter_where() + " ORDER BY id");
+  // No ORDER BY: every column read is in the summary's covering index, so SQLite scans that
+  // (in index order) and never touches the rows; the groups are ordered by first id after.
+  Statement st(c, "SELECT id, frontend, backend, success, " + metric.sql + " FROM trials" +
+                      trial_filter_where(f));
   bind_trial_filter(st, experiment_id, f);
 
   std::vector<PairValues> pairs;  // in order of first appearance
   std::map<std::pair<std::string, std::string>, size_t> index;
   while (st.step()) {
-    auto key = std::make_pair(st.text(0), st.text(1));
+    const int64_t id = st.int64(0);
+    auto key = std::make_pair(st.text(1), st.text(2));
     auto [it, fresh] = index.emplace(key, pairs.size());
-    if (fresh) pairs.push_back({key.first, key.second, 0, 0, {}, {}});
+    if (fresh) pairs.push_back({id, key.first, key.second, 0, 0, {}, {}});
     PairValues& p = pairs[it->second];
-    const bool success = st.int64(2) != 0;
+    p.first_id = std::min(p.first_id, id);
+    const bool success = st.int64(3) != 0;
     ++p.trials;
     p.successes += success ? 1 : 0;
-    if (st.is_null(3)) continue;
-    const double v = st.real(3);
+    if (st.is_null(4)) continue;
+    const double v = st.real(4);
     if (std::isfinite(v)) (success ? p.ok : p.failed).push_back(v);
   }
 
+  std::sort(pairs.begin(), pairs.end(),
+            [](const PairValues& a, const PairValues& b) { return a.first_id < b.first_id; });
   nlohmann::json groups = nlohmann::json::array();
   for (auto& p : pairs)
     groups.push_back({{"frontend", p.frontend},

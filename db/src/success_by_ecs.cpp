@@ -69,7 +69,7 @@ nlohmann::json success_by_ecs(Connection& c, int64_t experiment_id, const TrialF
   Statement st(c,
                "SELECT map_uid, map_kind, frontend, backend, ecs_density, ecs_clutter, "
                "ecs_structure, success, frontend_success FROM trials" +
-                   trial_filter_where() + " ORDER BY id");
+                   trial_filter_where(f) + " ORDER BY id");
   bind_trial_filter(st, experiment_id, f);
 
   Names kinds, frontends, pairs;

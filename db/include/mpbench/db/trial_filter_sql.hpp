@@ -1,7 +1,10 @@
 #pragma once
 // A TrialFilter (trials.hpp) as SQL for aggregate queries over one experiment's trials: map
-// kind, front-end, back-end, success and map id; paging (after, limit, offset) is ignored.
-// Parameters ?1..?6, so a query can add its own from ?7 on.
+// kind, front-end, back-end and success; map id and paging (after, limit, offset) are ignored.
+// Only the conditions that are set are in the SQL, as equalities, so SQLite can range-scan
+// the summary's covering index trials(experiment_id, map_kind, frontend, backend, success, ...)
+// (trial_schema.cpp) instead of reading the rows. Parameters ?1..?5, so a query can add its
+// own from ?6 on.
 #include <cstdint>
 #include <string>
 
@@ -10,8 +13,8 @@
 
 namespace mpb::db {
 
-// " WHERE experiment_id = ?1 AND ..." over the trials table (unaliased).
-const std::string& trial_filter_where();
+// " WHERE experiment_id = ?1 AND map_kind = ?2 ..." over the trials table (unaliased).
+std::string trial_filter_where(const TrialFilter& f);
 void bind_trial_filter(Statement& st, int64_t experiment_id, const TrialFilter& f);
 
 }  // namespace mpb::db
