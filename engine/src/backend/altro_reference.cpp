@@ -14,17 +14,6 @@ bool finite(const Eigen::Vector3d& p) {
   return p.allFinite();
 }
 
-// Point at arc length s along a polyline with cumulative lengths `cum`.
-Eigen::Vector3d at_arc_length(const std::vector<Eigen::Vector3d>& path,
-                              const std::vector<double>& cum, double s) {
-  if (s <= 0) return path.front();
-  if (s >= cum.back()) return path.back();
-  const size_t i = static_cast<size_t>(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
-  const double seg = cum[i] - cum[i - 1];
-  const double f = seg > 0 ? (s - cum[i - 1]) / seg : 0.0;
-  return path[i - 1] + f * (path[i] - path[i - 1]);
-}
-
 std::vector<double> cumulative_lengths(const std::vector<Eigen::Vector3d>& path) {
   std::vector<double> cum(path.size(), 0.0);
   for (size_t i = 1; i < path.size(); ++i) cum[i] = cum[i - 1] + (path[i] - path[i - 1]).norm();
@@ -52,7 +41,7 @@ Trajectory smoothed_path(const std::vector<Eigen::Vector3d>& path, const std::ve
     const double t = time_at(s);
     T[i - 1] = std::max(t - previous, 1e-3);
     previous = t;
-    if (i < pieces) q.col(i - 1) = at_arc_length(path, cum, s);
+    if (i < pieces) q.col(i - 1) = point_at_arc_length(path, cum, s);
   }
   MinJerkSpline spline;
   spline.reset(head, tail, pieces);
@@ -168,7 +157,8 @@ Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
       ref.has_velocity = true;
     } else {
       for (int k = 0; k <= N; ++k) {
-        ref.p.push_back(at_arc_length(path, cum, timing.arc_length_at(k * options.dt * stretch)));
+        ref.p.push_back(
+            point_at_arc_length(path, cum, timing.arc_length_at(k * options.dt * stretch)));
         ref.v.push_back(Eigen::Vector3d::Zero());
       }
     }

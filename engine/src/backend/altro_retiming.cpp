@@ -16,24 +16,14 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
   return y[j] + f * (y[j + 1] - y[j]);
 }
 
-Eigen::Vector3d point_at(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& cum,
-                         double s) {
-  if (s <= 0) return path.front();
-  if (s >= cum.back()) return path.back();
-  const size_t i = static_cast<size_t>(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
-  const double seg = cum[i] - cum[i - 1];
-  const double f = seg > 0 ? (s - cum[i - 1]) / seg : 0.0;
-  return path[i - 1] + f * (path[i] - path[i - 1]);
-}
-
 // sqrt(a / kappa) at arc length s of a polyline, kappa its turning over `window` metres either
 // side (PathTiming's comment); +inf on a straight stretch.
 double turn_speed_limit(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& cum,
                         double s, double window, double a) {
   const double L = cum.back();
-  const Eigen::Vector3d p = point_at(path, cum, s);
-  const Eigen::Vector3d in = p - point_at(path, cum, std::max(0.0, s - window));
-  const Eigen::Vector3d out = point_at(path, cum, std::min(L, s + window)) - p;
+  const Eigen::Vector3d p = point_at_arc_length(path, cum, s);
+  const Eigen::Vector3d in = p - point_at_arc_length(path, cum, std::max(0.0, s - window));
+  const Eigen::Vector3d out = point_at_arc_length(path, cum, std::min(L, s + window)) - p;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   if (in.norm() < 1e-9 || out.norm() < 1e-9) return kInf;
   const double kappa =
@@ -51,6 +41,16 @@ void limit_acceleration(const std::vector<double>& s, double a, std::vector<doub
 }
 
 }  // namespace
+
+Eigen::Vector3d point_at_arc_length(const std::vector<Eigen::Vector3d>& path,
+                                    const std::vector<double>& cum, double s) {
+  if (s <= 0) return path.front();
+  if (s >= cum.back()) return path.back();
+  const size_t i = static_cast<size_t>(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
+  const double seg = cum[i] - cum[i - 1];
+  const double f = seg > 0 ? (s - cum[i - 1]) / seg : 0.0;
+  return path[i - 1] + f * (path[i] - path[i - 1]);
+}
 
 PathTiming::PathTiming(const std::vector<Eigen::Vector3d>& path, double v_cruise, double a_max,
                        double turn_window, double step) {

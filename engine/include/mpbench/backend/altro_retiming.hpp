@@ -32,6 +32,11 @@ class PlanCurve {
   const std::vector<TimedState>* s_;
 };
 
+// The point at arc length s along a polyline whose cumulative segment lengths are `cum`
+// (clamped to its ends).
+Eigen::Vector3d point_at_arc_length(const std::vector<Eigen::Vector3d>& path,
+                                    const std::vector<double>& cum, double s);
+
 // Speed profile of a geometric path, tabulated on arc length: the fastest one that starts and ends
 // at rest, never exceeds v_cruise, changes speed at no more than a_max per metre travelled
 // (v dv/ds <= a_max), and takes turns at v <= sqrt(a_max / kappa), kappa the path's turning
