@@ -82,6 +82,7 @@ TEST(Simulator, TracksARestToRestLineWithinTheCentimetreRange) {
       rest_to_rest_quintic(Eigen::Vector3d(1, 1, 2), Eigen::Vector3d(1, 0, 0), 10, 5);
   SimOptions options;
   options.settle_s = 1.0;
+  options.odometry_delay_s = 0;  // the latency-free stack first
   const SimResult r = simulate(line, QuadrotorParams{}, options);
   ASSERT_FALSE(r.diverged) << r.reason;
   // Measured 1.54 cm mean, 2.6 cm max: the paper's 1.3 to 3.6 cm. Most of it is the tracker's
@@ -99,6 +100,12 @@ TEST(Simulator, TracksARestToRestLineWithinTheCentimetreRange) {
   ideal.settle_s = 1.0;
   EXPECT_GT(r.mean_tracking_error_m,
             30 * simulate(line, QuadrotorParams{}, ideal).mean_tracking_error_m);
+  // The default 5 ms odometry latency adds up to v d = 1.9 cm along the path at the peak speed.
+  SimOptions latency = options;
+  latency.odometry_delay_s = SimOptions{}.odometry_delay_s;
+  const SimResult late = simulate(line, QuadrotorParams{}, latency);
+  EXPECT_GT(late.mean_tracking_error_m, 1.2 * r.mean_tracking_error_m);
+  EXPECT_LT(late.mean_tracking_error_m, r.mean_tracking_error_m + 3.75 * 0.005);
   // Speeding up costs energy: more than hovering for the same time.
   const SimResult hover = simulate(constant_position(Eigen::Vector3d(1, 1, 2), 6.0), {});
   EXPECT_GT(r.rotor_speed_cubed_integral, hover.rotor_speed_cubed_integral);
@@ -253,6 +260,7 @@ TEST(Simulator, DragMakesTheVehicleTrailAConstantVelocityCruise) {
   cruise.add_piece(6.0, coefficients);
   SimOptions still;
   still.random_initial_yaw = false;  // no heading change: the cruise alone
+  still.odometry_delay_s = 0;        // nor the latency's lead (tested below)
   still.yaw = YawMode::zero;
   SimOptions draggy = still;
   draggy.drag_coefficient = c;
@@ -265,6 +273,30 @@ TEST(Simulator, DragMakesTheVehicleTrailAConstantVelocityCruise) {
   EXPECT_NEAR(end.p.x() - end.p_ref.x(), -expected, 0.05 * expected);
   // Tilted into the drag: body z leans forward.
   EXPECT_GT((end.q * Eigen::Vector3d::UnitZ()).x(), 0.01);
+}
+
+TEST(Simulator, OdometryDelayMakesTheVehicleLeadAConstantVelocityCruiseByVTimesTheDelay) {
+  // The position loop compares the state of d ago, p(t) - v d, with the reference of now, so
+  // it settles where that looks right: the vehicle leads the reference by v d.
+  const double v = 3;
+  Trajectory::Coefficients coefficients = Trajectory::Coefficients::Zero(3, 2);
+  coefficients.col(0) = Eigen::Vector3d(0, 0, 2);
+  coefficients.col(1) = Eigen::Vector3d(v, 0, 0);
+  Trajectory cruise;
+  cruise.add_piece(6.0, coefficients);
+  SimOptions options;
+  options.random_initial_yaw = false;
+  options.yaw = YawMode::zero;
+  for (const double delay : {0.005, 0.02}) {
+    options.odometry_delay_s = delay;
+    const SimResult r = simulate(cruise, {}, options);
+    ASSERT_FALSE(r.diverged) << r.reason;
+    const SimSample& end = r.samples.back();
+    EXPECT_NEAR(end.p.x() - end.p_ref.x(), v * delay, 0.02 * v * delay) << delay;  // 1.5, 6 cm
+    EXPECT_NEAR(end.p.y() - end.p_ref.y(), 0, 1e-6);
+  }
+  options.odometry_delay_s = 0;
+  EXPECT_LT(simulate(cruise, {}, options).max_tracking_error_m, 1e-6);
 }
 
 TEST(Simulator, SamplesEveryStrideAndTheFinalState) {

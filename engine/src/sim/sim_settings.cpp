@@ -30,6 +30,10 @@ const NumberRow kRows[] = {
      "rev/min; speed giving max_thrust / 4, thrust saturates there (F250 max_rpm 17096)"},
     {"drag_coefficient", &SimOptions::drag_coefficient, 0, 100,
      "kg/s; linear drag on the body-horizontal velocity (kr_mav_control: 0)"},
+    {"odometry_delay_s", &SimOptions::odometry_delay_s, 0, 1,
+     "s; the position loop reads the state this long ago against the reference of now, rounded "
+     "to physics steps (the paper's ROS latency is unpublished; 5 ms is calibrated to its "
+     "tracking errors, 0 = none)"},
     {"position_noise_m", &SimOptions::position_noise_m, 0, 10,
      "m; std of seeded white noise on the odometry position (not in the paper: 0)"},
     {"velocity_noise_mps", &SimOptions::velocity_noise_mps, 0, 10,

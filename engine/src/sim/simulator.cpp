@@ -36,6 +36,7 @@ SimOptions SimOptions::ideal() {
   o.physics_rate_hz = 500;
   o.control_rate_hz = 500;
   o.motor_time_constant_s = 0;
+  o.odometry_delay_s = 0;
   o.min_rotor_speed_rpm = 0;
   o.max_rotor_speed_rpm = 2500 / kRpm;
   o.controller = ControllerStyle::lee;
@@ -145,6 +146,15 @@ SimResult simulate(const Trajectory& reference, const QuadrotorParams& given,
   ExternalLoads loads;
   loads.drag_coefficient = options.drag_coefficient;
   RotorLag rotors(options.motor_time_constant_s, dt);
+  // The last `delay` states, oldest next to be overwritten: step s writes slot s % size, so the
+  // state of step s - delay sits in slot (s + 1) % size (the initial state before the start).
+  const long delay = std::lround(options.odometry_delay_s / dt);
+  std::vector<QuadrotorState> history(delay > 0 ? static_cast<size_t>(delay + 1) : 0, x);
+  auto delayed = [&](long step) -> const QuadrotorState& {
+    if (delay == 0) return x;
+    history[static_cast<size_t>(step % (delay + 1))] = x;
+    return history[static_cast<size_t>((step + 1) % (delay + 1))];
+  };
   AttitudeCommand held = controller.position_loop(odometry.measure(x), ref);
   rotors.reset(speed_command(controller.attitude_loop(x, held)));
 
@@ -177,9 +187,10 @@ SimResult simulate(const Trajectory& reference, const QuadrotorParams& given,
   bool ok = measure(0);
   for (; ok && step < steps; ++step) {
     const double t = static_cast<double>(step) * dt;
+    const QuadrotorState& sensed = delayed(step);
     if (step % period == 0) {
       if (step > 0) ref = feed.at(t, static_cast<double>(period) * dt);
-      held = controller.position_loop(odometry.measure(x), ref);
+      held = controller.position_loop(odometry.measure(sensed), ref);
     }
     const Eigen::Vector4d command = speed_command(controller.attitude_loop(x, held));
     saturated_steps += clipped;

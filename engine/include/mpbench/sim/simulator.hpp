@@ -52,6 +52,14 @@ struct SimOptions {
   double max_rotor_speed_rpm = 17096;
   // Linear drag on the body-horizontal velocity, kg/s (Quadrotor.cpp; 0 in both parameter sets).
   double drag_coefficient = 0;
+  // Odometry latency: the position loop reads the state of this long ago (rounded to whole
+  // physics steps) against the reference of now, as kr_trackers' PolyTracker does when it
+  // evaluates the trajectory at ros::Time::now() on an odometry message that took time to
+  // arrive (and as a ROS simulator stepping behind the wall clock does). The paper's stack runs
+  // over ROS; its latency is not published. 5 ms is calibrated: it puts the default sweep's
+  // GCOPTER tracking errors at the paper's 2.0-2.1 cm (docs/simulator.md, "The default sweep");
+  // 0 is a latency-free stack.
+  double odometry_delay_s = 0.005;
   // Beyond the paper: odometry noise (standard deviations per axis) and wind gusts.
   double position_noise_m = 0;
   double velocity_noise_mps = 0;
@@ -134,7 +142,8 @@ struct SimResult {
 // odometry (with noise, if any) and the reference; the attitude loop turns the held command
 // into rotor speed commands (inverse mixer, clipped to the rotor speed range); the rotors
 // lag toward them; RK4 integrates the body with the rotor thrusts k w^2 at each stage, the gust
-// force and the drag. Deterministic for a seed; allocates only the sample vector.
+// force and the drag. Deterministic for a seed; allocates only the sample vector (and, with an
+// odometry delay, the delay's states).
 SimResult simulate(const Trajectory& reference, const QuadrotorParams& params,
                    const SimOptions& options = {});
 
