@@ -23,7 +23,8 @@ CREATE TABLE enums (name VARCHAR(512), value INTEGER, description TEXT,
 CREATE TABLE runs (id INTEGER PRIMARY KEY AUTOINCREMENT, experimentid INTEGER, plannerid INTEGER,
   time REAL, solved BOOLEAN, frontend_solved BOOLEAN, collision BOOLEAN,
   frontend_time REAL, corridor_time REAL, backend_time REAL, trajectory_duration REAL,
-  jerk_integral REAL, tracking_error REAL, rpm3_mean REAL, path_length REAL,
+  jerk_integral REAL, tracking_error REAL, rpm3_mean REAL, rotor_cubed_integral REAL,
+  max_tracking_error REAL, path_length REAL,
   frontend_expansions INTEGER, backend_iterations INTEGER, polytopes INTEGER,
   map_index INTEGER, problem_index INTEGER, seed INTEGER, failure_stage ENUM,
   FOREIGN KEY (experimentid) REFERENCES experiments(id) ON DELETE CASCADE,
@@ -81,13 +82,15 @@ OmplExportCounts export_ompl(Connection& src, int64_t experiment_id, const std::
                        "INSERT INTO runs (experimentid, plannerid, time, solved, frontend_solved, "
                        "collision, frontend_time, corridor_time, backend_time, "
                        "trajectory_duration, jerk_integral, tracking_error, rpm3_mean, "
+                       "rotor_cubed_integral, max_tracking_error, "
                        "path_length, frontend_expansions, backend_iterations, polytopes, "
                        "map_index, problem_index, seed, failure_stage) "
-                       "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+                       "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   Statement trials(src,
                    "SELECT map_kind, frontend, backend, frontend_ms, corridor_ms, backend_ms, "
                    "success, frontend_success, collision, duration_s, jerk_integral, "
-                   "tracking_error_m, rpm3_mean, frontend_length_m, frontend_expansions, "
+                   "tracking_error_m, rpm3_mean, rotor_cubed_integral, max_tracking_error_m, "
+                   "frontend_length_m, frontend_expansions, "
                    "backend_iterations, polytopes, map_index, problem_index, seed, "
                    "COALESCE(failure_stage, '') FROM trials WHERE experiment_id = ? ORDER BY id");
   trials.bind(1, experiment_id);
@@ -125,10 +128,10 @@ OmplExportCounts export_ompl(Connection& src, int64_t experiment_id, const std::
       return v;
     };
     insert_run.bind(7, seconds(3)).bind(8, seconds(4)).bind(9, seconds(5));
-    for (int k = 0; k < 4; ++k) insert_run.bind(10 + k, trials.opt_real(9 + k));
-    insert_run.bind(14, trials.opt_real(13));
-    for (int k = 0; k < 6; ++k) insert_run.bind(15 + k, trials.opt_int64(14 + k));
-    insert_run.bind(21, stage_enum(trials.text(20)));
+    for (int k = 0; k < 6; ++k) insert_run.bind(10 + k, trials.opt_real(9 + k));
+    insert_run.bind(16, trials.opt_real(15));
+    for (int k = 0; k < 6; ++k) insert_run.bind(17 + k, trials.opt_int64(16 + k));
+    insert_run.bind(23, stage_enum(trials.text(22)));
     insert_run.run();
     ++counts.runs;
     ++runs_of[{eit->second, pit->second}];

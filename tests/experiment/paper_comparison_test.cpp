@@ -37,7 +37,8 @@ nlohmann::json summary_with(double fe, double gcopter, double altro, int runs) {
                        {"duration_s", 9.0},
                        {"jerk_integral", 4.0},
                        {"tracking_error_m", 0.021},
-                       {"rpm3_mean", 7.5e10}};
+                       {"rotor_cubed_integral", 7.5e10},
+                       {"rpm3_mean", 0.75e10}};  // the per-second mean: not the paper's column
   nlohmann::json perf = {{"frontend", "jps"}, {"frontend_ms", 12.5}};
   perf["backends"] = {{"gcopter", gc}};
   nlohmann::json summary = nlohmann::json::object();

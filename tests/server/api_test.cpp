@@ -233,6 +233,23 @@ TEST_F(ApiTest, OmplExportOpensWithSqliteAndHasTheSchemaAndRows) {
   int64_t succeeded = 0;
   for (const auto& t : trials_) succeeded += t["success"].get<bool>();
   EXPECT_EQ(solved.int64(0), succeeded);
+  // The columns land where they belong: the paper's energy and the seed, summed both ways.
+  db::Statement sums(x,
+                     "SELECT TOTAL(rotor_cubed_integral), TOTAL(max_tracking_error), "
+                     "TOTAL(seed), TOTAL(problem_index) FROM runs");
+  sums.step();
+  double energy = 0, max_error = 0, seeds = 0, problems = 0;
+  for (const auto& t : trials_) {
+    if (t["rotor_cubed_integral"].is_number()) energy += t["rotor_cubed_integral"].get<double>();
+    if (t["max_tracking_error_m"].is_number()) max_error += t["max_tracking_error_m"].get<double>();
+    seeds += t["seed"].get<double>();
+    problems += t["problem_index"].get<double>();
+  }
+  EXPECT_GT(energy, 0);
+  EXPECT_NEAR(sums.real(0), energy, 1e-9 * energy);
+  EXPECT_NEAR(sums.real(1), max_error, 1e-9 * max_error + 1e-12);
+  EXPECT_NEAR(sums.real(2), seeds, 1e-9 * seeds);
+  EXPECT_EQ(sums.real(3), problems);
 }
 
 TEST_F(ApiTest, TrialWithArtifactsAndMapsWithVoxelsAndEcs) {

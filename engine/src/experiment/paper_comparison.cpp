@@ -126,7 +126,7 @@ PaperComparison compare_with_paper(const json& summary) {
       row.metrics.push_back(
           {"tracking_cm", be, number(bj, "tracking_error_m", 100), paper->tracking_cm, runs});
       row.metrics.push_back(
-          {"rpm3_1e10", be, number(bj, "rpm3_mean", 1e-10), paper->rpm3_1e10, runs});
+          {"rpm3_1e10", be, number(bj, "rotor_cubed_integral", 1e-10), paper->rpm3_1e10, runs});
     }
     out.performance.push_back(std::move(row));
   }
@@ -185,8 +185,8 @@ std::string to_markdown(const PaperComparison& c) {
      << "Cells: " << c.below << " below, " << c.consistent << " consistent, " << c.above
      << " above, " << c.no_data << " without data.\n\n";
   os << "### Table II: successful runs, ours / paper\n\n"
-     << "| front-end | fe ms | back-end | runs | total ms | traj s | jerk² | track cm | RPM³ ×1e10 "
-        "|\n|---|---|---|---|---|---|---|---|---|\n";
+     << "| front-end | fe ms | back-end | runs | total ms | traj s | jerk² ∫‖j‖²dt "
+        "| track cm (time mean) | RPM³ ∫Σω³dt ×1e10 |\n|---|---|---|---|---|---|---|---|---|\n";
   auto pair = [](const MetricComparison& m, const char* format) {
     return (m.ours ? fmt(format, *m.ours) : std::string("–")) + " / " + fmt(format, m.paper);
   };

@@ -63,6 +63,11 @@ test('Table II beside the paper: ours / paper in the paper units', () => {
   assert.equal(byKey['paper/jps/gcopter/runs'].value, 7);
   assert.equal(byKey['paper/jps/altro/total_ms'].text, '– / 115');
   assert.equal(paperMarksCaption(comparison), '1 below · 4 consistent · 1 above · 3 without data');
+  // The headers name the definition each column shows (docs/simulator.md).
+  const headers = model.header[0].map((h) => h.text);
+  assert.ok(headers.includes('Jerk² ∫‖j‖²dt'));
+  assert.ok(headers.includes('Track. cm, time mean'));
+  assert.ok(headers.includes('RPM³ ∫Σω³dt, rad/s, ×1e10'));
 });
 
 test('a real-map set from a stored scan becomes an experiment spec', () => {

@@ -66,10 +66,12 @@ const metricFormat = {
   rpm3_1e10: (v) => formatFixed(v, 2),
 };
 
+// The headers name the definitions (docs/simulator.md): jerk ∫‖j‖²dt per trajectory, the time
+// mean of the tracking error, ∫Σω³dt per trajectory with ω in rad/s.
 export function paperPerformanceModel(comparison) {
   const header = [[
     { text: 'Method' }, { text: 'Back-end' }, { text: 'Runs' }, { text: 'Front-end ms' },
-    { text: 'Total ms' }, { text: 'Traj. s' }, { text: 'Jerk²' }, { text: 'Track. cm' }, { text: 'RPM³ ×1e10' },
+    { text: 'Total ms' }, { text: 'Traj. s' }, { text: 'Jerk² ∫‖j‖²dt' }, { text: 'Track. cm, time mean' }, { text: 'RPM³ ∫Σω³dt, rad/s, ×1e10' },
   ]];
   const rows = [];
   for (const row of comparison?.performance ?? []) {
