@@ -1,0 +1,93 @@
+// The dashboard on a big database (issue 13's benchmark): the experiment page (Tables I and II,
+// failures, the first trials page) and the ECS page (the scatter of the experiment's maps) in real
+// headless Chromium, timed from navigation to the page's own 'mpbench:drawn:<page>' mark. Each
+// page is opened once on a fresh server (its aggregates computed: cold) and then reloaded five
+// times (server caches warm). Reported per load: the mark's time (wall) and Chromium's CPU time
+// (all its processes) from navigation to the mark, and the server's CPU time meanwhile; on a
+// loaded machine the CPU numbers are the fair ones.
+//
+//   node scripts/bench_pages.mjs DB [EXPERIMENT_ID]   (MPBENCH_BINARY=build/mpbench)
+//
+// Make the database with `mpbench fixture --db DB --maps 20000 --trials 1000000`.
+import { readdirSync, readFileSync } from 'node:fs';
+import { resolve } from 'node:path';
+import { launchBrowser } from '../tests/web/lib/browser.mjs';
+import { startServer } from '../tests/web/lib/server.mjs';
+
+const [db, idArg = '1'] = process.argv.slice(2);
+if (!db) {
+  console.error('usage: node scripts/bench_pages.mjs DB [EXPERIMENT_ID]');
+  process.exit(2);
+}
+const id = Number(idArg);
+const binary = resolve(process.env.MPBENCH_BINARY || 'build/mpbench');
+const ticks = 100; // USER_HZ on Linux
+const statOf = (pid) => readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ');
+const cpuOf = (pid) => {
+  const f = statOf(pid);
+  return (Number(f[11]) + Number(f[12])) / ticks; // utime + stime
+};
+// CPU seconds of every process below this one except the server's: Chromium's browser, GPU and
+// renderer processes.
+function browserCpu(serverPid) {
+  const parent = new Map();
+  for (const name of readdirSync('/proc')) {
+    if (!/^\d+$/.test(name)) continue;
+    try {
+      parent.set(Number(name), Number(statOf(name)[1]));
+    } catch {
+      // gone meanwhile
+    }
+  }
+  let total = 0;
+  for (const pid of parent.keys()) {
+    let p = pid;
+    while (p > 1 && p !== process.pid && p !== serverPid) p = parent.get(p) ?? 0;
+    if (p !== process.pid || pid === process.pid) continue;
+    try {
+      total += cpuOf(pid);
+    } catch {
+      // gone meanwhile
+    }
+  }
+  return total;
+}
+const load = () => readFileSync('/proc/loadavg', 'utf8').split(' ')[0];
+const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+
+const pages = [
+  ['experiment', `#/experiments/${id}`],
+  ['ecs', `#/ecs?experiment=${id}`],
+];
+
+const browser = await launchBrowser();
+try {
+  for (const [name, hash] of pages) {
+    // A fresh server per page: its first load pays the aggregates it needs.
+    const server = await startServer({ binary, db, log: `/tmp/mpbench-bench-pages-${name}.log` });
+    try {
+      const page = await browser.context.newPage();
+      const open = async (first) => {
+        const cpuBefore = browserCpu(server.pid), serverBefore = cpuOf(server.pid);
+        if (first) await page.goto(`${server.url}/${hash}`, { waitUntil: 'commit' });
+        else await page.reload({ waitUntil: 'commit' });
+        await page.waitForFunction((mark) => performance.getEntriesByName(mark).length > 0, `mpbench:drawn:${name}`, { timeout: 600_000 });
+        const drawn = await page.evaluate((mark) => performance.getEntriesByName(mark)[0].startTime, `mpbench:drawn:${name}`);
+        return { drawn, cpu: browserCpu(server.pid) - cpuBefore, server: cpuOf(server.pid) - serverBefore };
+      };
+      const first = await open(true);
+      console.log(`== ${name} page, first load on a fresh server: drawn at ${Math.round(first.drawn)} ms; Chromium CPU ${Math.round(1000 * first.cpu)} ms; server CPU ${Math.round(1000 * first.server)} ms; load ${load()}`);
+      const later = [];
+      for (let i = 0; i < 5; i++) later.push(await open(false));
+      const ms = (key, scale = 1) => later.map((t) => Math.round(scale * t[key]));
+      console.log(`   reloaded x5: drawn at ${ms('drawn').join(', ')} ms (median ${Math.round(median(later.map((t) => t.drawn)))}); ` +
+        `Chromium CPU ${ms('cpu', 1000).join(', ')} ms (median ${Math.round(1000 * median(later.map((t) => t.cpu)))}); ` +
+        `server CPU median ${Math.round(1000 * median(later.map((t) => t.server)))} ms; load ${load()}`);
+      await page.close();
+    } finally {
+      await server.stop();
+    }
+  }
+} finally {
+  await browser.close();
+}
