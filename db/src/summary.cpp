@@ -6,6 +6,7 @@
 
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/migrations.hpp"
+#include "mpbench/db/trial_filter_sql.hpp"
 
 namespace mpb::db {
 namespace {
@@ -19,17 +20,6 @@ std::vector<std::string> mean_fields() {
     if (f.role == FieldRole::mean && std::holds_alternative<OptReal TrialRecord::*>(f.member))
       out.emplace_back(f.name);
   return out;
-}
-
-// The filter of list_trials without paging: parameters ?1..?6.
-constexpr const char* kWhere =
-    " WHERE experiment_id = ?1 AND (?2 = '' OR map_kind = ?2) AND (?3 = '' OR frontend = ?3) "
-    "AND (?4 = '' OR backend = ?4) AND (?5 IS NULL OR success = ?5) "
-    "AND (?6 IS NULL OR map_id = ?6)";
-
-void bind_filter(Statement& st, int64_t experiment_id, const TrialFilter& f) {
-  st.bind(1, experiment_id).bind(2, f.map_kind).bind(3, f.frontend).bind(4, f.backend);
-  st.bind(5, f.success).bind(6, f.map_id);
 }
 
 // One row per (map kind, front-end, back-end): everything Tables I and II need.
@@ -58,10 +48,10 @@ std::vector<Group> groups(Connection& c, int64_t experiment_id, const TrialFilte
     sql += ", TOTAL(CASE WHEN success = 1 THEN " + m + " END), COUNT(CASE WHEN success = 1 THEN " +
            m + " END)";
   sql += " FROM trials";
-  sql += kWhere;
+  sql += trial_filter_where();
   sql += " GROUP BY map_kind, frontend, backend";
   Statement st(c, sql);
-  bind_filter(st, experiment_id, f);
+  bind_trial_filter(st, experiment_id, f);
   std::vector<Group> out;
   while (st.step()) {
     Group g;
@@ -90,10 +80,11 @@ json failures(Connection& c, int64_t experiment_id, const TrialFilter& f) {
       "CASE WHEN instr(failure_reason, ':') > 0 THEN substr(failure_reason, 1, "
       "instr(failure_reason, ':') - 1) ELSE failure_reason END";
   Statement st(c, "SELECT failure_stage, " + code +
-                      " AS reason, frontend, backend, COUNT(*) AS n " + "FROM trials" + kWhere +
-                      " AND success = 0 " + "GROUP BY failure_stage, reason, frontend, backend " +
+                      " AS reason, frontend, backend, COUNT(*) AS n " + "FROM trials" +
+                      trial_filter_where() + " AND success = 0 " +
+                      "GROUP BY failure_stage, reason, frontend, backend " +
                       "ORDER BY n DESC, failure_stage, reason, frontend, backend");
-  bind_filter(st, experiment_id, f);
+  bind_trial_filter(st, experiment_id, f);
   json rows = json::array();
   while (st.step())
     rows.push_back({{"stage", st.text(0)},

@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <map>
 #include <set>
 #include <thread>
 
 #include "db/temp_dir.hpp"
 #include "mpbench/db/database.hpp"
 #include "mpbench/db/experiments.hpp"
+#include "mpbench/db/maps.hpp"
 #include "mpbench/db/trials.hpp"
 
 namespace mpb::db {
@@ -73,6 +75,69 @@ TEST(TrialPages, KeysetPagesCoverEveryTrialOnceWhileTrialsAreInserted) {
   EXPECT_EQ(db.read([&](Connection& c) { return count_trials_matching(c, id, jps); }), kTrials / 2);
   EXPECT_EQ(db.read([&](Connection& c) { return count_trials_matching(c, id, TrialFilter{}); }),
             kTrials);
+}
+
+// The filtered totals (built from the filter's present terms only) equal a count of the trials
+// themselves for every combination of filters, including a map, success and after.
+TEST(TrialPages, FilteredTotalsCountTheFiltersTrials) {
+  TempDir dir;
+  Database db(dir.file("totals.db"));
+  ExperimentRow e, other;
+  e.name = "totals";
+  other.name = "other";
+  std::vector<std::pair<int64_t, TrialRecord>> stored;  // (id, record) of experiment e
+  std::map<std::string, int64_t> maps;
+  const int64_t id = db.write([&](Connection& c) {
+    const int64_t eid = insert_experiment(c, e), oid = insert_experiment(c, other);
+    TrialInserter inserter(c);
+    const char* uids[] = {"m0", "m1", "m2"};
+    for (const char* uid : uids) {
+      MapRow m;
+      m.uid = uid;
+      m.kind = "maze";
+      maps[uid] = upsert_map(c, m);
+    }
+    for (int k = 0; k < 240; ++k) {
+      TrialRecord r;
+      r.map_uid = uids[k % 3];
+      r.map_kind = k % 4 < 2 ? "maze" : "obstacle";
+      r.frontend = k % 5 < 2 ? "jps" : "rrtstar";
+      r.backend = k % 7 < 3 ? "gcopter" : "altro";
+      r.success = k % 3 == 1;
+      r.problem_index = k;
+      const auto tid = inserter.insert(eid, std::nullopt, maps[r.map_uid], r);
+      stored.emplace_back(*tid, r);
+      inserter.insert(oid, std::nullopt, maps[r.map_uid], r);  // must not be counted
+    }
+    return eid;
+  });
+  int combinations = 0;
+  for (const char* kind : {"", "maze"})
+    for (const char* fe : {"", "jps"})
+      for (const char* be : {"", "altro"})
+        for (int success = -1; success <= 1; ++success)
+          for (const char* map : {"", "m1"})
+            for (int64_t after : {int64_t{0}, stored[100].first}) {
+              TrialFilter f;
+              f.map_kind = kind;
+              f.frontend = fe;
+              f.backend = be;
+              if (success >= 0) f.success = success == 1;
+              if (*map) f.map_id = maps[map];
+              f.after = after;
+              int64_t expected = 0;
+              for (const auto& [tid, r] : stored)
+                expected += (f.map_kind.empty() || r.map_kind == f.map_kind) &&
+                            (f.frontend.empty() || r.frontend == f.frontend) &&
+                            (f.backend.empty() || r.backend == f.backend) &&
+                            (!f.success || r.success == *f.success) &&
+                            (!*map || r.map_uid == map) && tid > after;
+              EXPECT_EQ(db.read([&](Connection& c) { return count_trials_matching(c, id, f); }),
+                        expected)
+                  << kind << "/" << fe << "/" << be << "/" << success << "/" << map << "/" << after;
+              ++combinations;
+            }
+  EXPECT_EQ(combinations, 96);
 }
 
 }  // namespace
