@@ -1,6 +1,7 @@
 #include "mpbench/experiment/runner.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -125,7 +126,9 @@ std::string slurp(const std::filesystem::path& p) {
 // stored map, replayed with plan's --start, --goal and --seed, is the same record (apart from
 // wall-clock timings), success test included.
 TEST(PlanCli, GivesTheRunnersRecordForTheSameProblem) {
-  const auto dir = std::filesystem::temp_directory_path() / "mpbench_plan_vs_run";
+  // A directory of this process's own: worktrees run the same test at the same time.
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("mpbench_plan_vs_run_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto map_path = dir / "obstacle.mpmap";
   const std::string bin = MPBENCH_BINARY;
@@ -165,11 +168,13 @@ TEST(PlanCli, GivesTheRunnersRecordForTheSameProblem) {
     planned.erase("artifacts");
     EXPECT_EQ(without_timing(planned).dump(2), without_timing(line).dump(2)) << frontend;
   }
+  std::filesystem::remove_all(dir);
 }
 
 // The CLI: a bad spec exits non-zero with a message naming the key and writes nothing.
 TEST(RunCli, BadSpecExitsNonZeroAndWritesNothing) {
-  const auto dir = std::filesystem::temp_directory_path() / "mpbench_run_cli_test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("mpbench_run_cli_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto spec_path = dir / "bad.json", out = dir / "out.jsonl", err = dir / "err.txt";
   std::filesystem::remove(out);
@@ -182,6 +187,7 @@ TEST(RunCli, BadSpecExitsNonZeroAndWritesNothing) {
   std::ifstream in(err);
   std::string message((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(message.find("'problemz'"), std::string::npos) << message;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
