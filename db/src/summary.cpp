@@ -48,7 +48,7 @@ std::vector<Group> groups(Connection& c, int64_t experiment_id, const TrialFilte
     sql += ", TOTAL(CASE WHEN success = 1 THEN " + m + " END), COUNT(CASE WHEN success = 1 THEN " +
            m + " END)";
   sql += " FROM trials";
-  sql += trial_filter_where();
+  sql += trial_filter_where(f);
   sql += " GROUP BY map_kind, frontend, backend";
   Statement st(c, sql);
   bind_trial_filter(st, experiment_id, f);
@@ -81,7 +81,7 @@ json failures(Connection& c, int64_t experiment_id, const TrialFilter& f) {
       "instr(failure_reason, ':') - 1) ELSE failure_reason END";
   Statement st(c, "SELECT failure_stage, " + code +
                       " AS reason, frontend, backend, COUNT(*) AS n " + "FROM trials" +
-                      trial_filter_where() + " AND success = 0 " +
+                      trial_filter_where(f) + " AND success = 0 " +
                       "GROUP BY failure_stage, reason, frontend, backend " +
                       "ORDER BY n DESC, failure_stage, reason, frontend, backend");
   bind_trial_filter(st, experiment_id, f);

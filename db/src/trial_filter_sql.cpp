@@ -8,6 +8,7 @@ std::string trial_filter_where(const TrialFilter& f) {
   if (!f.frontend.empty()) where += " AND frontend = ?3";
   if (!f.backend.empty()) where += " AND backend = ?4";
   if (f.success) where += " AND success = ?5";
+  if (f.map_id) where += " AND map_id = ?6";
   return where;
 }
 
@@ -17,6 +18,7 @@ void bind_trial_filter(Statement& st, int64_t experiment_id, const TrialFilter& 
   if (!f.frontend.empty()) st.bind(3, f.frontend);
   if (!f.backend.empty()) st.bind(4, f.backend);
   if (f.success) st.bind(5, *f.success);
+  if (f.map_id) st.bind(6, *f.map_id);
 }
 
 }  // namespace mpb::db

@@ -1,8 +1,7 @@
 #include "mpbench/db/trials.hpp"
 
-#include <functional>
-
 #include "mpbench/db/compress.hpp"
+#include "mpbench/db/trial_filter_sql.hpp"
 #include "mpbench/db/trial_schema.hpp"
 
 namespace mpb::db {
@@ -193,25 +192,15 @@ int64_t count_trials_matching(Connection& c, int64_t experiment_id, const TrialF
     n.bind(1, experiment_id);
     return n.step() ? n.int64(0) : 0;
   }
-  // Only the filter's own conditions: a term like "(?2 = '' OR map_kind = ?2)" names a column
-  // whatever ?2 is, so no index covers the query and the count reads every row of the
-  // experiment (0.3 s for 1,000,000 trials); with present terms only, one covering index
-  // (trials_summary or trials_experiment_map_pairs) holds all the columns.
-  std::string sql = "SELECT COUNT(*) FROM trials WHERE experiment_id = ?";
-  std::vector<std::function<void(Statement&, int)>> binds;
-  auto term = [&](const char* condition, auto value) {
-    sql += condition;
-    binds.emplace_back([value](Statement& st, int i) { st.bind(i, value); });
-  };
-  if (!f.map_kind.empty()) term(" AND map_kind = ?", f.map_kind);
-  if (!f.frontend.empty()) term(" AND frontend = ?", f.frontend);
-  if (!f.backend.empty()) term(" AND backend = ?", f.backend);
-  if (f.success) term(" AND success = ?", *f.success);
-  if (f.map_id) term(" AND map_id = ?", *f.map_id);
-  if (f.after != 0) term(" AND id > ?", f.after);
+  // Only the filter's own conditions (trial_filter_sql.hpp): a term like "(?2 = '' OR map_kind =
+  // ?2)" names a column whatever ?2 is, so no index covers the query and the count reads every
+  // row of the experiment (0.3 s for 1,000,000 trials); with the present terms only, a covering
+  // index (trials_summary or trials_experiment_map_pairs) holds every column.
+  std::string sql = "SELECT COUNT(*) FROM trials" + trial_filter_where(f);
+  if (f.after != 0) sql += " AND id > ?7";
   Statement st(c, sql);
-  st.bind(1, experiment_id);
-  for (size_t k = 0; k < binds.size(); ++k) binds[k](st, static_cast<int>(k) + 2);
+  bind_trial_filter(st, experiment_id, f);
+  if (f.after != 0) st.bind(7, f.after);
   st.step();
   return st.int64(0);
 }

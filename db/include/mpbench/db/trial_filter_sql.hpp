@@ -1,10 +1,10 @@
 #pragma once
 // A TrialFilter (trials.hpp) as SQL for aggregate queries over one experiment's trials: map
-// kind, front-end, back-end and success; map id and paging (after, limit, offset) are ignored.
+// kind, front-end, back-end, success and map id; paging (after, limit, offset) is ignored.
 // Only the conditions that are set are in the SQL, as equalities, so SQLite can range-scan
 // the summary's covering index trials(experiment_id, map_kind, frontend, backend, success, ...)
-// (trial_schema.cpp) instead of reading the rows. Parameters ?1..?5, so a query can add its
-// own from ?6 on.
+// (trial_schema.cpp) instead of reading the rows (with a map id: trials_experiment_map_pairs).
+// Parameters ?1..?6, so a query can add its own from ?7 on.
 #include <cstdint>
 #include <string>
 
