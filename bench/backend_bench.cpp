@@ -4,7 +4,9 @@
 // (default 5) with MPB_BENCH_PROBLEMS problems each (default 4); every problem is solved once
 // and the median and 90th percentile of wall-clock and thread CPU time are reported as
 // counters (CPU time is the honest number on a shared, loaded machine), with success rates.
-// MPB_BENCH_PARAMS_<BACKEND> holds JSON parameters for one back-end.
+// MPB_BENCH_PARAMS_<BACKEND> holds JSON parameters for one back-end. Corridors keep the robot
+// radius from the raw map's cell boxes, as the trial builds them; BM_CorridorCentres builds them
+// from the inflated map's cell centres alone (the cost of the box clearance is the difference).
 //   ./build/bench/mpbench_backend_bench --benchmark_filter='Corridor|gcopter'
 #include <time.h>
 
@@ -38,8 +40,11 @@ double cpu_ms() {
   return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
+constexpr double kRobotRadius = 0.2;  // m, the experiment default
+
 struct Case {
   std::shared_ptr<VoxelMap> map;  // inflated planning map, shared by its problems
+  std::shared_ptr<VoxelMap> raw;  // the un-inflated map the corridor keeps the radius from
   Problem problem;
   FrontEndResult front;
   Corridor corridor;
@@ -58,15 +63,17 @@ const std::vector<Case>& cases(const std::string& kind) {
     const uint64_t seed = 2000 + static_cast<uint64_t>(m);
     auto env = generate_environment(kind, nlohmann::json::object(), seed);
     if (!env) continue;
-    auto map = std::make_shared<VoxelMap>(env->rasterize(0.1).inflated(0.3));
-    for (const Problem& p : sample_problems(*map, env->record, problems, seed)) {
+    auto raw = std::make_shared<VoxelMap>(env->rasterize(0.1));
+    auto map = std::make_shared<VoxelMap>(raw->inflated(0.3));
+    const BodyClearance fits{raw.get(), kRobotRadius + CorridorOptions{}.clearance_margin};
+    for (const Problem& p : sample_problems(*map, env->record, problems, seed, 14.0, fits)) {
       FrontEndRequest req;
       req.map = map.get();
       req.problem = p;
       req.budget.time_ms = 1e4;
-      Case c{map, p, (*jps)->plan(req), {}};
+      Case c{map, raw, p, (*jps)->plan(req), {}};
       if (!c.front.success()) continue;
-      auto corridor = build_corridor(*map, c.front.path);
+      auto corridor = build_corridor(*map, c.front.path, {}, {raw.get(), kRobotRadius});
       if (!corridor) continue;
       c.corridor = std::move(*corridor);
       out.push_back(std::move(c));
@@ -84,14 +91,16 @@ void report(benchmark::State& state, const std::vector<double>& wall,
   state.counters["problems"] = static_cast<double>(wall.size());
 }
 
-void BM_Corridor(benchmark::State& state, std::string kind) {
+void BM_Corridor(benchmark::State& state, std::string kind, bool body) {
   const auto& all = cases(kind);
   std::vector<double> wall, cpu, polytopes;
   for (auto _ : state) {
     for (const Case& c : all) {
       const double c0 = cpu_ms();
       Stopwatch clock;
-      auto corridor = build_corridor(*c.map, c.front.path);
+      auto corridor =
+          build_corridor(*c.map, c.front.path, {},
+                         body ? BodyClearance{c.raw.get(), kRobotRadius} : BodyClearance{});
       wall.push_back(clock.elapsed_ms());
       cpu.push_back(cpu_ms() - c0);
       polytopes.push_back(corridor ? static_cast<double>(corridor->polytopes.size()) : 0);
@@ -136,7 +145,10 @@ void BM_Backend(benchmark::State& state, std::string name, std::string kind) {
 
 const bool kRegistered = [] {
   for (const char* kind : {"maze", "obstacle"}) {
-    bench::register_problem_set(std::string("BM_Corridor/") + kind, BM_Corridor, std::string(kind));
+    bench::register_problem_set(std::string("BM_Corridor/") + kind, BM_Corridor, std::string(kind),
+                                true);
+    bench::register_problem_set(std::string("BM_CorridorCentres/") + kind, BM_Corridor,
+                                std::string(kind), false);
     for (const std::string& name : backend_names())
       bench::register_problem_set("BM_Backend/" + name + "/" + kind, BM_Backend, name,
                                   std::string(kind));

@@ -28,7 +28,7 @@ endfunction()
 mpbench_test_area(core DEPS mpbench_core)
 mpbench_test_area(map RUNS_CLI DEPS mpbench_map mpbench_octomap)  # octomap: tests write trees
 mpbench_test_area(frontend RUNS_CLI DEPS mpbench_frontend)
-mpbench_test_area(backend RUNS_CLI DEPS mpbench_backend mpbench_frontend)
+mpbench_test_area(backend RUNS_CLI DEPS mpbench_backend mpbench_frontend mpbench_sim)
 mpbench_test_area(sim DEPS mpbench_sim)
 mpbench_test_area(experiment RUNS_CLI DEPS mpbench_experiment)
 mpbench_test_area(db RUNS_CLI DEPS mpbench_db)

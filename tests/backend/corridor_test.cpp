@@ -2,8 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "backend/backend_fixtures.hpp"
+#include "mpbench/backend/gcopter.hpp"
+#include "mpbench/corridor/box_clearance.hpp"
 #include "mpbench/corridor/ellipsoid_decomposition.hpp"
+#include "mpbench/map/environment.hpp"
+#include "mpbench/map/problems.hpp"
+#include "mpbench/sim/clearance_map.hpp"
 
 namespace mpb {
 namespace {
@@ -114,6 +121,102 @@ TEST(Corridor, FiftyRandomProblemsCoverPathInFreeSpaceAndOverlap) {
     EXPECT_LT(corridor->polytopes.size(), path->size());
     ++checked;
   }
+}
+
+TEST(BoxClearance, SegmentBoxClosestPointsAgainstDenseSampling) {
+  Rng rng(5);
+  const Eigen::Vector3d lo(0, 0, 0), hi(0.1, 0.1, 0.1);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector3d a =
+        rng.uniform_in_box(Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d::Constant(0.6));
+    const Eigen::Vector3d b =
+        rng.uniform_in_box(Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d::Constant(0.6));
+    const SegmentBoxClosest c = segment_box_closest(a, b, lo, hi);
+    double sampled = INFINITY;
+    for (int k = 0; k <= 20000; ++k) {
+      const Eigen::Vector3d p = a + (b - a) * (k / 20000.0);
+      sampled = std::min(sampled, (lo - p).cwiseMax(p - hi).cwiseMax(0.0).norm());
+    }
+    EXPECT_LE(c.distance, sampled + 1e-12);
+    EXPECT_GE(c.distance, sampled - 1e-4 * (b - a).norm());
+    EXPECT_NEAR((c.on_box - c.on_segment).norm(), c.distance, 1e-12);
+    EXPECT_TRUE((c.on_box.array() >= lo.array() - 1e-15).all() &&
+                (c.on_box.array() <= hi.array() + 1e-15).all());
+  }
+}
+
+// The robot-clearance property on generated maps: with the body given, a gcopter trajectory
+// through the corridor, sampled every 1 cm, keeps at least the robot radius from every occupied
+// cell box of the un-inflated map (ClearanceMap, the trial's own collision check); and sampled
+// points of every polytope keep the radius plus the margin. Without the body the same corridors
+// let trajectories collide (the reason for it).
+TEST(Corridor, TrajectoriesInsideKeepTheRobotRadiusFromObstacleBoxes) {
+  const nlohmann::json size = {{"size_x", 10.0}, {"size_y", 6.0}, {"size_z", 4.0}};
+  const RobotLimits robot;
+  const CorridorOptions options;
+  int checked = 0, closer_without = 0;
+  double worst = INFINITY;
+  for (uint64_t seed = 1; checked < 60; ++seed) {
+    ASSERT_LT(seed, 200u) << "too few problems";
+    auto env = generate_environment(seed % 3 ? "obstacle" : "maze", size, seed);
+    ASSERT_TRUE(env.ok()) << env.error().message;
+    const VoxelMap raw = env->rasterize(0.1);
+    const VoxelMap inflated = raw.inflated(0.3);
+    const ClearanceMap clearance(raw);
+    const BodyClearance body{&raw, robot.radius};
+    const BodyClearance filter{&raw, robot.radius + options.clearance_margin};
+    for (const Problem& p : sample_problems(inflated, env->record, 2, seed, 5.0, filter)) {
+      SCOPED_TRACE(seed);
+      const auto path = test::grid_path(inflated, p.start, p.goal);
+      if (!path) continue;
+      std::vector<Eigen::Vector3d> waypoints = *path;
+      waypoints.front() = p.start;  // the problem's points, not their cells' centres
+      waypoints.back() = p.goal;
+      const auto corridor = build_corridor(inflated, waypoints, options, body);
+      ASSERT_TRUE(corridor.ok()) << corridor.error().message;
+      ASSERT_NEAR(corridor->body_clearance, robot.radius + options.clearance_margin, 1e-12);
+      expect_valid_corridor(inflated, *corridor);
+      for (const Polytope& P : corridor->polytopes) {
+        const auto vertices = polytope_vertices(P);
+        Rng mix(seed);
+        for (int k = 0; k < 200; ++k) {  // random convex combinations of the vertices
+          Eigen::Vector3d q = Eigen::Vector3d::Zero();
+          double total = 0;
+          for (const auto& v : vertices) {
+            const double w = std::pow(mix.uniform(0, 1), 4);
+            q += w * v;
+            total += w;
+          }
+          q /= total;
+          ASSERT_GE(clearance.clearance(q, 1.0), robot.radius + options.clearance_margin - 1e-9);
+        }
+      }
+      FrontEndResult front;
+      front.status = FrontEndStatus::solved;
+      front.path = waypoints;
+      BackEndRequest request;
+      request.corridor = &*corridor;
+      request.frontend = &front;
+      request.problem = p;
+      const BackEndResult r = GcopterBackEnd(GcopterOptions{}).optimize(request);
+      ASSERT_TRUE(r.success()) << r.reason;
+      const CollisionReport report = clearance.check(r.trajectory, robot.radius, 0.01);
+      EXPECT_FALSE(report.collision) << "min clearance " << report.min_clearance_m;
+      worst = std::min(worst, report.min_clearance_m);
+
+      const auto bare = build_corridor(inflated, waypoints, options);
+      ASSERT_TRUE(bare.ok());
+      request.corridor = &*bare;
+      const BackEndResult loose = GcopterBackEnd(GcopterOptions{}).optimize(request);
+      if (loose.success() && clearance.check(loose.trajectory, robot.radius, 0.01).collision)
+        ++closer_without;
+      ++checked;
+    }
+  }
+  EXPECT_GE(worst, robot.radius);
+  EXPECT_GT(closer_without, 0);
+  std::printf("worst clearance %.4f m over %d problems; %d collided without the body\n", worst,
+              checked, closer_without);
 }
 
 TEST(Corridor, LongStraightSegmentsAreSplit) {

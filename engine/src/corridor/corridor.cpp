@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "mpbench/corridor/box_clearance.hpp"
 #include "mpbench/corridor/ellipsoid_decomposition.hpp"
 
 namespace mpb {
@@ -44,11 +45,36 @@ void gather_points(const VoxelMap& map, const Eigen::Vector3d& lo, const Eigen::
       }
 }
 
+// Lower corners of the occupied cells whose boxes meet [lo, hi].
+void gather_boxes(const VoxelMap& map, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                  std::vector<Eigen::Vector3d>& boxes) {
+  boxes.clear();
+  const Eigen::Vector3i zero = Eigen::Vector3i::Zero();
+  const Eigen::Vector3i top = map.dims() - Eigen::Vector3i::Ones();
+  const Eigen::Vector3i i0 = map.to_index(lo).cwiseMax(zero).cwiseMin(top);
+  const Eigen::Vector3i i1 = map.to_index(hi).cwiseMax(zero).cwiseMin(top);
+  const double res = map.resolution();
+  for (int z = i0.z(); z <= i1.z(); ++z)
+    for (int y = i0.y(); y <= i1.y(); ++y)
+      for (int x = i0.x(); x <= i1.x(); ++x) {
+        const Eigen::Vector3i i(x, y, z);
+        if (map.occupied(i)) boxes.push_back(map.to_center(i).array() - 0.5 * res);
+      }
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector3d> simplify_path(const VoxelMap& map,
                                            const std::vector<Eigen::Vector3d>& path,
-                                           const CorridorOptions& options) {
+                                           const CorridorOptions& options,
+                                           const BodyClearance& body) {
+  const double need = body.radius + options.clearance_margin;
+  // A chord replaces path points only when it is as safe as they are: free on the inflated map
+  // and, with a body, clear of the obstacle boxes by radius + margin.
+  auto chord_ok = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    if (!map.segment_free(a, b)) return false;
+    return !body.obstacles || segment_clearance(*body.obstacles, a, b, need) >= need;
+  };
   // Drop repeated points first: a zero-length segment has no direction to decompose along.
   std::vector<Eigen::Vector3d> unique;
   for (const auto& p : path)
@@ -61,16 +87,26 @@ std::vector<Eigen::Vector3d> simplify_path(const VoxelMap& map,
   size_t anchor = 0;
   while (anchor + 1 < unique.size()) {
     size_t best = anchor + 1;
-    // Lookahead is capped so the cost stays linear in the path length.
+    // Lookahead is capped so the cost stays linear in the path length. The farthest candidate
+    // that is close enough (without shortcutting) and whose chord is safe wins; the chords are
+    // tried from the farthest down, so the clearance test usually runs once.
     const size_t last = std::min(unique.size() - 1, anchor + kLookahead);
-    for (size_t j = anchor + 2; j <= last; ++j) {
+    size_t reach = last;
+    for (size_t j = anchor + 2; j <= last && !options.shortcut; ++j) {
       bool close = true;
-      for (size_t k = anchor + 1; k < j && close && !options.shortcut; ++k)
+      for (size_t k = anchor + 1; k < j && close; ++k)
         close =
             distance_to_segment(unique[k], unique[anchor], unique[j]) <= options.merge_tolerance;
-      if (!close) break;
-      if (map.segment_free(unique[anchor], unique[j])) best = j;
+      if (!close) {
+        reach = j - 1;
+        break;
+      }
     }
+    for (size_t j = reach; j >= anchor + 2; --j)
+      if (chord_ok(unique[anchor], unique[j])) {
+        best = j;
+        break;
+      }
     merged.push_back(unique[best]);
     anchor = best;
   }
@@ -87,11 +123,18 @@ std::vector<Eigen::Vector3d> simplify_path(const VoxelMap& map,
 }
 
 Result<Corridor> build_corridor(const VoxelMap& map, const std::vector<Eigen::Vector3d>& path,
-                                const CorridorOptions& options) {
+                                const CorridorOptions& options, const BodyClearance& body) {
   if (map.cell_count() == 0) return invalid_argument("corridor: the map is empty");
   if (!(options.box_margin > 0) || !(options.obstacle_radius >= 0) ||
-      !(options.max_segment_length > 0) || !(options.merge_tolerance >= 0))
+      !(options.max_segment_length > 0) || !(options.merge_tolerance >= 0) ||
+      !(options.clearance_margin >= 0))
     return invalid_argument("corridor: box_margin and max_segment_length must be positive");
+  if (body.obstacles &&
+      (!(body.radius >= 0) || body.obstacles->cell_count() == 0 ||
+       body.obstacles->resolution() != map.resolution() ||
+       body.obstacles->origin() != map.origin() || body.obstacles->dims() != map.dims()))
+    return invalid_argument(
+        "corridor: the obstacle map must have the planning map's grid and the radius be >= 0");
   if (path.empty()) return invalid_argument("corridor: the path is empty");
   for (const auto& p : path) {
     if (!p.allFinite()) return invalid_argument("corridor: the path has a non-finite point");
@@ -101,7 +144,7 @@ Result<Corridor> build_corridor(const VoxelMap& map, const std::vector<Eigen::Ve
   }
 
   Corridor corridor;
-  corridor.path = simplify_path(map, path, options);
+  corridor.path = simplify_path(map, path, options, body);
   if (corridor.path.size() < 2)
     return invalid_argument("corridor: the path has fewer than two distinct points");
 
@@ -109,7 +152,9 @@ Result<Corridor> build_corridor(const VoxelMap& map, const std::vector<Eigen::Ve
   segment_options.obstacle_radius = options.obstacle_radius;
   segment_options.axial_margin = std::min(0.25 * map.resolution(), 0.025);
   SegmentDecomposition scratch;
-  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector3d> points, boxes;
+  const double need = body.radius + options.clearance_margin;
+  corridor.body_clearance = body.obstacles ? need : 0;
   const Eigen::Vector3d map_lo = map.origin(), map_hi = map.max_corner();
   corridor.polytopes.reserve(corridor.path.size() - 1);
   for (size_t i = 0; i + 1 < corridor.path.size(); ++i) {
@@ -124,6 +169,15 @@ Result<Corridor> build_corridor(const VoxelMap& map, const std::vector<Eigen::Ve
     if (!decompose_segment(p1, p2, lo, hi, points, segment_options, scratch))
       return invalid_argument("corridor: segment " + format_point(p1) + " - " + format_point(p2) +
                               " crosses an obstacle");
+    if (body.obstacles) {
+      // Every box that could come within `need` of the polytope (which lies in [lo, hi]).
+      gather_boxes(*body.obstacles, lo.array() - need, hi.array() + need, boxes);
+      int added = 0;
+      const double kept = keep_boxes_clear(scratch.polytope, p1, p2, boxes,
+                                           body.obstacles->resolution(), need, added);
+      corridor.body_clearance = std::min(corridor.body_clearance, kept);
+      if (added > 0) scratch.polytope = remove_redundant(scratch.polytope);
+    }
     corridor.polytopes.push_back(scratch.polytope);
   }
   return corridor;

@@ -18,7 +18,8 @@ Eigen::Vector3d orthogonal(const Eigen::Vector3d& e) {
 // second axis is shrunk until no point is inside, then the third axis, orthogonal to the
 // point that stopped the second, is grown back as far as the points allow.
 bool fit_ellipsoid(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, double box_extent,
-                   const std::vector<Eigen::Vector3d>& points, double axial_margin, Ellipsoid& e) {
+                   const std::vector<Eigen::Vector3d>& points, double axial_margin,
+                   SegmentEllipsoid& e) {
   const Eigen::Vector3d d = p2 - p1;
   const double length = d.norm();
   const Eigen::Vector3d e1 = length > 0 ? Eigen::Vector3d(d / length) : Eigen::Vector3d::UnitX();
@@ -70,7 +71,7 @@ bool decompose_segment(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
                        const std::vector<Eigen::Vector3d>& points,
                        const SegmentDecompositionOptions& options, SegmentDecomposition& out) {
   const double box_extent = 0.5 * (hi - lo).maxCoeff();
-  Ellipsoid& e = out.ellipsoid;
+  SegmentEllipsoid& e = out.ellipsoid;
   if (!fit_ellipsoid(p1, p2, box_extent, points, options.axial_margin, e)) return false;
 
   const size_t n = points.size();

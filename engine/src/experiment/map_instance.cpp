@@ -6,6 +6,7 @@
 
 #include "mpbench/core/params.hpp"
 #include "mpbench/core/rng.hpp"
+#include "mpbench/corridor/corridor.hpp"
 #include "mpbench/map/environment.hpp"
 #include "mpbench/map/mpmap_io.hpp"
 #include "mpbench/map/problems.hpp"
@@ -174,8 +175,10 @@ Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index,
   out.planning = env->rasterize(spec.resolution);
   out.inflated = out.planning.inflated(spec.inflation);
   out.ecs = compute_ecs(env->rasterize(spec.robot.radius));
+  // The robot must fit at start and goal with what the corridor keeps (radius + margin).
+  const BodyClearance body{&out.planning, spec.robot.radius + CorridorOptions{}.clearance_margin};
   out.problems = sample_problems(out.inflated, out.record, spec.problems_per_map,
-                                 derive_seed(seed, 11), spec.min_problem_distance);
+                                 derive_seed(seed, 11), spec.min_problem_distance, body);
   out.clearance = std::make_shared<ClearanceMap>(out.planning);
   return out;
 }

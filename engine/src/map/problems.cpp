@@ -92,7 +92,8 @@ std::vector<int32_t> free_components(const VoxelMap& inflated) {
 }
 
 std::vector<Problem> sample_problems(const VoxelMap& inflated, const MapRecord& record, int count,
-                                     uint64_t seed, double min_distance) {
+                                     uint64_t seed, double min_distance,
+                                     const BodyClearance& body) {
   std::vector<Problem> out;
   if (count <= 0 || inflated.cell_count() == 0) return out;
   const std::vector<int32_t> label = free_components(inflated);
@@ -100,9 +101,15 @@ std::vector<Problem> sample_problems(const VoxelMap& inflated, const MapRecord& 
     if (inflated.blocked(p)) return -1;
     return label[inflated.linear(inflated.to_index(p))];
   };
+  auto fits = [&](const Problem& p) {
+    if (!body.obstacles) return true;
+    return point_clearance(*body.obstacles, p.start, body.radius) >= body.radius &&
+           point_clearance(*body.obstacles, p.goal, body.radius) >= body.radius;
+  };
   if (record.fixed_problem) {
     const int32_t ls = label_at(record.fixed_problem->start);
-    if (ls >= 0 && ls == label_at(record.fixed_problem->goal)) out.push_back(*record.fixed_problem);
+    if (ls >= 0 && ls == label_at(record.fixed_problem->goal) && fits(*record.fixed_problem))
+      out.push_back(*record.fixed_problem);
   }
   if (static_cast<int>(out.size()) >= count) return out;
 
@@ -114,7 +121,7 @@ std::vector<Problem> sample_problems(const VoxelMap& inflated, const MapRecord& 
     Problem p{rng.uniform_in_box(lo, hi), rng.uniform_in_box(lo, hi)};
     if ((p.goal - p.start).norm() < min_distance) continue;
     const int32_t ls = label_at(p.start);
-    if (ls < 0 || ls != label_at(p.goal)) continue;
+    if (ls < 0 || ls != label_at(p.goal) || !fits(p)) continue;
     out.push_back(p);
   }
   return out;

@@ -8,6 +8,7 @@
 #include "mpbench/core/params.hpp"
 #include "mpbench/core/result.hpp"
 #include "mpbench/corridor/polytope.hpp"
+#include "mpbench/map/body_clearance.hpp"
 #include "mpbench/map/voxel_map.hpp"
 
 namespace mpb {
@@ -15,6 +16,9 @@ namespace mpb {
 struct Corridor {
   std::vector<Polytope> polytopes;    // polytopes[i] contains path segment i (after merging)
   std::vector<Eigen::Vector3d> path;  // the (possibly simplified) path the corridor covers
+  // m; with a BodyClearance, the least distance any polytope keeps from an obstacle box: the
+  // robot radius plus the margin, unless the path itself came closer (0 without one).
+  double body_clearance = 0;
 };
 
 }  // namespace mpb
@@ -34,16 +38,26 @@ struct CorridorOptions {
   // (line-of-sight shortcutting): grid paths zig-zag, and every extra polytope is an extra
   // back-end piece. The chord is checked cell by cell on the inflated map.
   bool shortcut = true;
+  // m; with a BodyClearance, polytopes keep radius + this from the obstacle boxes, so that a
+  // back-end which accepts an excursion of up to this much (gcopter's corridor_tolerance,
+  // 1 cm) still keeps the robot radius. Shortcuts must keep as much.
+  double clearance_margin = 0.01;
 };
 
 // `map` is the inflated planning map; its occupied cell centres are the obstacle points.
+// With `body` set, every polytope also keeps body.radius + options.clearance_margin from every
+// occupied box of body.obstacles wherever the path segment it holds does (where the path comes
+// closer, the polytope keeps what the path has; Corridor::body_clearance says what was kept).
 // Fails (invalid_argument) on an empty path or one that leaves the map or crosses an obstacle.
 Result<Corridor> build_corridor(const VoxelMap& map, const std::vector<Eigen::Vector3d>& path,
-                                const CorridorOptions& options = {});
+                                const CorridorOptions& options = {},
+                                const BodyClearance& body = {});
 
-// The path build_corridor decomposes: collinear runs merged, long segments split.
+// The path build_corridor decomposes: collinear runs merged, long segments split. With `body`
+// set, a shortcut chord must also keep radius + clearance_margin from the obstacle boxes.
 std::vector<Eigen::Vector3d> simplify_path(const VoxelMap& map,
                                            const std::vector<Eigen::Vector3d>& path,
-                                           const CorridorOptions& options = {});
+                                           const CorridorOptions& options = {},
+                                           const BodyClearance& body = {});
 
 }  // namespace mpb

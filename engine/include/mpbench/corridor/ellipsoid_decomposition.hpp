@@ -13,7 +13,8 @@
 
 namespace mpb {
 
-struct Ellipsoid {
+// (Named apart from the scene's Ellipsoid in map/scene.hpp: one name, one type.)
+struct SegmentEllipsoid {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // columns: principal axes (first = segment)
   Eigen::Vector3d axes = Eigen::Vector3d::Ones();   // semi-axis lengths
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
@@ -31,7 +32,7 @@ struct SegmentDecompositionOptions {
 
 // Reusable scratch so that decomposing many segments allocates only while the point set grows.
 struct SegmentDecomposition {
-  Ellipsoid ellipsoid;
+  SegmentEllipsoid ellipsoid;
   Polytope polytope;
   std::vector<double> distance;  // scratch: ellipsoid distance of each point
   std::vector<int> order;        // scratch: points by increasing distance

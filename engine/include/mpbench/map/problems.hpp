@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "mpbench/map/body_clearance.hpp"
 #include "mpbench/map/map_record.hpp"
 #include "mpbench/map/problem.hpp"
 #include "mpbench/map/voxel_map.hpp"
@@ -27,10 +28,14 @@ inline constexpr int kProblemAttemptsPerProblem = 2000;
 
 // Up to `count` problems. A maze record's fixed problem comes first (problem 0) when it is free
 // and connected on this map; the rest are drawn: start and goal uniform in the box, both in free
-// cells, at least `min_distance` apart and in the same free component. After
-// count * kProblemAttemptsPerProblem draws without enough pairs it returns fewer (the caller
-// records the shortfall). Deterministic for (map, record, count, seed, min_distance).
+// cells, at least `min_distance` apart and in the same free component. With `body` set, the
+// robot must also fit at both: each at least body.radius from every occupied box of
+// body.obstacles (a free inflated cell alone does not ensure it: a point in its corner can be
+// 1.7 cells from an obstacle box with a 3-cell inflation). After count *
+// kProblemAttemptsPerProblem draws without enough pairs it returns fewer (the caller records the
+// shortfall). Deterministic for (map, record, count, seed, min_distance, body).
 std::vector<Problem> sample_problems(const VoxelMap& inflated, const MapRecord& record, int count,
-                                     uint64_t seed, double min_distance = 14.0);
+                                     uint64_t seed, double min_distance = 14.0,
+                                     const BodyClearance& body = {});
 
 }  // namespace mpb
