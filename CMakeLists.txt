@@ -77,6 +77,7 @@ target_include_directories(mpbench_lbfgspp SYSTEM INTERFACE ${LBFGSPP_INCLUDE_DI
 add_subdirectory(engine)
 add_subdirectory(db)
 add_subdirectory(server)
+add_subdirectory(examples/cpp_frontend)  # an external planner (docs/planners.md); CI runs it
 
 if(MPBENCH_BUILD_TESTS)
   enable_testing()

@@ -213,8 +213,12 @@ def run_study(evaluate, space, defaults, trials, seed, storage=None, name=None):
 # Driving mpbench
 
 
+# Extra arguments of every mpbench call: ["--planners", FILE] for external planners.
+MPBENCH_ARGS = []
+
+
 def planner_specs(mpbench, planner):
-    out = subprocess.run([mpbench, "frontend", "--params", planner], check=True,
+    out = subprocess.run([mpbench, "frontend", "--params", planner, *MPBENCH_ARGS], check=True,
                          capture_output=True, text=True)
     return json.loads(out.stdout)
 
@@ -227,7 +231,7 @@ def run_mpbench(mpbench, spec, threads, keep=None):
         with open(spec_path, "w") as f:
             json.dump(spec, f)
         subprocess.run([mpbench, "run", spec_path, "--out", out_path, "--threads", str(threads),
-                        "--quiet"], check=True)
+                        "--quiet", *MPBENCH_ARGS], check=True)
         with open(out_path) as f:
             return [json.loads(line) for line in f if line.strip()]
 
@@ -279,7 +283,10 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--storage", help="Optuna storage URL, e.g. sqlite:///study.db")
     ap.add_argument("--out", help="write the study (trials, best, held-out) as JSON here")
+    ap.add_argument("--planners", help="planners file of external planners (docs/planners.md)")
     args = ap.parse_args(argv)
+    if args.planners:
+        MPBENCH_ARGS[:] = ["--planners", args.planners]
 
     space = search_space(planner_specs(args.mpbench, args.planner), args.param)
     fixed = json.loads(args.fixed)

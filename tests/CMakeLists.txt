@@ -28,6 +28,10 @@ endfunction()
 mpbench_test_area(core DEPS mpbench_core)
 mpbench_test_area(map RUNS_CLI DEPS mpbench_map mpbench_octomap)  # octomap: tests write trees
 mpbench_test_area(frontend RUNS_CLI DEPS mpbench_frontend)
+# The external-planner examples run end to end in the front-end suite (docs/planners.md).
+target_compile_definitions(mpbench_frontend_tests PRIVATE
+  MPBENCH_EXAMPLE_CPP="$<TARGET_FILE:grid_astar_planner>")
+add_dependencies(mpbench_frontend_tests grid_astar_planner)
 mpbench_test_area(backend RUNS_CLI DEPS mpbench_backend mpbench_frontend mpbench_sim)
 mpbench_test_area(sim DEPS mpbench_sim)
 mpbench_test_area(experiment RUNS_CLI DEPS mpbench_experiment)

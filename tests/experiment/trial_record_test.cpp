@@ -134,8 +134,9 @@ TEST(TrialRecord, JsonSchemaMatchesTheLine) {
 
 TEST(TrialRecord, TimingFieldsAreTheWallClockMeasurements) {
   const auto& timing = timing_fields();
-  EXPECT_EQ(std::set<std::string>(timing.begin(), timing.end()),
-            (std::set<std::string>{"frontend_ms", "corridor_ms", "backend_ms"}));
+  EXPECT_EQ(
+      std::set<std::string>(timing.begin(), timing.end()),
+      (std::set<std::string>{"frontend_ms", "frontend_roundtrip_ms", "corridor_ms", "backend_ms"}));
 }
 
 // docs/experiments.md lists every field of the record with its unit (the table there is what

@@ -291,7 +291,7 @@ Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j) {
   if (spec.map_count() > kMaxMaps)
     return fail("an experiment may have at most " + std::to_string(kMaxMaps) + " maps");
   if (auto e = r.integer("problems_per_map", 1, 1000, spec.problems_per_map)) return fail(*e);
-  if (auto e = r.names("frontends", frontend_names(), spec.frontends)) return fail(*e);
+  if (auto e = r.names("frontends", known_frontend_names(), spec.frontends)) return fail(*e);
   if (auto e = r.names("backends", backend_names(), spec.backends)) return fail(*e);
   if (auto e = check_planner_params(
           j, "frontend_params", spec.frontends,

@@ -302,6 +302,7 @@ std::vector<TrialResult> run_trial(const ExperimentSpec& spec, const MapInstance
     r.record.frontend_success = front.success();
     r.record.frontend_reason = front_reason;
     r.record.frontend_ms = front.time_ms;
+    r.record.frontend_roundtrip_ms = front.roundtrip_ms;
     r.record.frontend_length_m = front.length_m;
     r.record.frontend_expansions = front.expansions;
     r.record.frontend_duration_s = front.duration_s;

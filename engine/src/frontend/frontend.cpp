@@ -20,6 +20,10 @@ std::string_view to_string(FrontEndStatus status) {
       return "invalid_input";
     case FrontEndStatus::crash:
       return "crash";
+    case FrontEndStatus::protocol_error:
+      return "protocol_error";
+    case FrontEndStatus::invalid_path:
+      return "invalid_path";
   }
   return "crash";
 }
@@ -47,6 +51,21 @@ std::optional<FrontEndResult> check_request(const FrontEndRequest& request) {
     return fail(FrontEndStatus::goal_in_collision, "goal is outside the map");
   if (map.blocked(request.problem.goal))
     return fail(FrontEndStatus::goal_in_collision, "goal is inside an inflated obstacle");
+  return std::nullopt;
+}
+
+std::optional<std::string> invalid_path_reason(const FrontEndRequest& request,
+                                               const std::vector<Eigen::Vector3d>& path) {
+  if (path.size() < 2) return "a path needs at least two points";
+  for (size_t k = 0; k < path.size(); ++k)
+    if (!path[k].allFinite()) return "point " + std::to_string(k) + " is not finite";
+  if ((path.front() - request.problem.start).norm() > 1e-6)
+    return "the path does not begin at the start";
+  if ((path.back() - request.problem.goal).norm() > request.goal_threshold + 1e-6)
+    return "the path ends outside the goal region";
+  for (size_t k = 1; k < path.size(); ++k)
+    if (!request.map->segment_free(path[k - 1], path[k]))
+      return "segment " + std::to_string(k) + " crosses an obstacle of the planning map";
   return std::nullopt;
 }
 

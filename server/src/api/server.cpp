@@ -40,6 +40,10 @@ QueueOptions queue_options(const ServerConfig& c) {
                       std::to_string(c.tasks.memory_mb),
                       "--nice",
                       std::to_string(c.tasks.nice)};
+  if (!c.planners_file.empty()) {
+    q.worker_command.push_back("--planners");
+    q.worker_command.push_back(c.planners_file);
+  }
   return q;
 }
 

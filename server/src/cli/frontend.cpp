@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/planners_option.hpp"
 #include "cli/planning_args.hpp"
 #include "mpbench/frontend/registry.hpp"
 #include "mpbench/map/mpmap_io.hpp"
@@ -65,6 +66,7 @@ void print_text(const std::string& planner, const FrontEndResult& r) {
 }  // namespace
 
 MPB_COMMAND(frontend, "plan a path with one front-end on a stored map") {
+  load_planners_option(args);
   if (auto name = args.option("params")) {
     args.finish();
     auto specs = frontend_params(*name);

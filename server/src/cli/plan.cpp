@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/planners_option.hpp"
 #include "cli/planning_args.hpp"
 #include "mpbench/experiment/map_instance.hpp"
 #include "mpbench/experiment/trial.hpp"
@@ -62,6 +63,7 @@ void print_text(const TrialRecord& r, size_t samples) {
 }  // namespace
 
 MPB_COMMAND(plan, "one trial (front-end, corridor, back-end, checks, simulator) on a stored map") {
+  load_planners_option(args);
   const std::string map_path = args.required("map");
   ExperimentSpec spec;
   spec.name = "plan";

@@ -7,14 +7,16 @@
 #include <sstream>
 
 #include "cli/command.hpp"
+#include "cli/planners_option.hpp"
 #include "cli/run_to_file.hpp"
 #include "mpbench/db/stored_maps.hpp"
 #include "mpbench/experiment/spec.hpp"
 
-MPB_COMMAND(
-    run,
-    "run an experiment spec; one JSON line per trial (--out, --threads, --shard k/N, "
-    "--db FILE for maps of kind \"db\", --artifacts: paths and trajectories in each line)") {
+MPB_COMMAND(run,
+            "run an experiment spec; one JSON line per trial (--out, --threads, --shard k/N, "
+            "--db FILE for maps of kind \"db\", --artifacts: paths and trajectories in each "
+            "line, --planners FILE for external planners)") {
+  mpb::cli::load_planners_option(args);
   const std::string spec_path = args.required_positional("experiment spec (SPEC.json)");
   mpb::cli::RunToFileOptions options;
   options.out = args.required("out");

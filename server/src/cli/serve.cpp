@@ -11,6 +11,8 @@
 #include <type_traits>
 
 #include "cli/command.hpp"
+#include "cli/planners_option.hpp"
+#include "mpbench/frontend/external.hpp"
 #include "mpbench/server/server.hpp"
 
 namespace {
@@ -67,6 +69,9 @@ MPB_COMMAND(serve,
             "[--private] [--web DIR] [--max-body-mb M] (docs/server.md: every flag)") {
   mpb::server::ServerConfig config;
   config.db_path = args.required("db");
+  // The operator's external planners, loaded once here: the API can only name these.
+  mpb::cli::load_planners_option(args);
+  config.planners_file = mpb::planners_file_path();
   config.port = static_cast<int>(args.integer("port", 8080));
   config.host = args.option_or("host", "127.0.0.1");
   config.workers = static_cast<int>(args.integer("workers", 0));

@@ -1,8 +1,10 @@
 // mpbench worker: the job queue's task worker process (started by `mpbench serve`).
 #include "cli/command.hpp"
+#include "cli/planners_option.hpp"
 #include "mpbench/server/task_worker.hpp"
 
 MPB_COMMAND(worker, "(internal) task worker process of `mpbench serve`: --db FILE") {
+  mpb::cli::load_planners_option(args);
   mpb::server::TaskWorkerOptions options;
   options.db_path = args.required("db");
   const long long memory_mb = args.integer("memory-mb", 0);

@@ -43,6 +43,7 @@ export async function writeResultLines(path, { maps = 2000, name = 'perf-fixture
           map_params: { p: 0.3 }, map_seed: m + 1, ecs,
           problem_index: 0, start, goal, frontend, backend, seed: 1000 + task,
           frontend_success: feOk, frontend_reason: feOk ? '' : 'timeout', frontend_ms: feMs,
+          frontend_roundtrip_ms: null,
           frontend_length_m: feOk ? 18 + 6 * rand() : null, frontend_expansions: Math.floor(1e4 * rand()),
           frontend_duration_s: feOk ? 8 + 4 * rand() : null,
           corridor_ms: feOk ? 2 * rand() : null, polytopes: feOk ? 5 + Math.floor(20 * rand()) : null,

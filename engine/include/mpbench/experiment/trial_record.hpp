@@ -69,7 +69,8 @@ enum class FieldRole { none, mean, timing };
   X(budget_iters,         OptInt,   "",          none,   "iteration budget of the front-end; null for a wall-clock budget") \
   X(frontend_success,     OptBool,  "",          none,   "the front-end found a path") \
   X(frontend_reason,      OptText,  "",          none,   "why the front-end failed (status: detail); empty on success") \
-  X(frontend_ms,          OptReal,  "ms",        timing, "front-end wall-clock time") \
+  X(frontend_ms,          OptReal,  "ms",        timing, "front-end wall-clock time (an external planner's own report)") \
+  X(frontend_roundtrip_ms, OptReal, "ms",        timing, "external front-ends: wall time from writing the request to reading the answer (frontend_ms is the planner's own report); null for built-in ones") \
   X(frontend_length_m,    OptReal,  "m",         none,   "length of the front-end path") \
   X(frontend_expansions,  OptInt,   "",          none,   "front-end node expansions or samples") \
   X(frontend_duration_s,  OptReal,  "s",         none,   "duration of a kinodynamic front-end's plan") \

@@ -23,7 +23,9 @@ enum class FrontEndStatus {
   start_in_collision,  // start outside the map or in an (inflated) obstacle
   goal_in_collision,
   invalid_input,  // NaN, bad parameters
-  crash,          // the planner threw; the message is in `reason`
+  crash,          // the planner threw (or an external planner's process died); see `reason`
+  protocol_error,  // an external planner answered something that is not the protocol
+  invalid_path,    // the returned path misses the start or goal region or crosses an obstacle
 };
 std::string_view to_string(FrontEndStatus status);
 
@@ -59,8 +61,10 @@ struct FrontEndResult {
   std::vector<TimedState> states;     // kinodynamic planners only: the time-parametrised plan
   double length_m = 0;
   double duration_s = 0;  // kinodynamic planners only; 0 for geometric ones
-  double time_ms = 0;
+  double time_ms = 0;  // the planner's own time (an external planner's report)
   int64_t expansions = 0;  // nodes expanded or samples drawn
+  // External planners: wall time from writing the request to reading the answer.
+  std::optional<double> roundtrip_ms;
 
   bool success() const { return status == FrontEndStatus::solved; }
 };
@@ -74,6 +78,11 @@ class FrontEnd {
 // Checks shared by every planner before it starts: map present, finite inputs, start and goal
 // inside the map and free. Returns a finished failure result, or nothing when all is well.
 std::optional<FrontEndResult> check_request(const FrontEndRequest& request);
+
+// Why `path` is not a valid answer to `request` (it must start at the start, end within the goal
+// threshold, have finite points and free segments on the planning map), or nothing when it is.
+std::optional<std::string> invalid_path_reason(const FrontEndRequest& request,
+                                               const std::vector<Eigen::Vector3d>& path);
 
 double path_length(const std::vector<Eigen::Vector3d>& path);
 

@@ -45,6 +45,7 @@ struct ServerConfig {
   long long max_trials = 1000000;  // per submitted experiment
   TaskLimits tasks;
   std::string task_worker_exe = "/proc/self/exe";  // the worker processes' executable (mpbench)
+  std::string planners_file;  // external planners (--planners), passed on to the workers
 };
 
 // Tokens from a file: one per line, surrounding whitespace trimmed, blank lines and '#'
