@@ -4,8 +4,9 @@ set(ENGINE_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 mpbench_area(mpbench_core DIRS src/core DEPS Eigen3::Eigen nlohmann_json::nlohmann_json
              INCLUDES ${ENGINE_INCLUDE})
 
-# Maps, generators, point-cloud import (PCL stays private to this area), ECS, problems.
-mpbench_area(mpbench_map DIRS src/map DEPS mpbench_core ZLIB::ZLIB PRIVATE_DEPS mpbench_pcl mpbench_octomap)
+# Maps, generators, point-cloud import (our own readers; PCL only checks them in tests), LAS,
+# OctoMap (liboctomap stays private to this area), ECS, problems.
+mpbench_area(mpbench_map DIRS src/map DEPS mpbench_core ZLIB::ZLIB PRIVATE_DEPS mpbench_octomap)
 
 # Front-ends: grid search, motion primitives, and OMPL's sampling planners.
 mpbench_area(mpbench_frontend DIRS src/frontend DEPS mpbench_map Threads::Threads

@@ -26,7 +26,8 @@ function(mpbench_test_area area)
 endfunction()
 
 mpbench_test_area(core DEPS mpbench_core)
-mpbench_test_area(map RUNS_CLI DEPS mpbench_map mpbench_octomap)  # octomap: tests write trees
+# octomap: tests write trees; PCL: the reference PCD writer
+mpbench_test_area(map RUNS_CLI DEPS mpbench_map mpbench_octomap mpbench_pcl)
 mpbench_test_area(frontend RUNS_CLI DEPS mpbench_frontend)
 # The external-planner examples run end to end in the front-end suite (docs/planners.md).
 target_compile_definitions(mpbench_frontend_tests PRIVATE
@@ -37,6 +38,7 @@ mpbench_test_area(sim DEPS mpbench_sim)
 mpbench_test_area(experiment RUNS_CLI DEPS mpbench_experiment)
 mpbench_test_area(db RUNS_CLI DEPS mpbench_db)
 mpbench_test_area(server RUNS_CLI DEPS mpbench_server)
+mpbench_test_area(fuzz DEPS mpbench_fuzz_targets)  # replays fuzz/corpus/ (docs/benchmarks.md)
 
 # Browser end-to-end tests: real headless Chromium driven by playwright-core against a real
 # `mpbench serve`. They need the npm packages installed by scripts/setup.sh.

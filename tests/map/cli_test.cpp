@@ -1,4 +1,5 @@
 // The `mpbench map` subcommands, run as a user would: the built binary in a shell.
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -140,6 +141,69 @@ TEST_F(MapCli, BadInputFailsWithAMessageAndNoOutputFile) {
     EXPECT_FALSE(fs::exists(out)) << c.args;
     EXPECT_FALSE(fs::exists(path("out.pcd"))) << c.args;
   }
+}
+
+// Issue 14's items 3, 4, 8, 16 and 19 as a user meets them: refused with the limit named, exit
+// status 1 (2 for a bad command line), no output file, and a small peak RSS in every child.
+TEST_F(MapCli, HostileInputIsRefusedNamingTheLimit) {
+  write("far.xyz", "0 0 0\n209715.2 209715.2 419430.4\n");  // item 4
+  std::string sixty;  // item 16: a 60-point cloud with one coordinate at 4e5 m
+  for (int i = 0; i < 59; ++i)
+    sixty += std::to_string(i % 5) + " " + std::to_string(i / 5) + " 1\n";
+  write("sixty.xyz", sixty + "400000 0 0\n");
+  write("apart.xyz", "0 0 0\n1e12 1 1\n");  // item 16: used to collapse to 1 x 10 x 10
+  {
+    VoxelMap huge(Eigen::Vector3d::Zero(), 419430.4, Eigen::Vector3i(1, 1, 2));  // item 3
+    huge.set_occupied(Eigen::Vector3i(0, 0, 0));
+    ASSERT_TRUE(save_mpmap(huge, path("huge.mpmap")).ok());
+    VoxelMap tiny(Eigen::Vector3d::Zero(), 1e-300, Eigen::Vector3i(2, 2, 2));  // item 8
+    ASSERT_TRUE(save_mpmap(tiny, path("tiny.mpmap")).ok());
+  }
+  ASSERT_EQ(run("gen --kind maze --seed 1 --out " + path("good.mpmap")).status, 0);
+  const std::string out = path("out.mpmap");
+  const struct {
+    std::string args, expect;
+    int status;
+  } cases[] = {
+      {"import " + path("far.xyz") + " --out " + out, "max_grid_cells", 1},
+      {"import " + path("sixty.xyz") + " --out " + out, "max_grid_cells", 1},
+      {"import " + path("apart.xyz") + " --out " + out, "cells", 1},
+      {"ecs " + path("huge.mpmap"), "max_resolution", 1},
+      {"info " + path("huge.mpmap"), "max_resolution", 1},
+      {"problems " + path("tiny.mpmap") + " --count 1", "min_resolution", 1},
+      {"problems " + path("good.mpmap") + " --count 1000000000000", "max_problems_per_map", 1},
+      {"problems " + path("good.mpmap") + " --count 1 --inflation 50", "max_inflation_cells", 1},
+      {"ecs " + path("good.mpmap") + " --radius 0.001", "max_grid_cells", 1},
+      {"gen --kind maze --resolution 0.0001 --out " + out, "min_resolution", 1},
+      {"gen --kind maze --seed 9007199254740992 --out " + out, "--seed", 2},  // 2^53
+      {"gen --kind maze --seed 0x10 --out " + out, "--seed", 2},
+      {"gen --kind maze --resolution 0x1p-3 --out " + out, "--resolution", 2},
+      {"gen --kind maze \"--resolution= 0.1\" --out " + out, "--resolution", 2},
+      {"gen --kind maze --param p=0x0.8 --out " + out, "'p' must be a number", 1},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run(c.args);
+    EXPECT_EQ(r.status, c.status) << c.args << "\nstderr: " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << "\nstderr: " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  rusage children{};
+  getrusage(RUSAGE_CHILDREN, &children);
+  EXPECT_LT(children.ru_maxrss / 1024.0, 300.0)
+      << "a child peaked at " << children.ru_maxrss << " KiB";
+}
+
+// Item 17 through the CLI: export then import without a crop gives the same map back.
+TEST_F(MapCli, ExportImportRoundTripIsExactWithoutACrop) {
+  ASSERT_EQ(run("gen --kind maze --seed 4 --out " + path("m.mpmap")).status, 0);
+  ASSERT_EQ(run("export " + path("m.mpmap") + " --pcd " + path("m.pcd")).status, 0);
+  const CliRun r = run("import " + path("m.pcd") + " --out " + path("r.mpmap"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto original = load_mpmap(path("m.mpmap"));
+  auto back = load_mpmap(path("r.mpmap"));
+  ASSERT_TRUE(original.ok() && back.ok());
+  EXPECT_EQ(back->dims(), original->dims());
+  EXPECT_EQ(back->occupancy(), original->occupancy());
 }
 
 }  // namespace

@@ -9,23 +9,26 @@
 namespace mpb {
 namespace {
 
-// Three points chosen so their cells are easy to count by hand at 0.5 m from origin (0, 0, 0):
-// (0.1, 0.1, 0.1) -> (0, 0, 0); (1.2, 0.7, 0.4) -> (2, 1, 0); (2.0, 1.0, 1.0) is the far corner
-// of the bounding box and is clamped into the last cell (3, 1, 1).
+// Three points whose cells are easy to count by hand at 0.5 m. Their bounding box
+// [0.1, 2.0] x [0.1, 1.0] x [0.1, 1.0] (extent 1.9 x 0.9 x 0.9, centre (1.05, 0.55, 0.55)) is
+// centred in round(extent / 0.5) + 1 = (5, 3, 3) cells, i.e. from origin (-0.2, -0.2, -0.2):
+// (0.1, 0.1, 0.1) -> (0, 0, 0); (1.2, 0.7, 0.4) -> (2, 1, 1); (2.0, 1.0, 1.0) -> (4, 2, 2).
 const std::vector<Eigen::Vector3d> kPoints = {{0.1, 0.1, 0.1}, {1.2, 0.7, 0.4}, {2.0, 1.0, 1.0}};
 
 void expect_three_points(const Result<Environment>& env) {
   ASSERT_TRUE(env.ok()) << env.error().message;
   EXPECT_EQ(env->record.kind, "real");
-  EXPECT_TRUE(env->origin.isApprox(Eigen::Vector3d(0.1, 0.1, 0.1), 1e-6));
+  EXPECT_TRUE(env->origin.isApprox(Eigen::Vector3d(-0.2, -0.2, -0.2), 1e-6))
+      << env->origin.transpose();
   const VoxelMap m = env->rasterize(0.5);
-  // extent (1.9, 0.9, 0.9) -> dims ceil(extent / 0.5) = (4, 2, 2)
-  EXPECT_EQ(m.dims(), Eigen::Vector3i(4, 2, 2));
+  EXPECT_EQ(m.dims(), Eigen::Vector3i(5, 3, 3));
   EXPECT_EQ(m.occupied_count(), 3u);
   EXPECT_TRUE(m.occupied(Eigen::Vector3i(0, 0, 0)));
-  EXPECT_TRUE(m.occupied(Eigen::Vector3i(2, 1, 0)));
-  EXPECT_TRUE(m.occupied(Eigen::Vector3i(3, 1, 1)));
+  EXPECT_TRUE(m.occupied(Eigen::Vector3i(2, 1, 1)));
+  EXPECT_TRUE(m.occupied(Eigen::Vector3i(4, 2, 2)));
 }
+
+const double kRes = 0.5;  // the resolution the readers' tests build their environments for
 
 template <typename T>
 void append(std::string& s, T v, bool big_endian = false) {
@@ -48,7 +51,7 @@ TEST(PointCloud, PcdAscii) {
   std::string pcd = pcd_header("ascii");
   for (const auto& p : kPoints)
     pcd += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
-  expect_three_points(environment_from_cloud_bytes(pcd, "pcd", std::nullopt));
+  expect_three_points(environment_from_cloud_bytes(pcd, "pcd", std::nullopt, kRes));
 }
 
 TEST(PointCloud, PcdBinaryWithDoublesAndAnExtraField) {
@@ -59,7 +62,7 @@ TEST(PointCloud, PcdBinaryWithDoublesAndAnExtraField) {
     append(pcd, p.z());
     append(pcd, 7.0f);
   }
-  expect_three_points(environment_from_cloud_bytes(pcd, "pcd", std::nullopt));
+  expect_three_points(environment_from_cloud_bytes(pcd, "pcd", std::nullopt, kRes));
 }
 
 TEST(PointCloud, PcdBinaryCompressed) {
@@ -78,7 +81,7 @@ TEST(PointCloud, PcdBinaryCompressed) {
   append(pcd, static_cast<uint32_t>(lzf.size()));
   append(pcd, static_cast<uint32_t>(raw.size()));
   pcd += lzf;
-  expect_three_points(environment_from_cloud_bytes(pcd, "pcd", std::nullopt));
+  expect_three_points(environment_from_cloud_bytes(pcd, "pcd", std::nullopt, kRes));
 }
 
 TEST(PointCloud, PlyAsciiFloat) {
@@ -90,7 +93,7 @@ TEST(PointCloud, PlyAsciiFloat) {
     ply += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) +
            " 255\n";
   ply += "3 0 1 2\n";
-  expect_three_points(environment_from_cloud_bytes(ply, "ply", std::nullopt));
+  expect_three_points(environment_from_cloud_bytes(ply, "ply", std::nullopt, kRes));
 }
 
 TEST(PointCloud, PlyBinaryDoubleAfterAnotherElement) {
@@ -108,7 +111,7 @@ TEST(PointCloud, PlyBinaryDoubleAfterAnotherElement) {
     append(ply, p.y());
     append(ply, p.z());
   }
-  expect_three_points(environment_from_cloud_bytes(ply, "ply", std::nullopt));
+  expect_three_points(environment_from_cloud_bytes(ply, "ply", std::nullopt, kRes));
 }
 
 TEST(PointCloud, PlyBinaryBigEndianFloat) {
@@ -120,12 +123,12 @@ TEST(PointCloud, PlyBinaryBigEndianFloat) {
     append(ply, static_cast<float>(p.y()), true);
     append(ply, static_cast<float>(p.x()), true);
   }
-  expect_three_points(environment_from_cloud_bytes(ply, "ply", std::nullopt));
+  expect_three_points(environment_from_cloud_bytes(ply, "ply", std::nullopt, kRes));
 }
 
 TEST(PointCloud, XyzWithCommentsCommasAndExtraColumns) {
   const std::string xyz = "# x y z\n0.1 0.1 0.1\n\n1.2,0.7,0.4,99\n  2.0\t1.0 1.0 # corner\n";
-  expect_three_points(environment_from_cloud_bytes(xyz, "xyz", std::nullopt));
+  expect_three_points(environment_from_cloud_bytes(xyz, "xyz", std::nullopt, kRes));
 }
 
 TEST(PointCloud, CropKeepsPointsInsideAndSetsTheGrid) {
@@ -174,11 +177,14 @@ TEST(PointCloud, BadInputsAreClearErrors) {
 }
 
 TEST(PointCloud, FlatCloudStillGetsOneCellPerAxis) {
-  auto env = environment_from_cloud_bytes("0 0 0\n1 0 0\n", "xyz", std::nullopt);
+  // Two points 1 m apart at 0.1 m are the centres of cells 0 and 10 of an 11-cell row.
+  auto env = environment_from_cloud_bytes("0 0 0\n1 0 0\n", "xyz", std::nullopt, 0.1);
   ASSERT_TRUE(env.ok());
   const VoxelMap m = env->rasterize(0.1);
-  EXPECT_EQ(m.dims(), Eigen::Vector3i(10, 1, 1));
+  EXPECT_EQ(m.dims(), Eigen::Vector3i(11, 1, 1));
   EXPECT_EQ(m.occupied_count(), 2u);
+  EXPECT_TRUE(m.occupied(Eigen::Vector3i(0, 0, 0)));
+  EXPECT_TRUE(m.occupied(Eigen::Vector3i(10, 0, 0)));
 }
 
 }  // namespace

@@ -77,6 +77,27 @@ Result<ParamSpecs> generator_params(const std::string& kind) {
   return invalid_argument("unknown map kind '" + kind + "' (known: maze, obstacle)");
 }
 
+Result<Eigen::Vector3d> generated_size_bound(const std::string& kind,
+                                             const nlohmann::json& params) {
+  auto specs = generator_params(kind);
+  if (!specs) return specs.error();
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  const char* keys[3] = {"size_x", "size_y", "size_z"};
+  for (int a = 0; a < 3; ++a) {
+    const ParamSpec* spec = nullptr;
+    for (const auto& s : *specs)
+      if (s.name == keys[a]) spec = &s;
+    if (!spec) return invalid_argument("map kind '" + kind + "' declares no " + keys[a]);
+    size[a] = spec->default_value;
+    if (!params.is_object() || !params.contains(keys[a])) continue;
+    const nlohmann::json& v = params[keys[a]];
+    const nlohmann::json& top = v.is_array() && v.size() == 2 ? v[1] : v;
+    if (!top.is_number()) return invalid_argument(std::string(keys[a]) + " must be a number");
+    size[a] = top.get<double>();
+  }
+  return size;
+}
+
 Result<Environment> generate_environment(const std::string& kind, const nlohmann::json& params,
                                          uint64_t seed) {
   auto specs = generator_params(kind);
@@ -110,9 +131,13 @@ Result<Environment> environment_for_map(const VoxelMap& map) {
   return env;
 }
 
-Result<Ecs> ecs_of_map(const VoxelMap& map, double robot_radius) {
+Result<Ecs> ecs_of_map(const VoxelMap& map, double robot_radius, const AdmissionLimits& limits) {
   auto env = environment_for_map(map);
   if (!env) return env.error();
+  if (auto s =
+          admit_box("ECS grid at the robot radius", env->origin, env->size, robot_radius, limits);
+      !s)
+    return s.error();
   return compute_ecs(env->rasterize(robot_radius));
 }
 

@@ -17,8 +17,8 @@ namespace mpb {
 namespace {
 
 constexpr char kMagic[8] = {'M', 'P', 'B', 'M', 'A', 'P', '\r', '\n'};
-// Refuse grids larger than this when decoding, so a corrupted header cannot demand gigabytes.
-constexpr uint64_t kMaxCells = uint64_t{1} << 32;
+// zlib's deflate expands at most ~1032:1 (a run of one byte); a larger claim is a lie.
+constexpr uint64_t kMaxDeflateRatio = 1100;
 
 Error parse_error(const std::string& message) {
   return {"parse", "mpmap: " + message};
@@ -138,7 +138,7 @@ std::string encode_mpmap(const VoxelMap& map) {
   return out;
 }
 
-Result<VoxelMap> decode_mpmap(std::string_view bytes) {
+Result<VoxelMap> decode_mpmap(std::string_view bytes, const AdmissionLimits& limits) {
   if (bytes.size() < sizeof(kMagic) || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
     return parse_error("not an .mpmap file (bad magic)");
   Reader in(bytes.substr(sizeof(kMagic)));
@@ -156,12 +156,14 @@ Result<VoxelMap> decode_mpmap(std::string_view bytes) {
   for (int a = 0; a < 3; ++a)
     if (!in.get(origin[a])) return parse_error("truncated header");
   if ((dims.array() <= 0).any()) return parse_error("dims must be positive");
-  const uint64_t cells = uint64_t(dims.x()) * uint64_t(dims.y()) * uint64_t(dims.z());
-  if (cells > kMaxCells)
-    return parse_error("grid of " + std::to_string(cells) + " cells is too large");
   if (!std::isfinite(resolution) || resolution <= 0)
     return parse_error("resolution must be positive and finite");
   if (!origin.allFinite()) return parse_error("origin must be finite");
+  if (auto admitted = admit_grid("mpmap: grid", origin, dims, resolution, limits); !admitted)
+    return admitted.error();
+  const uint64_t cells = grid_cells(dims);
+  if (cells > kMaxVoxelMapCells)
+    return parse_error("grid of " + std::to_string(cells) + " cells is too large");
 
   uint32_t record_size = 0;
   std::string_view record_text;
@@ -186,6 +188,9 @@ Result<VoxelMap> decode_mpmap(std::string_view bytes) {
       crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(body));
   if (static_cast<uint32_t>(crc) != stored_crc)
     return parse_error("checksum mismatch (corrupted file)");
+  if ((cells + 7) / 8 > kMaxDeflateRatio * compressed_size + 64)
+    return parse_error("occupancy of " + std::to_string(compressed_size) +
+                       " compressed bytes cannot hold " + std::to_string(cells) + " cells");
 
   std::string packed((cells + 7) / 8, '\0');
   uLongf packed_size = static_cast<uLongf>(packed.size());
@@ -203,13 +208,24 @@ Result<VoxelMap> decode_mpmap(std::string_view bytes) {
   return map;
 }
 
-Result<std::string> read_file_bytes(const std::string& path) {
+Result<std::string> read_file_bytes(const std::string& path, uint64_t max_bytes) {
   std::ifstream file(path, std::ios::binary);
   if (!file) return Error{"io", "cannot open '" + path + "': " + std::strerror(errno)};
-  std::ostringstream ss;
-  ss << file.rdbuf();
+  // Read in chunks and stop past the limit: the size a file reports cannot be trusted for
+  // pipes and devices (/dev/zero reports 0 and never ends).
+  std::string out;
+  constexpr size_t kChunk = size_t{1} << 20;
+  std::string chunk(kChunk, '\0');
+  while (file) {
+    file.read(chunk.data(), static_cast<std::streamsize>(kChunk));
+    const size_t got = static_cast<size_t>(file.gcount());
+    if (out.size() + got > max_bytes)
+      return limit_error("'" + path + "': file size (bytes)", "max_file_bytes",
+                         static_cast<double>(out.size() + got), static_cast<double>(max_bytes));
+    out.append(chunk.data(), got);
+  }
   if (file.bad()) return Error{"io", "cannot read '" + path + "'"};
-  return ss.str();
+  return out;
 }
 
 Status write_file_atomic(const std::string& path, std::string_view bytes) {
@@ -241,32 +257,33 @@ Status save_mpmap(const VoxelMap& map, const std::string& path) {
   return write_file_atomic(path, encode_mpmap(map));
 }
 
-Result<VoxelMap> load_mpmap(const std::string& path) {
-  auto bytes = read_file_bytes(path);
+Result<VoxelMap> load_mpmap(const std::string& path, const AdmissionLimits& limits) {
+  auto bytes = read_file_bytes(path, limits.max_file_bytes);
   if (!bytes) return bytes.error();
-  auto map = decode_mpmap(*bytes);
+  auto map = decode_mpmap(*bytes, limits);
   if (!map) return Error{map.error().code, path + ": " + map.error().message};
   return map;
 }
 
-Status export_pcd(const VoxelMap& map, const std::string& path) {
-  std::vector<float> xyz;
-  xyz.reserve(map.occupied_count() * 3);
-  for (size_t k = 0; k < map.cell_count(); ++k) {
-    if (!map.occupied(k)) continue;
-    const Eigen::Vector3d c = map.to_center(map.unlinear(k));
-    for (int a = 0; a < 3; ++a) xyz.push_back(static_cast<float>(c[a]));
-  }
-  const size_t n = xyz.size() / 3;
+std::string encode_pcd(const VoxelMap& map) {
+  const size_t n = map.occupied_count();
   std::string out =
       "# .PCD v0.7 - occupied voxel centres exported by mpbench\n"
-      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+      "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\n"
       "WIDTH " +
       std::to_string(n) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(n) +
       "\nDATA binary\n";
-  // PCD binary data is the host's float layout; every platform we build on is little-endian.
-  out.append(reinterpret_cast<const char*>(xyz.data()), xyz.size() * sizeof(float));
-  return write_file_atomic(path, out);
+  out.reserve(out.size() + n * 3 * sizeof(double));
+  for (size_t k = 0; k < map.cell_count(); ++k) {
+    if (!map.occupied(k)) continue;
+    const Eigen::Vector3d c = map.to_center(map.unlinear(k));
+    for (int a = 0; a < 3; ++a) put<double>(out, c[a]);  // PCD binary is little-endian
+  }
+  return out;
+}
+
+Status export_pcd(const VoxelMap& map, const std::string& path) {
+  return write_file_atomic(path, encode_pcd(map));
 }
 
 }  // namespace mpb

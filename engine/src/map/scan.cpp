@@ -131,13 +131,13 @@ Result<Scan> read_scan_file(const std::string& path, const ScanOptions& options)
 
 Result<Environment> environment_from_scan(const Scan& scan,
                                           const std::optional<Eigen::AlignedBox3d>& crop,
-                                          double min_extent) {
+                                          double resolution) {
   nlohmann::json params = scan.info;
   params["source"] = scan.name;
   params["format"] = scan.format;
   params["source_id"] = scan.content_id;
   if (const auto* cloud = std::get_if<PointSet>(&scan.geometry))
-    return environment_from_points(cloud->points, crop, min_extent, std::move(params));
+    return environment_from_points(cloud->points, crop, resolution, std::move(params));
 
   const auto& boxes = std::get<BoxSet>(scan.geometry);
   Eigen::AlignedBox3d box = scan.bounds;
@@ -150,7 +150,7 @@ Result<Environment> environment_from_scan(const Scan& scan,
   Environment env;
   env.record.kind = "real";
   env.origin = box.min();
-  env.size = box.sizes().cwiseMax(Eigen::Vector3d::Constant(min_extent));
+  env.size = box.sizes().cwiseMax(Eigen::Vector3d::Constant(resolution));
   BoxSet inside = boxes_within(boxes, Eigen::AlignedBox3d(env.origin, env.origin + env.size));
   if (inside.occupied.empty()) {
     std::ostringstream m;

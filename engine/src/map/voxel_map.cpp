@@ -11,18 +11,22 @@ namespace mpb {
 
 VoxelMap::VoxelMap(const Eigen::Vector3d& origin, double resolution, const Eigen::Vector3i& dims)
     : origin_(origin), resolution_(resolution), dims_(dims) {
-  if (!(resolution > 0) || (dims.array() < 0).any())
+  if (!(resolution > 0) || !std::isfinite(resolution) || (dims.array() < 0).any())
     throw std::invalid_argument("VoxelMap: resolution must be positive and dims non-negative");
-  occupancy_.assign(static_cast<size_t>(dims.x()) * dims.y() * dims.z(), 0);
+  // The last line of defence: callers admit their grids against AdmissionLimits before they get
+  // here (core/limits.hpp), so this only stops a caller that forgot, before it allocates.
+  const uint64_t cells = grid_cells(dims);
+  if (cells > kMaxVoxelMapCells)
+    throw std::length_error("VoxelMap: " + std::to_string(cells) + " cells is more than any grid " +
+                            "may hold (2^32)");
+  occupancy_.assign(static_cast<size_t>(cells), 0);
 }
 
 VoxelMap VoxelMap::covering(const Eigen::Vector3d& origin, const Eigen::Vector3d& size,
                             double resolution) {
-  Eigen::Vector3i dims;
-  for (int a = 0; a < 3; ++a)
-    // The small tolerance keeps 20 m / 0.1 m at 200 cells despite rounding in the division.
-    dims[a] = std::max(1, static_cast<int>(std::ceil(size[a] / resolution - 1e-9)));
-  return VoxelMap(origin, resolution, dims);
+  auto dims = grid_dims(size, resolution);
+  if (!dims) throw std::length_error("VoxelMap: " + dims.error().message);
+  return VoxelMap(origin, resolution, *dims);
 }
 
 size_t VoxelMap::occupied_count() const {
@@ -36,7 +40,15 @@ bool VoxelMap::contains(const Eigen::Vector3d& p) const {
 }
 
 Eigen::Vector3i VoxelMap::to_index(const Eigen::Vector3d& p) const {
-  return ((p - origin_) / resolution_).array().floor().cast<int>();
+  // Clamped before the conversion, which is undefined for values an int cannot hold: a point far
+  // outside (or NaN) still maps to an index outside the grid, never to a wrapped one inside it.
+  constexpr double kFar = 1 << 30;
+  Eigen::Vector3i i;
+  for (int a = 0; a < 3; ++a) {
+    const double v = std::floor((p[a] - origin_[a]) / resolution_);
+    i[a] = static_cast<int>(v > -kFar ? (v < kFar ? v : kFar) : -kFar);
+  }
+  return i;
 }
 
 Eigen::Vector3i VoxelMap::unlinear(size_t k) const {
@@ -167,11 +179,16 @@ constexpr int kMaxWindowReach = 12;  // keeps 3 (reach + 1)^2 inside uint16_t
 }  // namespace
 
 VoxelMap VoxelMap::inflated(double radius) const {
-  if (radius <= 0 || occupancy_.empty()) return *this;
+  // Nothing to grow from (the transform would be +inf everywhere, which an infinite radius --
+  // a radius of 1e299 cells -- would otherwise count as "within").
+  if (!(radius > 0) ||
+      std::none_of(occupancy_.begin(), occupancy_.end(), [](uint8_t c) { return c != 0; }))
+    return *this;
   const double r_cells = radius / resolution_;
   const double limit = r_cells * r_cells * (1 + 1e-12);
-  const int reach = static_cast<int>(std::floor(std::sqrt(limit)));
-  if (reach <= kMaxWindowReach) {
+  const double reach_cells = std::floor(std::sqrt(limit));  // may be huge: compared as a double
+  if (reach_cells <= kMaxWindowReach) {
+    const int reach = static_cast<int>(reach_cells);
     VoxelMap out;  // everything but the occupancy, which is computed rather than copied
     out.origin_ = origin_;
     out.resolution_ = resolution_;

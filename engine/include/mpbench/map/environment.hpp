@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "mpbench/core/limits.hpp"
 #include "mpbench/core/params.hpp"
 #include "mpbench/core/result.hpp"
 #include "mpbench/map/box_set.hpp"
@@ -46,6 +47,11 @@ struct Environment {
 Result<ParamSpecs> generator_params(const std::string& kind);
 std::vector<std::string> generator_kinds();
 
+// The largest box (from the origin 0) a generator can make with `params`, whose values may be
+// [lo, hi] ranges (an experiment's map set): size_x, size_y, size_z at their given value, the top
+// of their range, or their default. What admission checks before generating.
+Result<Eigen::Vector3d> generated_size_bound(const std::string& kind, const nlohmann::json& params);
+
 // Resolves `params` against the kind's specs (unknown key or out of range: an error naming the
 // key), draws the parameters whose defaults are random, and generates. record.params holds
 // every resolved value, so generate_environment(kind, record.params, seed) gives the same map.
@@ -62,7 +68,9 @@ Environment environment_from_voxels(VoxelMap map);
 Result<Environment> environment_for_map(const VoxelMap& map);
 
 // The ECS of a stored map as the runner computes it: the environment_for_map scene rasterised at
-// the robot radius (`mpbench map ecs`, `mpbench recommend --map`).
-Result<Ecs> ecs_of_map(const VoxelMap& map, double robot_radius);
+// the robot radius (`mpbench map ecs`, `mpbench recommend --map`). The ECS grid is admitted
+// against `limits` first.
+Result<Ecs> ecs_of_map(const VoxelMap& map, double robot_radius,
+                       const AdmissionLimits& limits = {});
 
 }  // namespace mpb

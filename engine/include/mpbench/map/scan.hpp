@@ -50,11 +50,13 @@ Result<Scan> read_scan(std::string_view bytes, const std::string& format, const 
 Result<Scan> read_scan_file(const std::string& path, const ScanOptions& options = {});
 
 // The scan cut to `crop` (scan frame; the whole scan without one) as an Environment of kind
-// "real" whose origin is the box minimum; record.params = {"source", "format", "crop"} and the
-// scan's info. A box thinner than `min_extent` is widened to it. A crop holding nothing of the
-// scan is an error.
+// "real" meant to be rasterised at `resolution`; record.params = {"source", "format", "crop"}
+// and the scan's info. A point cloud's box follows environment_from_points (without a crop, the
+// cloud centred in round(extent / res) + 1 cells). An octree's box is the crop or the mapped
+// bounds from their minimum, an axis thinner than `resolution` widened to one cell. A crop
+// holding nothing of the scan is an error.
 Result<Environment> environment_from_scan(const Scan& scan,
                                           const std::optional<Eigen::AlignedBox3d>& crop,
-                                          double min_extent = 0.1);
+                                          double resolution = 0.1);
 
 }  // namespace mpb

@@ -7,15 +7,22 @@
 
 #include <Eigen/Core>
 
+#include "mpbench/core/limits.hpp"
 #include "mpbench/map/map_record.hpp"
 
 namespace mpb {
 
+// No grid holds more cells than this, whatever the admission limits say (the .mpmap format's
+// bound too); the constructor throws std::length_error beyond it rather than allocate.
+inline constexpr uint64_t kMaxVoxelMapCells = uint64_t{1} << 32;
+
 class VoxelMap {
  public:
   VoxelMap() = default;
+  // Throws std::invalid_argument (bad resolution or dims) or std::length_error (more than
+  // kMaxVoxelMapCells): admit the grid first (admit_grid, admit_box in core/limits.hpp).
   VoxelMap(const Eigen::Vector3d& origin, double resolution, const Eigen::Vector3i& dims);
-  // dims = ceil(size / resolution) per axis (at least 1).
+  // dims = grid_dims(size, resolution): ceil(size / resolution) per axis (at least 1).
   static VoxelMap covering(const Eigen::Vector3d& origin, const Eigen::Vector3d& size,
                            double resolution);
 
