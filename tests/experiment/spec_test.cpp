@@ -140,6 +140,126 @@ TEST_F(SpecTest, DbMapSetsTakeIdsAndLoadThroughTheHost) {
   EXPECT_EQ(asked, (std::vector<int64_t>{2, 4}));
 }
 
+// Issue 14: what a spec asks for is admitted against the limits, in 64 bits, before any map is
+// made; a refusal has code "limit_exceeded" and names the limit.
+class SpecLimits : public SpecTest {
+ protected:
+  Error refusal(const json& j, const AdmissionLimits& limits = {}) const {
+    auto r = parse_experiment_spec(j, limits);
+    EXPECT_FALSE(r.ok()) << j.dump().substr(0, 200);
+    return r ? Error{} : r.error();
+  }
+};
+
+// Item 2's poison pill: radius 9.5e-6 m makes the ECS grid 2^21 x 2^21 x 2^22 cells (2^64, which
+// wrapped to 0 and crashed every worker that leased the task).
+TEST_F(SpecLimits, Item2_ARadiusThatWrapsTheEcsGridIsRefused) {
+  json j = spec();
+  j["maps"] = json::array({{{"kind", "maze"},
+                            {"count", 1},
+                            {"params", {{"size_x", 20}, {"size_y", 20}, {"size_z", 40}}}}});
+  j["robot"] = {{"radius", 9.5367431640625e-06}};
+  const Error e = refusal(j);
+  EXPECT_EQ(e.code, kLimitExceeded);
+  EXPECT_NE(e.message.find("ECS grid"), std::string::npos) << e.message;
+  // Even with the resolution floor lowered, the 2^64 cells are refused, not wrapped.
+  AdmissionLimits fine;
+  fine.min_resolution = 1e-9;
+  const Error cells = refusal(j, fine);
+  EXPECT_NE(cells.message.find("2097152 x 2097152 x 4194304"), std::string::npos) << cells.message;
+  EXPECT_NE(cells.message.find("max_grid_cells"), std::string::npos);
+}
+
+// Item 11: a 200 x 200 x 50 maze at 0.02 m is 2.5e11 cells; a 0.01 m robot radius ~9 GB of ECS.
+TEST_F(SpecLimits, Item11_GeneratedMapsAreAdmittedAtTheirLargestBox) {
+  json j = spec();
+  j["maps"] = json::array({{{"kind", "maze"},
+                            {"count", 1},
+                            {"params", {{"size_x", 200}, {"size_y", 200}, {"size_z", 50}}}}});
+  j["resolution"] = 0.02;
+  const Error planning = refusal(j);
+  EXPECT_NE(planning.message.find("maps[0]: planning grid"), std::string::npos) << planning.message;
+  j["resolution"] = 1.0;
+  j["robot"] = {{"radius", 0.01}};
+  const Error ecs = refusal(j);
+  EXPECT_NE(ecs.message.find("ECS grid"), std::string::npos) << ecs.message;
+  // A range is admitted at its top: [20, 200] x [10, 200] x 5 m can make a 200 x 200 x 5 m map,
+  // 2000 x 2000 x 50 = 2e8 cells at 0.1 m; [20, 50] x [10, 50] stays below 5e7.
+  json ranged = spec();
+  ranged["maps"][0]["params"]["size_x"] = {20, 200};
+  ranged["maps"][0]["params"]["size_y"] = {10, 200};
+  EXPECT_NE(refusal(ranged).message.find("2000 x 2000 x 50"), std::string::npos);
+  ranged["maps"][0]["params"]["size_x"] = {20, 50};
+  ranged["maps"][0]["params"]["size_y"] = {10, 50};
+  EXPECT_TRUE(parse_experiment_spec(ranged).ok()) << error_of(ranged);
+}
+
+// Item 15: 42,950 sets of 100,000 maps wrapped a 32-bit count to a small positive number.
+TEST_F(SpecLimits, Item15_MapCountsAreSummedIn64Bits) {
+  json j = spec();
+  json sets = json::array();
+  for (int i = 0; i < 42950; ++i) sets.push_back({{"kind", "maze"}, {"count", 100000}});
+  j["maps"] = sets;
+  const Error e = refusal(j);
+  EXPECT_EQ(e.code, kLimitExceeded);
+  EXPECT_NE(e.message.find("max_maps = 100000"), std::string::npos) << e.message;
+  // The trial count is a saturating 64-bit product.
+  AdmissionLimits many;
+  many.max_maps = 2'000'000'000;
+  many.max_problems_per_map = 2'000'000'000;
+  json k = spec();
+  k["maps"] = json::array({{{"kind", "maze"}, {"count", 2000000000}}});
+  k["problems_per_map"] = 2000000000;
+  const Error trials = refusal(k, many);  // 2e9 x 2e9 x 1 x 1 = 4e18 trials, not wrapped
+  EXPECT_NE(trials.message.find("4e+18 exceeds max_trials = 5000000"), std::string::npos)
+      << trials.message;
+}
+
+TEST_F(SpecLimits, BudgetsProblemsAndSeedsHaveTheirLimits) {
+  AdmissionLimits l;
+  l.max_budget_ms = 1000;
+  l.max_budget_iters = 500;
+  l.max_problems_per_map = 3;
+  EXPECT_NE(refusal(with(spec(), "budget_ms", 2000), l).message.find("budget_ms"),
+            std::string::npos);
+  EXPECT_NE(refusal(with(spec(), "budget_iters", 501), l).message.find("budget_iters"),
+            std::string::npos);
+  EXPECT_NE(refusal(with(spec(), "problems_per_map", 4), l).message.find("problems_per_map"),
+            std::string::npos);
+  EXPECT_TRUE(parse_experiment_spec(with(spec(), "budget_ms", 1000), l).ok());
+  // Seeds above 2^53 - 1 do not survive JSON and JavaScript.
+  EXPECT_NE(error_of(with(spec(), "seed", uint64_t{9007199254740992})).find("seed"),
+            std::string::npos);
+  EXPECT_TRUE(parse_experiment_spec(with(spec(), "seed", uint64_t{9007199254740991})).ok());
+  // Inflation in cells: 2 m at 0.02 m is 100 cells, the default limit; 1.5 at 0.01 is refused.
+  json fine = with(with(spec(), "resolution", 0.02), "inflation", 2.0);
+  fine["maps"] = json::array({{{"kind", "maze"},
+                               {"count", 1},
+                               {"params", {{"size_x", 4}, {"size_y", 4}, {"size_z", 2}}}}});
+  EXPECT_TRUE(parse_experiment_spec(fine).ok()) << error_of(fine);
+  AdmissionLimits tight;
+  tight.max_inflation_cells = 50;
+  EXPECT_NE(refusal(fine, tight).message.find("max_inflation_cells"), std::string::npos);
+}
+
+// Stored maps are known only when loaded: prepare_map admits them against the spec's limits.
+TEST_F(SpecLimits, StoredMapsAreAdmittedWhenLoaded) {
+  json j = spec();
+  j["maps"] = json::array({{{"kind", "db"}, {"ids", {1}}}});
+  AdmissionLimits small;
+  small.max_grid_cells = 10000;
+  auto r = parse_experiment_spec(j, small);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const StoredMapLoader loader = [](int64_t) -> Result<StoredMap> {
+    return StoredMap{VoxelMap(Eigen::Vector3d::Zero(), 0.5, Eigen::Vector3i(40, 20, 10)), "big"};
+  };
+  auto made = prepare_map(*r, 0, loader);  // 20 x 10 x 5 m at 0.1 m: 1e6 cells
+  ASSERT_FALSE(made.ok());
+  EXPECT_EQ(made.error().code, kLimitExceeded);
+  EXPECT_NE(made.error().message.find("max_grid_cells = 10000"), std::string::npos)
+      << made.error().message;
+}
+
 TEST(SpecText, MalformedJsonIsAnErrorNotAnException) {
   auto r = parse_experiment_spec_text("{\"name\": ");
   ASSERT_FALSE(r.ok());

@@ -146,7 +146,7 @@ Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index,
   std::string identity;
   if (set.kind == "file") {
     const std::string& path = set.files.at(slot.member);
-    auto loaded = load_mpmap(path);
+    auto loaded = load_mpmap(path, spec.limits);
     if (!loaded) return loaded.error();
     identity = encode_mpmap(*loaded);
     env = environment_for_map(*loaded);
@@ -166,6 +166,12 @@ Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index,
     env = generate_environment(set.kind, draw_map_params(spec, map_index), seed);
   }
   if (!env) return env.error();
+  // Stored maps are known only now; generated ones were admitted with the spec. Either way no
+  // grid is allocated before it is admitted.
+  if (auto admitted = admit_map("map " + std::to_string(map_index), env->origin, env->size,
+                                spec.map_grids(), spec.limits);
+      !admitted)
+    return admitted.error();
   out.record = env->record;
   if (identity.empty())
     identity = out.record.kind + out.record.params.dump() + std::to_string(seed);

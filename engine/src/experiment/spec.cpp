@@ -1,5 +1,7 @@
 #include "mpbench/experiment/spec.hpp"
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -11,10 +13,6 @@
 
 namespace mpb {
 namespace {
-
-// Upper bounds that keep one submission from exhausting a shared server.
-constexpr int kMaxMaps = 100000;
-constexpr long long kMaxTrials = 5000000;
 
 using json = nlohmann::json;
 
@@ -150,7 +148,8 @@ std::optional<std::string> parse_listed_set(const json& j, const std::string& wh
   return std::nullopt;
 }
 
-std::optional<std::string> parse_map_set(const json& j, size_t index, MapSetSpec& out) {
+std::optional<std::string> parse_map_set(const json& j, size_t index, const AdmissionLimits& limits,
+                                         MapSetSpec& out) {
   const std::string where = "maps[" + std::to_string(index) + "]: ";
   if (!j.is_object()) return where + "must be an object";
   Reader r(j, where);
@@ -188,7 +187,7 @@ std::optional<std::string> parse_map_set(const json& j, size_t index, MapSetSpec
   auto specs = generator_params(out.kind);
   if (!specs) return where + specs.error().message;
   out.count = 1;
-  if (auto e = r.integer("count", 1, kMaxMaps, out.count)) return e;
+  if (auto e = r.integer("count", 1, static_cast<double>(limits.max_maps), out.count)) return e;
   if (j.contains("params")) {
     if (auto e = check_generator_params(j["params"], *specs, where)) return e;
     out.params = j["params"];
@@ -216,15 +215,19 @@ std::optional<std::string> check_planner_params(const json& j, const char* key,
 
 }  // namespace
 
-int ExperimentSpec::map_count() const {
-  int n = 0;
+int64_t ExperimentSpec::map_count() const {
+  int64_t n = 0;
   for (const auto& m : maps) n += m.count;
   return n;
 }
 
-int ExperimentSpec::trial_count() const {
-  return map_count() * problems_per_map * static_cast<int>(frontends.size()) *
-         static_cast<int>(backends.size());
+int64_t ExperimentSpec::trial_count() const {
+  uint64_t n = static_cast<uint64_t>(map_count());
+  for (const uint64_t factor :
+       {static_cast<uint64_t>(problems_per_map), static_cast<uint64_t>(frontends.size()),
+        static_cast<uint64_t>(backends.size())})
+    n = saturating_mul(n, factor);
+  return static_cast<int64_t>(std::min<uint64_t>(n, INT64_MAX));
 }
 
 nlohmann::json ExperimentSpec::to_json() const {
@@ -264,12 +267,15 @@ nlohmann::json ExperimentSpec::to_json() const {
   return j;
 }
 
-Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j) {
+Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j,
+                                             const AdmissionLimits& limits) {
   auto fail = [](std::string message) -> Result<ExperimentSpec> {
     return Error{"invalid_spec", std::move(message)};
   };
   if (!j.is_object()) return fail("the experiment spec must be a JSON object");
+  if (auto bad = limits.invalid()) return invalid_argument("admission limits: " + *bad);
   ExperimentSpec spec;
+  spec.limits = limits;
   Reader r(j, "");
   if (auto e = r.check_keys({"name", "seed", "maps", "problems_per_map", "frontends", "backends",
                              "frontend_params", "backend_params", "robot", "resolution",
@@ -279,18 +285,25 @@ Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j) {
   if (auto e = r.string("name", spec.name)) return fail(*e);
   if (spec.name.empty() || spec.name.size() > 200)
     return fail("'name' must be 1 to 200 characters");
-  if (auto e = r.integer("seed", 0, 9007199254740991.0, spec.seed)) return fail(*e);
+  if (auto e = r.integer("seed", 0, static_cast<double>(kMaxSeed), spec.seed)) return fail(*e);
 
   if (!j.contains("maps") || !j["maps"].is_array() || j["maps"].empty())
     return fail("'maps' must be a non-empty array of map sets");
+  // Counted in 64 bits and checked set by set, so no number of sets can wrap the total.
+  uint64_t maps = 0;
   for (size_t i = 0; i < j["maps"].size(); ++i) {
     MapSetSpec m;
-    if (auto e = parse_map_set(j["maps"][i], i, m)) return fail(*e);
+    if (auto e = parse_map_set(j["maps"][i], i, limits, m)) return fail(*e);
+    maps += static_cast<uint64_t>(m.count);
+    if (auto s = admit_count("maps (after maps[" + std::to_string(i) + "])", "max_maps", maps,
+                             limits.max_maps);
+        !s)
+      return s.error();
     spec.maps.push_back(std::move(m));
   }
-  if (spec.map_count() > kMaxMaps)
-    return fail("an experiment may have at most " + std::to_string(kMaxMaps) + " maps");
-  if (auto e = r.integer("problems_per_map", 1, 1000, spec.problems_per_map)) return fail(*e);
+  if (auto e = r.integer("problems_per_map", 1, static_cast<double>(limits.max_problems_per_map),
+                         spec.problems_per_map))
+    return fail(*e);
   if (auto e = r.names("frontends", known_frontend_names(), spec.frontends)) return fail(*e);
   if (auto e = r.names("backends", backend_names(), spec.backends)) return fail(*e);
   if (auto e = check_planner_params(
@@ -312,10 +325,12 @@ Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j) {
     return fail(*e);
   if (j.contains("budget_ms") && j.contains("budget_iters"))
     return fail("give either 'budget_ms' or 'budget_iters', not both");
-  if (auto e = r.number("budget_ms", 1.0, 600000.0, spec.budget.time_ms)) return fail(*e);
+  if (auto e = r.number("budget_ms", 1.0, limits.max_budget_ms, spec.budget.time_ms))
+    return fail(*e);
   if (j.contains("budget_iters")) {
     int64_t iters = 0;
-    if (auto e = r.integer("budget_iters", 1, 1e9, iters)) return fail(*e);
+    if (auto e = r.integer("budget_iters", 1, static_cast<double>(limits.max_budget_iters), iters))
+      return fail(*e);
     spec.budget.iterations = iters;
   }
   if (j.contains("simulate")) {
@@ -328,23 +343,34 @@ Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j) {
     spec.simulation = *simulation;
   }
   if (auto e = r.integer("threads", 0, 256, spec.threads)) return fail(*e);
-  const long long trials = static_cast<long long>(spec.map_count()) * spec.problems_per_map *
-                           static_cast<long long>(spec.frontends.size()) *
-                           static_cast<long long>(spec.backends.size());
-  if (trials > kMaxTrials)
-    return fail("the experiment has " + std::to_string(trials) + " trials; at most " +
-                std::to_string(kMaxTrials) + " are allowed");
+  if (auto s = admit_count("trials (maps x problems x front-ends x back-ends)", "max_trials",
+                           static_cast<uint64_t>(spec.trial_count()), limits.max_trials);
+      !s)
+    return s.error();
+  // Every grid a generated map implies, at the largest box its parameters allow. Stored maps
+  // (files, database ids) are admitted when they are loaded (prepare_map), by the same rule.
+  for (size_t i = 0; i < spec.maps.size(); ++i) {
+    const MapSetSpec& m = spec.maps[i];
+    if (m.kind == "file" || m.kind == "db") continue;
+    auto size = generated_size_bound(m.kind, m.params);
+    if (!size) return fail("maps[" + std::to_string(i) + "]: " + size.error().message);
+    if (auto s = admit_map("maps[" + std::to_string(i) + "]", Eigen::Vector3d::Zero(), *size,
+                           spec.map_grids(), limits);
+        !s)
+      return s.error();
+  }
   return spec;
 }
 
-Result<ExperimentSpec> parse_experiment_spec_text(const std::string& text) {
+Result<ExperimentSpec> parse_experiment_spec_text(const std::string& text,
+                                                  const AdmissionLimits& limits) {
   json j;
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     return Error{"invalid_json", std::string("the experiment spec is not valid JSON: ") + e.what()};
   }
-  return parse_experiment_spec(j);
+  return parse_experiment_spec(j, limits);
 }
 
 }  // namespace mpb

@@ -30,7 +30,9 @@ nlohmann::json box_json(const Eigen::AlignedBox3d& b) {
 
 Result<Scan> read_octree(std::string_view bytes, const std::string& format,
                          const ScanOptions& options, Scan scan) {
-  auto tree = read_octomap(bytes, format, {.max_leaves = options.max_points});
+  auto tree = read_octomap(bytes, format,
+                           {.max_leaves = options.limits.max_cloud_points,
+                            .min_resolution = options.limits.min_resolution});
   if (!tree) return tree.error();
   if (tree->boxes.occupied.empty()) return invalid_argument("the octree has no occupied leaves");
   tree->boxes.unknown_is_occupied = options.unknown_is_occupied;
@@ -95,7 +97,8 @@ Result<Scan> read_scan(std::string_view bytes, const std::string& format_in,
   std::vector<Eigen::Vector3d> points;
   if (format == "las") {
     auto las =
-        read_las(bytes, {.drop_classes = options.drop_classes, .max_points = options.max_points});
+        read_las(bytes, {.drop_classes = options.drop_classes,
+                         .max_points = options.limits.max_cloud_points});
     if (!las) return las.error();
     scan.info = {{"las_version", std::to_string(las->header.version_major) + "." +
                                      std::to_string(las->header.version_minor)},
@@ -104,15 +107,11 @@ Result<Scan> read_scan(std::string_view bytes, const std::string& format_in,
                  {"drop_classes", options.drop_classes}};
     points = std::move(las->points);
   } else {
-    auto read = read_cloud_bytes(bytes, format);
+    auto read = read_cloud_bytes(bytes, format, options.limits);
     if (!read) return read.error();
     points = std::move(*read);
   }
   if (points.empty()) return invalid_argument("the point cloud is empty (no finite points)");
-  if (points.size() > options.max_points)
-    return Error{"limit_exceeded",
-                 std::to_string(points.size()) +
-                     " points exceeds max_cloud_points = " + std::to_string(options.max_points)};
   for (const auto& p : points) scan.bounds.extend(p);
   scan.info["points"] = points.size();
   scan.geometry = PointSet{std::move(points)};
@@ -122,7 +121,7 @@ Result<Scan> read_scan(std::string_view bytes, const std::string& format_in,
 Result<Scan> read_scan_file(const std::string& path, const ScanOptions& options) {
   auto format = scan_format_from_path(path);
   if (!format) return format.error();
-  auto bytes = read_file_bytes(path);
+  auto bytes = read_file_bytes(path, options.limits.max_file_bytes);
   if (!bytes) return bytes.error();
   auto scan = read_scan(*bytes, *format, base_name(path), options);
   if (!scan) return Error{scan.error().code, path + ": " + scan.error().message};

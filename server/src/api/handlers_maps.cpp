@@ -17,8 +17,6 @@ namespace mpb::server {
 
 namespace {
 
-// A voxel grid this large (~0.5 GB as bytes) is refused before any allocation.
-constexpr double kMaxCells = 5e8;
 constexpr double kEcsRadius = 0.2;  // m: the paper's robot radius, the ECS grid
 
 // A stable content id for maps made through the API: FNV-1a 64 of what determines the voxels.
@@ -40,20 +38,15 @@ double parse_resolution(double r) {
   return r;
 }
 
-void check_size(const Environment& env, double resolution) {
-  const double cells = std::ceil(env.size.x() / resolution) * std::ceil(env.size.y() / resolution) *
-                       std::ceil(env.size.z() / resolution);
-  if (!std::isfinite(cells) || cells > kMaxCells)
-    throw ApiError(ErrorCode::unprocessable,
-                   "the map would have " + std::to_string(cells) + " cells at resolution " +
-                       std::to_string(resolution) + " m; the limit is 5e8");
-}
-
-// Rasterises, computes the ECS and stores the map; returns its row.
+// Rasterises, computes the ECS and stores the map; returns its row. Both grids (the map's at
+// `resolution` and the ECS grid at 0.2 m) are admitted before either is allocated.
 db::MapRow store_environment(App& app, const Environment& env, double resolution,
                              const std::string& uid, const std::string& name, std::string cloud,
                              const std::string& cloud_format) {
-  check_size(env, resolution);
+  if (auto s =
+          admit_map("map", env.origin, env.size, {resolution, kEcsRadius, 0.0}, app.config.limits);
+      !s)
+    throw ApiError(ErrorCode::unprocessable, s.error().message);
   const VoxelMap planning = env.rasterize(resolution);
   const Ecs ecs = compute_ecs(env.rasterize(kEcsRadius));
   db::MapRow row;
@@ -117,8 +110,8 @@ void post_map(App& app, const httplib::Request& req, httplib::Response& res) {
   uint64_t seed = 1;
   if (body.contains("seed")) {
     const auto& s = body["seed"];
-    if (!s.is_number_integer() || s.get<int64_t>() < 0 || s.get<double>() > 9007199254740992.0)
-      throw ApiError(ErrorCode::unprocessable, "'seed' must be an integer in [0, 2^53]");
+    if (!s.is_number_integer() || s.get<int64_t>() < 0 || s.get<uint64_t>() > kMaxSeed)
+      throw ApiError(ErrorCode::unprocessable, "'seed' must be an integer in [0, 2^53 - 1]");
     seed = s.get<uint64_t>();
   }
   const nlohmann::json params = body.value("params", nlohmann::json::object());
@@ -169,18 +162,18 @@ void upload_map(App& app, const httplib::Request& req, httplib::Response& res) {
   }
   double resolution = 0.1;
   if (req.has_param("resolution")) {
-    char* end = nullptr;
     const std::string s = req.get_param_value("resolution");
-    resolution = std::strtod(s.c_str(), &end);
-    if (s.empty() || *end != '\0')
+    const auto parsed = parse_number(s);
+    if (!parsed)
       throw ApiError(ErrorCode::bad_request, "resolution must be a number, got '" + s + "'");
-    resolution = parse_resolution(resolution);
+    resolution = parse_resolution(*parsed);
   }
   const std::string name = query_str(req, "name");
   if (name.size() > 200) throw ApiError(ErrorCode::bad_request, "name is longer than 200 chars");
-  auto scan = read_scan(req.body, format, name.empty() ? "upload." + format : name);
+  auto scan = read_scan(req.body, format, name.empty() ? "upload." + format : name,
+                        {.limits = app.config.limits});
   if (!scan) throw ApiError(ErrorCode::unprocessable, scan.error().message);
-  auto env = environment_from_scan(*scan, crop);
+  auto env = environment_from_scan(*scan, crop, resolution);
   if (!env) throw ApiError(ErrorCode::unprocessable, env.error().message);
   char res_text[32];
   std::snprintf(res_text, sizeof res_text, "%.6g", resolution);
@@ -204,7 +197,7 @@ void get_map_voxels(App& app, const httplib::Request& req, httplib::Response& re
   auto m = db::map_with_voxels(app.db, id);
   if (!m) throw ApiError(ErrorCode::not_found, m.error().message);
   const std::string body = app.cache.get("voxels:" + std::to_string(id), m->created, [&] {
-    auto grid = decode_mpmap(m->data);
+    auto grid = decode_mpmap(m->data, app.config.limits);
     if (!grid)
       throw ApiError(ErrorCode::internal, "stored map is corrupt: " + grid.error().message);
     std::string out = "{\"origin\":[";

@@ -150,7 +150,9 @@ void JobQueue::kill_running(int64_t experiment_id) {
 }
 
 int64_t JobQueue::submit(const nlohmann::json& body, const std::string& owner) {
-  auto parsed = parse_experiment_spec(body);
+  // Counts, budgets and every grid of its generated maps are admitted here (422 naming the
+  // limit); stored maps are admitted when a worker loads them.
+  auto parsed = parse_experiment_spec(body, options_.limits);
   if (!parsed) throw ApiError(ErrorCode::unprocessable, parsed.error().message);
   const ExperimentSpec& spec = *parsed;
   if (auto bad = unsafe_file(spec)) throw ApiError(ErrorCode::unprocessable, *bad);
@@ -174,7 +176,7 @@ int64_t JobQueue::submit(const nlohmann::json& body, const std::string& owner) {
   row.name = spec.name;
   row.spec = spec.to_json();
   row.owner = owner;
-  row.total_trials = trials;
+  row.total_trials = spec.trial_count();
   if (tasks.empty()) row.status = "done";
   const int64_t id = db_.write([&](db::Connection& c) {
     const int64_t new_id = db::insert_experiment(c, row);
@@ -425,7 +427,7 @@ bool JobQueue::finish_if_complete(db::Connection& c, int64_t experiment_id) {
   }
   // The other tasks' trials are stored; the experiment says it is incomplete and why.
   const auto first = db::first_failed_task(c, experiment_id);
-  auto parsed = parse_experiment_spec(e->spec);
+  auto parsed = parse_experiment_spec(e->spec, options_.limits);
   std::string message =
       std::to_string(n.failed) + " of " + std::to_string(n.total()) + " tasks failed";
   if (first)
@@ -441,7 +443,7 @@ std::shared_ptr<const JobQueue::Job> JobQueue::job_for(int64_t experiment_id) {
   }
   auto row = db_.read([&](db::Connection& c) { return db::get_experiment(c, experiment_id); });
   if (!row) return nullptr;
-  auto parsed = parse_experiment_spec(row->spec);
+  auto parsed = parse_experiment_spec(row->spec, options_.limits);
   if (!parsed) throw std::runtime_error("stored spec no longer parses: " + parsed.error().message);
   auto job = std::make_shared<Job>();
   job->spec_json = row->spec;

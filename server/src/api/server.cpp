@@ -31,6 +31,7 @@ QueueOptions queue_options(const ServerConfig& c) {
   q.workers = c.workers;
   q.lease_seconds = c.lease_seconds;
   q.max_trials = c.max_trials;
+  q.limits = c.limits;
   q.tasks = c.tasks;
   q.worker_command = {c.task_worker_exe,
                       "worker",

@@ -40,6 +40,9 @@ constexpr const char* kUsage =
     " [--json]\n"
     "  mpbench map params --kind maze|obstacle   (the generator's parameters as JSON)";
 
+// The CLI admits what it makes and loads against the default limits (docs/maps.md).
+const AdmissionLimits kLimits;
+
 // Failures of the engine: message on stderr, exit status 1.
 int fail(const Error& e) {
   std::cerr << "mpbench map: error: " << e.message << "\n";
@@ -58,7 +61,7 @@ nlohmann::json vec_json(const Eigen::Vector3d& v) {
 
 Result<VoxelMap> load(Args& args) {
   const std::string path = args.required_positional("map file (FILE.mpmap)");
-  return load_mpmap(path);
+  return load_mpmap(path, kLimits);
 }
 
 int run_gen(Args& args) {
@@ -70,6 +73,8 @@ int run_gen(Args& args) {
   args.finish();
   auto env = generate_environment(kind, params, seed);
   if (!env) return fail(env.error());
+  if (auto s = admit_box("map grid", env->origin, env->size, resolution, kLimits); !s)
+    return fail(s.error());
   const VoxelMap map = env->rasterize(resolution);
   if (auto s = save_mpmap(map, out); !s) return fail(s.error());
   std::cout << "wrote " << out << ": " << kind << " seed " << seed << ", " << map.dims().x() << "x"
@@ -111,6 +116,8 @@ int run_import(Args& args) {
   if (!scan) return fail(scan.error());
   auto env = environment_from_scan(*scan, crop, resolution);
   if (!env) return fail(Error{env.error().code, path + ": " + env.error().message});
+  if (auto s = admit_box(path + ": map grid", env->origin, env->size, resolution, kLimits); !s)
+    return fail(s.error());
   const VoxelMap map = env->rasterize(resolution);
   if (auto s = save_mpmap(map, out); !s) return fail(s.error());
   const auto& params = env->record.params;
@@ -181,7 +188,7 @@ int run_ecs(Args& args) {
   args.finish();
   if (!map) return fail(map.error());
   // Generated maps are regenerated so that the ECS grid comes from the scene itself.
-  auto computed = ecs_of_map(*map, radius);
+  auto computed = ecs_of_map(*map, radius, kLimits);
   if (!computed) return fail(computed.error());
   const Ecs& ecs = *computed;
   if (json) {
@@ -227,6 +234,10 @@ int run_export(Args& args) {
 int run_problems(Args& args) {
   const long long count = args.integer("count", -1);
   if (count < 1) throw UsageError("--count N (a positive integer) is required");
+  if (auto s = admit_count("--count", "max_problems_per_map", static_cast<uint64_t>(count),
+                           kLimits.max_problems_per_map);
+      !s)
+    return fail(s.error());
   const uint64_t seed = args.seed("seed", 1);
   const double inflation = args.number("inflation", 0.3);
   if (!(inflation >= 0)) throw UsageError("--inflation must be non-negative");
@@ -236,6 +247,10 @@ int run_problems(Args& args) {
   auto map = load(args);
   args.finish();
   if (!map) return fail(map.error());
+  if (auto s = admit_map("map", map->origin(), map->size(),
+                         {map->resolution(), map->resolution(), inflation}, kLimits);
+      !s)
+    return fail(s.error());
   const VoxelMap inflated = map->inflated(inflation);
   const auto problems =
       sample_problems(inflated, map->record, static_cast<int>(count), seed, min_distance);

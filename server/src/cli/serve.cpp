@@ -13,6 +13,7 @@
 #include "cli/command.hpp"
 #include "cli/planners_option.hpp"
 #include "mpbench/frontend/external.hpp"
+#include "cli/limit_flags.hpp"
 #include "mpbench/server/server.hpp"
 
 namespace {
@@ -75,6 +76,7 @@ MPB_COMMAND(serve,
   config.port = static_cast<int>(args.integer("port", 8080));
   config.host = args.option_or("host", "127.0.0.1");
   config.workers = static_cast<int>(args.integer("workers", 0));
+  config.limits = mpb::cli::admission_limit_flags(args, config.limits);  // --max-grid-cells ...
   const auto token_file = args.option("token-file");
   config.private_reads = args.flag("private");
   const auto web = args.option("web");

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mpbench/core/limits.hpp"
 #include "mpbench/core/result.hpp"
 #include "mpbench/core/robot.hpp"
 #include "mpbench/experiment/real_map_set.hpp"
@@ -54,15 +55,23 @@ struct ExperimentSpec {
   SimOptions simulation;
   int threads = 0;  // 0: one per core
 
-  int map_count() const;
-  int trial_count() const;         // maps x problems x front-ends x back-ends
+  // The limits the spec was admitted under (not part of its JSON): prepare_map admits stored
+  // maps, whose size is known only once loaded, against the same limits.
+  AdmissionLimits limits;
+
+  int64_t map_count() const;
+  int64_t trial_count() const;  // maps x problems x front-ends x back-ends (saturating)
+  MapGrids map_grids() const { return {resolution, robot.radius, inflation}; }
   nlohmann::json to_json() const;  // canonical: every key, defaults filled in
 };
 
 // Unknown keys, wrong types and out-of-range values are errors naming the key
 // ("maps[1].params: unknown parameter 'pp'"). Planner and generator names and parameters are
-// checked against their registries.
-Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j);
-Result<ExperimentSpec> parse_experiment_spec_text(const std::string& text);
+// checked against their registries. Counts, budgets and every grid a generated map implies are
+// admitted against `limits` (error code "limit_exceeded", naming the limit and the value).
+Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j,
+                                             const AdmissionLimits& limits = {});
+Result<ExperimentSpec> parse_experiment_spec_text(const std::string& text,
+                                                  const AdmissionLimits& limits = {});
 
 }  // namespace mpb

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "mpbench/core/limits.hpp"
 #include "mpbench/core/result.hpp"
 
 namespace mpb {
@@ -39,7 +40,8 @@ struct LasReadOptions {
   // ASPRS classification codes to leave out, e.g. 2 (ground), 7 (low noise), 18 (high noise).
   // Formats 0 - 5 store the class in 5 bits (0 - 31), formats 6 - 10 in a full byte.
   std::vector<int> drop_classes;
-  uint64_t max_points = 20'000'000;  // refused above this, before allocating
+  // Refused above this, before allocating (the admission limit max_cloud_points).
+  uint64_t max_points = AdmissionLimits{}.max_cloud_points;
 };
 
 // The smallest point record of a format (ASPRS table of point data record formats).

@@ -13,6 +13,7 @@
 #include <string>
 #include <string_view>
 
+#include "mpbench/core/limits.hpp"
 #include "mpbench/core/result.hpp"
 #include "mpbench/map/box_set.hpp"
 
@@ -28,8 +29,10 @@ struct OctomapScan {
 };
 
 struct OctomapReadOptions {
-  uint64_t max_leaves = 20'000'000;  // leaves (boxes) kept, refused above this
-  double min_resolution = 1e-3;      // m
+  // Leaves (boxes) kept and the finest leaf: refused beyond the admission limits
+  // max_cloud_points and min_resolution.
+  uint64_t max_leaves = AdmissionLimits{}.max_cloud_points;
+  double min_resolution = AdmissionLimits{}.min_resolution;  // m
 };
 
 // `format` is "bt" or "ot".

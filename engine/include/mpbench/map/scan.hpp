@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "mpbench/core/limits.hpp"
 #include "mpbench/core/result.hpp"
 #include "mpbench/map/box_set.hpp"
 #include "mpbench/map/environment.hpp"
@@ -25,7 +26,8 @@ struct ScanOptions {
   // OctoMap only: treat space the octree has no node for as occupied (a conservative planner);
   // by default it is free, as the paper treats the space between a cloud's points.
   bool unknown_is_occupied = false;
-  uint64_t max_points = 20'000'000;  // points or octree leaves, refused above this
+  // Points or octree leaves (max_cloud_points), file bytes, octree resolution: refused beyond.
+  AdmissionLimits limits;
 };
 
 struct Scan {

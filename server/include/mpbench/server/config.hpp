@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "mpbench/core/limits.hpp"
+
 namespace mpb::server {
 
 // Connections (docs/server.md, "Connections"): threads serve requests, not connections.
@@ -30,6 +32,12 @@ struct TaskLimits {
   size_t memory_mb = 8192;   // address space of a worker process; 0: no limit
   int nice = 10;             // workers run below the HTTP threads' CPU priority
 };
+// The engine's defaults, with at most 1,000,000 trials per submitted experiment.
+inline AdmissionLimits server_default_limits() {
+  AdmissionLimits l;
+  l.max_trials = 1'000'000;
+  return l;
+}
 
 struct ServerConfig {
   std::string db_path;
@@ -46,6 +54,8 @@ struct ServerConfig {
   TaskLimits tasks;
   std::string task_worker_exe = "/proc/self/exe";  // the worker processes' executable (mpbench)
   std::string planners_file;  // external planners (--planners), passed on to the workers
+  // What one request, upload or experiment may ask for (--max-grid-cells, ...; docs/maps.md).
+  AdmissionLimits limits = server_default_limits();
 };
 
 // Tokens from a file: one per line, surrounding whitespace trimmed, blank lines and '#'

@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mpbench/core/limits.hpp"
 #include "mpbench/db/database.hpp"
 #include "mpbench/server/config.hpp"
 #include "mpbench/server/event_hub.hpp"
@@ -38,6 +39,7 @@ struct QueueOptions {
   TaskLimits tasks;
   // argv of a task worker process (`mpbench worker --db FILE ...`).
   std::vector<std::string> worker_command;
+  AdmissionLimits limits;  // specs are admitted (and their stored maps loaded) against these
 };
 
 class JobQueue {
