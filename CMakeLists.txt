@@ -34,6 +34,20 @@ find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 find_path(LBFGSPP_INCLUDE_DIR LBFGS.h PATH_SUFFIXES LBFGSpp include REQUIRED)
 
+# Sanitizers for every target (scripts/test.sh builds build-asan/ and build-tsan/ with them):
+# "address,undefined" or "thread". Any report fails the run (no recovery).
+set(MPBENCH_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined | thread")
+if(MPBENCH_SANITIZE)
+  add_compile_options(-fsanitize=${MPBENCH_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${MPBENCH_SANITIZE})
+endif()
+# libFuzzer harnesses in fuzz/ (clang only; scripts/fuzz.sh configures and runs them).
+option(MPBENCH_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
+if(MPBENCH_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 set(MPBENCH_WARNINGS -Wall -Wextra)
 if(MPBENCH_WERROR)
   list(APPEND MPBENCH_WARNINGS -Werror)
@@ -78,6 +92,7 @@ add_subdirectory(engine)
 add_subdirectory(db)
 add_subdirectory(server)
 add_subdirectory(examples/cpp_frontend)  # an external planner (docs/planners.md); CI runs it
+add_subdirectory(fuzz)
 
 if(MPBENCH_BUILD_TESTS)
   enable_testing()
