@@ -2,20 +2,28 @@
 // The fuzz targets: each feeds one input to a parser the server or CLI exposes, with small
 // admission limits, and checks the properties every input must keep (a refusal is an Error with a
 // message; what parses round-trips; no count exceeds its limit). A broken property aborts, so
-// libFuzzer reports it like a crash. The same functions replay fuzz/corpus/<name>/ in the
-// GoogleTest suite tests/fuzz/, so every input a fuzzer found stays a regression test.
+// libFuzzer reports it like a crash. The harnesses fuzz/<name>_fuzzer.cpp call them, and
+// tests/fuzz replays fuzz/corpus/<name>/ through them, so every input a fuzzer found stays a
+// regression test.
 #include <string_view>
-#include <vector>
+
+#include "mpbench/core/limits.hpp"
+#include "mpbench/core/result.hpp"
 
 namespace mpb::fuzz {
 
-struct Target {
-  const char* name;  // also the corpus folder and the harness: fuzz/<name>_fuzzer.cpp
-  void (*run)(std::string_view input);
-};
+// fuzz_map_targets.cpp (library mpbench_fuzz_maps: maps and core only)
+void pcd(std::string_view input);  // the upload path: read, admit, rasterise, ECS
+void ply(std::string_view input);
+void xyz(std::string_view input);
+void mpmap(std::string_view input);    // decode; encode(decode(x)) decodes to the same map
+void numbers(std::string_view input);  // the strict number grammar against strtod
+// fuzz_spec_target.cpp (library mpbench_fuzz_spec: the whole engine)
+void spec(std::string_view input);  // parse; the canonical form is a fixed point
 
-const std::vector<Target>& targets();
-// The target called `name`; aborts for an unknown name (a harness built against a stale list).
-void run(const char* name, std::string_view input);
+// Shared by the targets.
+AdmissionLimits limits();                   // small: no input costs more than a few MB or ms
+void check(bool ok, const char* property);  // aborts, naming the property, when !ok
+void check_error(const Error& e);           // a refusal has a code and a message
 
 }  // namespace mpb::fuzz

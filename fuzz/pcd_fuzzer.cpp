@@ -1,10 +1,10 @@
-// libFuzzer harness: scripts/fuzz.sh pcd (fuzz/fuzz_targets.cpp says what it checks).
+// libFuzzer harness: scripts/fuzz.sh pcd (fuzz/fuzz_targets.hpp says what it checks).
 #include <cstddef>
 #include <cstdint>
 
 #include "fuzz_targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  mpb::fuzz::run("pcd", {reinterpret_cast<const char*>(data), size});
+  mpb::fuzz::pcd({reinterpret_cast<const char*>(data), size});
   return 0;
 }

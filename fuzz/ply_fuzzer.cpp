@@ -1,10 +1,10 @@
-// libFuzzer harness: scripts/fuzz.sh ply (fuzz/fuzz_targets.cpp says what it checks).
+// libFuzzer harness: scripts/fuzz.sh ply (fuzz/fuzz_targets.hpp says what it checks).
 #include <cstddef>
 #include <cstdint>
 
 #include "fuzz_targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  mpb::fuzz::run("ply", {reinterpret_cast<const char*>(data), size});
+  mpb::fuzz::ply({reinterpret_cast<const char*>(data), size});
   return 0;
 }

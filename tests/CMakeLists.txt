@@ -38,7 +38,7 @@ mpbench_test_area(sim DEPS mpbench_sim)
 mpbench_test_area(experiment RUNS_CLI DEPS mpbench_experiment)
 mpbench_test_area(db RUNS_CLI DEPS mpbench_db)
 mpbench_test_area(server RUNS_CLI DEPS mpbench_server)
-mpbench_test_area(fuzz DEPS mpbench_fuzz_targets)  # replays fuzz/corpus/ (docs/benchmarks.md)
+mpbench_test_area(fuzz DEPS mpbench_fuzz_spec)  # replays fuzz/corpus/ (docs/benchmarks.md)
 
 # Browser end-to-end tests: real headless Chromium driven by playwright-core against a real
 # `mpbench serve`. They need the npm packages installed by scripts/setup.sh.

@@ -14,10 +14,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class FuzzCorpus : public testing::TestWithParam<std::string> {};
+struct Target {
+  const char* name;  // the harness fuzz/<name>_fuzzer.cpp and the folder fuzz/corpus/<name>/
+  void (*run)(std::string_view input);
+};
+const Target kTargets[] = {{"pcd", fuzz::pcd},   {"ply", fuzz::ply},
+                           {"xyz", fuzz::xyz},   {"mpmap", fuzz::mpmap},
+                           {"spec", fuzz::spec}, {"numbers", fuzz::numbers}};
+
+class FuzzCorpus : public testing::TestWithParam<Target> {};
 
 TEST_P(FuzzCorpus, EveryKeptInputRunsClean) {
-  const fs::path dir = fs::path(MPBENCH_SOURCE_DIR) / "fuzz" / "corpus" / GetParam();
+  const fs::path dir = fs::path(MPBENCH_SOURCE_DIR) / "fuzz" / "corpus" / GetParam().name;
   ASSERT_TRUE(fs::is_directory(dir)) << dir << " is missing: every target keeps its corpus";
   size_t files = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
@@ -26,20 +34,14 @@ TEST_P(FuzzCorpus, EveryKeptInputRunsClean) {
     std::stringstream bytes;
     bytes << in.rdbuf();
     SCOPED_TRACE(entry.path().string());
-    fuzz::run(GetParam().c_str(), bytes.str());
+    GetParam().run(bytes.str());
     ++files;
   }
   EXPECT_GT(files, 0u) << "no seed in " << dir;
 }
 
-std::vector<std::string> target_names() {
-  std::vector<std::string> names;
-  for (const auto& t : fuzz::targets()) names.push_back(t.name);
-  return names;
-}
-
-INSTANTIATE_TEST_SUITE_P(Targets, FuzzCorpus, testing::ValuesIn(target_names()),
-                         [](const auto& info) { return info.param; });
+INSTANTIATE_TEST_SUITE_P(Targets, FuzzCorpus, testing::ValuesIn(kTargets),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace mpb
