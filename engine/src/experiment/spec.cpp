@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -56,6 +57,10 @@ class Reader {
 
   template <typename Int>
   std::optional<std::string> integer(const char* key, double lo, double hi, Int& out) const {
+    // A limit set above what Int holds (--max-maps 1e10) must not make the cast below overflow:
+    // the top is Int's largest value, or for 64 bits the largest double below 2^63.
+    const double top = static_cast<double>(std::numeric_limits<Int>::max());
+    hi = std::min(hi, sizeof(Int) < 8 ? top : std::nextafter(top, 0.0));
     double x = static_cast<double>(out);
     if (auto e = number(key, lo, hi, x, true)) return e;
     out = static_cast<Int>(x);
@@ -157,7 +162,7 @@ std::optional<std::string> parse_map_set(const json& j, size_t index, const Admi
     out.kind = "real";
     if (auto e = parse_real_set(j, where, out.real)) return e;
     out.count = 1;
-    return r.integer("count", 1, kMaxMaps, out.count);
+    return r.integer("count", 1, static_cast<double>(limits.max_maps), out.count);
   }
   if (auto e = r.check_keys({"kind", "count", "params", "files", "ids"})) return e;
   if (!j.contains("kind")) return where + "'kind' is required";

@@ -26,7 +26,9 @@ Result<std::vector<Eigen::Vector3d>> read_cloud_bytes(std::string_view bytes,
   if (f == "ply") return cloud::read_ply(bytes, limits);
   if (f == "xyz") return cloud::read_xyz(bytes, limits);
   if (f == "las") {
-    auto las = read_las(bytes, {.max_points = limits.max_cloud_points});
+    LasReadOptions options;
+    options.max_points = limits.max_cloud_points;
+    auto las = read_las(bytes, options);
     if (!las) return las.error();
     return std::move(las->points);
   }
