@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzzes the parsers the server and CLI expose (fuzz/fuzz_targets.cpp) with libFuzzer under
+# Fuzzes the parsers the server and CLI expose (fuzz/*_fuzzer.cpp) with libFuzzer under
 # AddressSanitizer and UndefinedBehaviorSanitizer: builds build-fuzz/ with clang, runs each
 # target for --runs executions from its corpus fuzz/corpus/<target>/ (seeds: real files from
 # PCL's writers, our exports, the issue's reproductions), and reports executions, corpus size,
@@ -23,9 +23,10 @@ while [ $# -gt 0 ]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-[ ${#targets[@]} -gt 0 ] || targets=(pcd ply xyz mpmap spec numbers)
+[ ${#targets[@]} -gt 0 ] || targets=(pcd ply xyz las octomap mpmap spec numbers)
 
-CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release \
+bash scripts/setup.sh --fuzz >/dev/null  # clang 14 and libFuzzer, if missing
+CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g" -DMPBENCH_FUZZ=ON -DMPBENCH_SANITIZE=address,undefined \
   -DMPBENCH_BUILD_TESTS=OFF -DMPBENCH_BUILD_BENCH=OFF >/dev/null
 cmake --build build-fuzz -j"${JOBS:-2}" --target $(printf '%s_fuzzer ' "${targets[@]}")

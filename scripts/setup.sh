@@ -2,6 +2,10 @@
 # Installs everything mpbench needs on Debian bookworm, idempotently: Debian packages (only the
 # missing ones), then the web dashboard's npm packages from its lockfile. Used by both README
 # commands, by CI and by docker/Dockerfile.
+#   scripts/setup.sh [--fuzz]
+# --fuzz also installs clang 14 for scripts/fuzz.sh (libFuzzer and its sanitizer runtimes). The
+# sanitizer builds of scripts/test.sh need nothing extra: GCC's ASan, UBSan and TSan runtimes
+# (libasan8, libubsan1, libtsan2) come with build-essential.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -12,8 +16,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium wrk curl
   python3-optuna
-  clang-14 libclang-rt-14-dev llvm-14   # scripts/fuzz.sh: libFuzzer, ASan/UBSan runtimes, symbolizer
 )
+if [ "${1:-}" = --fuzz ]; then PACKAGES+=(clang-14 libclang-rt-14-dev llvm-14); fi  # libFuzzer
 
 missing=()
 for p in "${PACKAGES[@]}"; do
