@@ -72,6 +72,25 @@ TEST(Octomap, ACoarseLeafFillsEveryCellItCovers) {
   EXPECT_TRUE(single.occupied(Eigen::Vector3i(3, 1, 0)));
 }
 
+// liboctomap as Debian builds it prints "Reading octree type ..." from readBinary and
+// AbstractOcTree::read; reading a tree must print nothing into the CLI's or server's output.
+TEST(Octomap, ReadingPrintsNothing) {
+  octomap::OcTree tree(0.1);
+  fill_block(tree, {0.2, 0.2, 0.2}, 4, true);
+  octomap::ColorOcTree color(0.1);
+  color.updateNode(octomap::point3d(0.15f, 0.15f, 0.15f), true);
+  const std::string bt = as_bt(tree), ot = as_ot(tree), color_ot = as_ot(color);
+  testing::internal::CaptureStderr();
+  testing::internal::CaptureStdout();
+  const bool read = read_octomap(bt, "bt").ok() && read_octomap(ot, "ot").ok() &&
+                    read_octomap(color_ot, "ot").ok();
+  const std::string out = testing::internal::GetCapturedStdout();
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_TRUE(read);
+  EXPECT_EQ(out, "");
+  EXPECT_EQ(err, "");
+}
+
 TEST(Octomap, FullFormatReadsTheSameLeavesAndKeepsFreeSpace) {
   octomap::ColorOcTree tree(0.1);
   for (int i = 0; i < 20; ++i)

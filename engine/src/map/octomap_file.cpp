@@ -183,23 +183,36 @@ Result<OctomapScan> read_octomap(std::string_view bytes, const std::string& form
                    format + ": " + std::to_string(check.leaves()) +
                        " leaves exceeds max_cloud_points = " + std::to_string(options.max_leaves)};
   }
-  std::istringstream in{std::string(bytes)};
+  // The node data goes to the trees' own readBinaryData / readData (templates in liboctomap's
+  // headers), not to readBinary / AbstractOcTree::read: those parse the header again and print
+  // "Reading octree type ..." and "Done (N nodes)" to std::cerr on every call (Debian builds
+  // liboctomap with its debug output on), which would land in the CLI's and server's output.
+  std::istringstream in{std::string(data)};
   if (format == "bt") {
     octomap::OcTree tree(header->resolution);
-    if (!tree.readBinary(in)) return octomap_error(format, "liboctomap could not read the tree");
+    if (!data.empty() && !tree.readBinaryData(in))
+      return octomap_error(format, "liboctomap could not read the tree");
     collect_leaves(tree, out);
     return out;
   }
-  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(in));
-  if (!tree) return octomap_error(format, "liboctomap could not read the tree");
-  if (auto* t = dynamic_cast<octomap::ColorOcTree*>(tree.get()))
-    collect_leaves(*t, out);
-  else if (auto* s = dynamic_cast<octomap::OcTreeStamped*>(tree.get()))
-    collect_leaves(*s, out);
-  else if (auto* o = dynamic_cast<octomap::OcTree*>(tree.get()))
-    collect_leaves(*o, out);
-  else
-    return octomap_error(format, "tree type '" + header->id + "' is not an occupancy tree");
+  auto read_full = [&](auto& tree) -> Status {
+    if (!data.empty() && !tree.readData(in))
+      return octomap_error(format, "liboctomap could not read the tree");
+    collect_leaves(tree, out);
+    return Ok{};
+  };
+  Status read = Ok{};
+  if (header->id == "ColorOcTree") {
+    octomap::ColorOcTree tree(header->resolution);
+    read = read_full(tree);
+  } else if (header->id == "OcTreeStamped") {
+    octomap::OcTreeStamped tree(header->resolution);
+    read = read_full(tree);
+  } else {
+    octomap::OcTree tree(header->resolution);
+    read = read_full(tree);
+  }
+  if (!read) return read.error();
   return out;
 }
 
