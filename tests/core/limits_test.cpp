@@ -5,6 +5,9 @@
 #include <cstdint>
 #include <limits>
 
+#include "mpbench/core/limit_fields.hpp"
+#include "mpbench/core/number_list.hpp"
+
 namespace mpb {
 namespace {
 
@@ -118,6 +121,43 @@ TEST(Limits, AMapAdmitsItsPlanningGridItsEcsGridAndItsInflation) {
   auto inflation = admit_map("m", o, {1, 1, 1}, {0.01, 0.2, 2.0}, l);
   ASSERT_FALSE(inflation.ok());
   EXPECT_NE(inflation.error().message.find("max_inflation_cells"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mpb
+
+namespace mpb {
+namespace {
+
+// The server hands its limits to its task workers as flags: every field, exactly.
+TEST(LimitFields, ArgsCarryEveryLimitExactly) {
+  AdmissionLimits l;
+  l.max_grid_cells = 1234567;
+  l.max_trials = 10'000'000'000ull;
+  l.min_resolution = 0.1 + 0.2;  // not a short decimal
+  l.max_budget_ms = 777.125;
+  const auto args = admission_limit_args(l);
+  ASSERT_EQ(args.size(), 2 * admission_limit_fields().size());
+  AdmissionLimits back;
+  for (size_t i = 0; i < args.size(); i += 2) {
+    const auto& f = admission_limit_fields()[i / 2];
+    EXPECT_EQ(args[i], std::string("--") + f.flag);
+    if (const auto* integer = std::get_if<uint64_t AdmissionLimits::*>(&f.member)) {
+      const auto v = parse_unsigned(args[i + 1], UINT64_MAX);
+      ASSERT_TRUE(v) << args[i + 1];
+      back.*(*integer) = *v;
+    } else {
+      const auto v = parse_number(args[i + 1]);
+      ASSERT_TRUE(v) << args[i + 1];
+      back.*std::get<double AdmissionLimits::*>(f.member) = *v;
+    }
+  }
+  EXPECT_EQ(back.max_grid_cells, l.max_grid_cells);
+  EXPECT_EQ(back.max_trials, l.max_trials);
+  EXPECT_EQ(back.min_resolution, l.min_resolution);
+  EXPECT_EQ(back.max_budget_ms, l.max_budget_ms);
+  EXPECT_EQ(back.max_resolution, l.max_resolution);
+  EXPECT_EQ(back.max_cloud_points, l.max_cloud_points);
 }
 
 }  // namespace

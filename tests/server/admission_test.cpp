@@ -88,6 +88,15 @@ TEST(Admission, HostileSpecsAndUploadsAreRefusedNamingTheLimit) {
   const auto seed = post("/api/maps", R"({"kind":"maze","seed":9007199254740992})");
   ASSERT_TRUE(seed);
   EXPECT_EQ(seed->status, 422) << seed->body;
+  // Item 19: query integers follow the same strict grammar (no spaces, no hex).
+  for (const char* bad : {"/api/maps?limit=%205", "/api/maps?limit=5%20", "/api/maps?limit=0x10"}) {
+    const auto r = c.Get(bad);
+    ASSERT_TRUE(r) << bad;
+    EXPECT_EQ(r->status, 400) << bad << ": " << r->body;
+  }
+  const auto fine = c.Get("/api/maps?limit=5");
+  ASSERT_TRUE(fine);
+  EXPECT_EQ(fine->status, 200) << fine->body;
 
   // Item 3: a CRC-valid 1 x 1 x 2 .mpmap at 419430.4 m named by a "file" spec: accepted (the
   // server does not read files at submission), then its trials fail at the map stage and the
@@ -121,6 +130,36 @@ TEST(Admission, HostileSpecsAndUploadsAreRefusedNamingTheLimit) {
   getrusage(RUSAGE_CHILDREN, &children);  // the server, now waited for
   EXPECT_LT(children.ru_maxrss / 1024.0, 300.0)
       << "server peak RSS " << children.ru_maxrss << " KiB";
+}
+
+// The task worker processes parse specs and admit stored maps under the server's limits, not
+// the engine's defaults: a 20 x 20 x 20 .mpmap named by a "file" spec fails its trials at the map
+// stage, naming the limit, under `serve --max-grid-cells 1000` (under the defaults it would fly).
+TEST(Admission, TaskWorkersAdmitStoredMapsUnderTheServersLimits) {
+  TempDir dir;
+  ServerProcess server(dir.file("limits.db"), {"--max-grid-cells", "1000"}, 1);
+  auto c = server.client();
+  const std::string relative = "admission_test_" + std::to_string(::getpid()) + "_8000.mpmap";
+  VoxelMap cube(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(20, 20, 20));
+  cube.set_occupied(Eigen::Vector3i(10, 10, 10));
+  ASSERT_TRUE(save_mpmap(cube, relative).ok());
+  json spec = testing_support::small_spec("worker_limits", 1, 1);
+  spec["maps"] = json::array({{{"kind", "file"}, {"files", {relative}}}});
+  const auto accepted = c.Post("/api/experiments", spec.dump(), "application/json");
+  ASSERT_TRUE(accepted);
+  ASSERT_EQ(accepted->status, 202) << accepted->body;
+  const int64_t id = json::parse(accepted->body)["id"];
+  testing_support::wait_final(c, id, 300);
+  std::filesystem::remove(relative);
+  const auto trials = testing_support::all_trials(c, id);
+  ASSERT_FALSE(trials.empty());
+  for (const auto& t : trials) {
+    EXPECT_EQ(t["failure_stage"], "map") << t.dump();
+    EXPECT_NE(t["failure_reason"].get<std::string>().find("max_grid_cells = 1000"),
+              std::string::npos)
+        << t.dump();
+  }
+  ASSERT_TRUE(server.alive());
 }
 
 }  // namespace

@@ -37,14 +37,13 @@ int64_t query_int(const httplib::Request& req, const std::string& name, int64_t 
                   int64_t min, int64_t max) {
   if (!req.has_param(name)) return fallback;
   const std::string s = req.get_param_value(name);
-  errno = 0;
-  char* end = nullptr;
-  const long long v = std::strtoll(s.c_str(), &end, 10);
-  if (s.empty() || *end != '\0' || errno != 0 || v < min || v > max)
+  // The strict grammar of every number (core/number_list.hpp): no spaces, no hex.
+  const auto v = parse_integer(s, min, max);
+  if (!v)
     throw ApiError(ErrorCode::bad_request, "query parameter '" + name +
                                                "' must be an integer in [" + std::to_string(min) +
                                                ", " + std::to_string(max) + "], got '" + s + "'");
-  return v;
+  return *v;
 }
 
 double query_number(const httplib::Request& req, const std::string& name, double fallback) {

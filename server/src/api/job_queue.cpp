@@ -63,20 +63,6 @@ std::optional<std::string> unsafe_file(const ExperimentSpec& spec) {
 
 constexpr double kWallMarginS = 3600;
 
-// maps x problems x front-ends x back-ends, saturating at INT64_MAX.
-int64_t trial_count64(const ExperimentSpec& spec) {
-  int64_t maps = 0;
-  for (const auto& m : spec.maps)
-    if (__builtin_add_overflow(maps, static_cast<int64_t>(std::max(0, m.count)), &maps))
-      return INT64_MAX;
-  int64_t n = maps;
-  for (const int64_t factor :
-       {static_cast<int64_t>(spec.problems_per_map), static_cast<int64_t>(spec.frontends.size()),
-        static_cast<int64_t>(spec.backends.size())})
-    if (__builtin_mul_overflow(n, factor, &n)) return INT64_MAX;
-  return n;
-}
-
 std::string task_name(const db::TaskRow& t, const ExperimentSpec* spec) {
   std::string frontend = std::to_string(t.frontend_index);
   if (spec && t.frontend_index >= 0 && t.frontend_index < static_cast<int>(spec->frontends.size()))
@@ -150,21 +136,14 @@ void JobQueue::kill_running(int64_t experiment_id) {
 }
 
 int64_t JobQueue::submit(const nlohmann::json& body, const std::string& owner) {
-  // Counts, budgets and every grid of its generated maps are admitted here (422 naming the
-  // limit); stored maps are admitted when a worker loads them.
+  // Counts (in 64 bits: 42,950 sets of 100,000 maps are refused, not wrapped), budgets and
+  // every grid of its generated maps are admitted here (422 naming the limit); stored maps are
+  // admitted when a worker loads them, under the same limits.
   auto parsed = parse_experiment_spec(body, options_.limits);
   if (!parsed) throw ApiError(ErrorCode::unprocessable, parsed.error().message);
   const ExperimentSpec& spec = *parsed;
   if (auto bad = unsafe_file(spec)) throw ApiError(ErrorCode::unprocessable, *bad);
   if (auto bad = db::check_stored_maps(db_, spec)) throw ApiError(ErrorCode::unprocessable, *bad);
-  // Counted in 64 bits here whatever the spec's own counters do: 42,950 sets of 100,000 maps
-  // must be refused, not wrap to a small number.
-  const int64_t trials = trial_count64(spec);
-  if (trials > options_.max_trials)
-    throw ApiError(ErrorCode::unprocessable, "the experiment has " + std::to_string(trials) +
-                                                 " trials; this server accepts at most " +
-                                                 std::to_string(options_.max_trials) +
-                                                 " per experiment");
   const auto keys = expand_tasks(spec);
   std::vector<db::TaskRow> tasks(keys.size());
   for (size_t i = 0; i < keys.size(); ++i) {

@@ -8,6 +8,7 @@
 
 #include "app.hpp"
 #include "http_server.hpp"
+#include "mpbench/core/limit_fields.hpp"
 
 namespace mpb::server {
 
@@ -30,7 +31,6 @@ QueueOptions queue_options(const ServerConfig& c) {
   QueueOptions q;
   q.workers = c.workers;
   q.lease_seconds = c.lease_seconds;
-  q.max_trials = c.max_trials;
   q.limits = c.limits;
   q.tasks = c.tasks;
   q.worker_command = {c.task_worker_exe,
@@ -45,6 +45,8 @@ QueueOptions queue_options(const ServerConfig& c) {
     q.worker_command.push_back("--planners");
     q.worker_command.push_back(c.planners_file);
   }
+  // The workers parse the stored specs and admit stored maps under the server's limits.
+  for (auto& arg : admission_limit_args(c.limits)) q.worker_command.push_back(std::move(arg));
   return q;
 }
 

@@ -73,7 +73,7 @@ class Worker {
   json handle(const json& request) {
     const int64_t experiment = request.at("experiment").get<int64_t>();
     if (request.contains("spec")) {
-      auto parsed = parse_experiment_spec(request["spec"]);
+      auto parsed = parse_experiment_spec(request["spec"], options_.limits);
       if (!parsed)
         return {{"ok", false},
                 {"error", "the stored spec no longer parses: " + parsed.error().message}};

@@ -1,14 +1,17 @@
 // mpbench worker: the job queue's task worker process (started by `mpbench serve`).
 #include "cli/command.hpp"
+#include "cli/limit_flags.hpp"
 #include "cli/planners_option.hpp"
 #include "mpbench/server/task_worker.hpp"
 
-MPB_COMMAND(worker, "(internal) task worker process of `mpbench serve`: --db FILE") {
+MPB_COMMAND(worker,
+            "(internal) task worker process of `mpbench serve`: --db FILE [--max-* limits]") {
   mpb::cli::load_planners_option(args);
   mpb::server::TaskWorkerOptions options;
   options.db_path = args.required("db");
   const long long memory_mb = args.integer("memory-mb", 0);
   const long long nice = args.integer("nice", 10);
+  options.limits = mpb::cli::admission_limit_flags(args, options.limits);  // serve's, as flags
   args.finish();
   if (memory_mb < 0 || memory_mb > (1 << 24))
     throw mpb::cli::UsageError("--memory-mb out of range");

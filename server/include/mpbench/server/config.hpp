@@ -32,7 +32,7 @@ struct TaskLimits {
   size_t memory_mb = 8192;   // address space of a worker process; 0: no limit
   int nice = 10;             // workers run below the HTTP threads' CPU priority
 };
-// The engine's defaults, with at most 1,000,000 trials per submitted experiment.
+// The engine's defaults, with at most 1,000,000 trials per submitted experiment (--max-trials).
 inline AdmissionLimits server_default_limits() {
   AdmissionLimits l;
   l.max_trials = 1'000'000;
@@ -50,7 +50,6 @@ struct ServerConfig {
   HttpLimits http;
   size_t max_event_streams = 256;  // open GET /api/events streams; beyond: 503
   int lease_seconds = 3600;        // a task lease outlives any single task by far
-  long long max_trials = 1000000;  // per submitted experiment
   TaskLimits tasks;
   std::string task_worker_exe = "/proc/self/exe";  // the worker processes' executable (mpbench)
   std::string planners_file;  // external planners (--planners), passed on to the workers

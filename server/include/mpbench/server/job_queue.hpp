@@ -31,13 +31,12 @@ namespace mpb::server {
 struct QueueOptions {
   int workers = 1;
   int lease_seconds = 3600;
-  long long max_trials = 1000000;
   // A task whose worker process dies (crash, memory) is re-run; after `tasks.attempts` it is
   // failed with the reason, and a map whose preparation kills a worker that often is given up.
   // A task may use its front-end's wall budget plus `tasks.stage_cpu_s` CPU seconds per stage
   // (the map's preparation and the front-end, then each back-end with its simulation).
   TaskLimits tasks;
-  // argv of a task worker process (`mpbench worker --db FILE ...`).
+  // argv of a task worker process (`mpbench worker --db FILE ...`, with `limits` as flags).
   std::vector<std::string> worker_command;
   AdmissionLimits limits;  // specs are admitted (and their stored maps loaded) against these
 };

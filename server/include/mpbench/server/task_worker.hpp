@@ -7,12 +7,15 @@
 #include <cstddef>
 #include <string>
 
+#include "mpbench/core/limits.hpp"
+
 namespace mpb::server {
 
 struct TaskWorkerOptions {
-  std::string db_path;   // map sets of kind "db" are read from here (opened on first use)
-  size_t memory_mb = 0;  // address-space limit (RLIMIT_AS); 0: none
-  int nice = 10;         // CPU priority below the HTTP server's
+  std::string db_path;     // map sets of kind "db" are read from here (opened on first use)
+  size_t memory_mb = 0;    // address-space limit (RLIMIT_AS); 0: none
+  int nice = 10;           // CPU priority below the HTTP server's
+  AdmissionLimits limits;  // the server's: specs are parsed and stored maps admitted under them
   int in_fd = 0;
   int out_fd = 1;
 };
