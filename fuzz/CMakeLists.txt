@@ -11,7 +11,7 @@ target_compile_options(mpbench_fuzz_spec PRIVATE ${MPBENCH_WARNINGS})
 target_link_libraries(mpbench_fuzz_spec PUBLIC mpbench_fuzz_maps mpbench_experiment)
 
 if(MPBENCH_FUZZ)
-  foreach(name pcd ply xyz mpmap numbers spec)
+  foreach(name pcd ply xyz las octomap mpmap numbers spec)
     add_executable(${name}_fuzzer ${name}_fuzzer.cpp)
     target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)
     if(name STREQUAL "spec")

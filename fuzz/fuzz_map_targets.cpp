@@ -8,7 +8,9 @@
 #include "mpbench/core/number_list.hpp"
 #include "mpbench/map/ecs.hpp"
 #include "mpbench/map/environment.hpp"
+#include "mpbench/map/las.hpp"
 #include "mpbench/map/mpmap_io.hpp"
+#include "mpbench/map/octomap_file.hpp"
 #include "mpbench/map/point_cloud.hpp"
 
 namespace mpb::fuzz {
@@ -34,18 +36,12 @@ void check_error(const Error& e) {
   check(!e.code.empty() && !e.message.empty(), "an error has a code and a message");
 }
 
-namespace {
-
-// The upload path: read, build the environment, admit its grids, rasterise, ECS.
-void cloud(std::string_view input, const char* format) {
-  const AdmissionLimits l = limits();
-  auto points = read_cloud_bytes(input, format, l);
-  if (!points) return check_error(points.error());
-  check(points->size() <= l.max_cloud_points, "no more points than max_cloud_points");
-  for (const auto& p : *points) check(p.allFinite(), "every point is finite");
-  if (points->empty()) return;
-  const size_t n = points->size();
-  auto env = environment_from_points(std::move(*points), std::nullopt, 0.5, nullptr);
+void rasterize_cloud(std::vector<Eigen::Vector3d> points, const AdmissionLimits& l) {
+  check(points.size() <= l.max_cloud_points, "no more points than max_cloud_points");
+  for (const auto& p : points) check(p.allFinite(), "every point is finite");
+  if (points.empty()) return;
+  const size_t n = points.size();
+  auto env = environment_from_points(std::move(points), std::nullopt, 0.5, nullptr);
   if (!env) return check_error(env.error());
   if (!admit_map("upload", env->origin, env->size, {0.5, 0.5, 0.5}, l)) return;
   const VoxelMap map = env->rasterize(0.5);
@@ -53,6 +49,16 @@ void cloud(std::string_view input, const char* format) {
         "a cloud occupies between 1 and its point count of cells");
   const Ecs ecs = compute_ecs(map);
   check(ecs.density > 0 && ecs.density <= 1, "density is in (0, 1]");
+}
+
+namespace {
+
+// The upload path: read, build the environment, admit its grids, rasterise, ECS.
+void cloud(std::string_view input, const char* format) {
+  const AdmissionLimits l = limits();
+  auto points = read_cloud_bytes(input, format, l);
+  if (!points) return check_error(points.error());
+  rasterize_cloud(std::move(*points), l);
 }
 
 }  // namespace
@@ -65,6 +71,43 @@ void ply(std::string_view input) {
 }
 void xyz(std::string_view input) {
   cloud(input, "xyz");
+}
+
+// LAS: the header agrees with what was read, then the points take the upload path.
+void las(std::string_view input) {
+  const AdmissionLimits l = limits();
+  LasReadOptions options;
+  options.max_points = l.max_cloud_points;
+  options.drop_classes = {7, 18};
+  auto cloud = read_las(input, options);
+  if (!cloud) return check_error(cloud.error());
+  check(read_las_header(input).ok(), "what read_las takes, read_las_header takes");
+  check(cloud->header.point_count <= l.max_cloud_points, "no more points than max_cloud_points");
+  check(cloud->points.size() + cloud->dropped == cloud->header.point_count,
+        "every point is read or dropped");
+  if (!cloud->points.empty()) rasterize_cloud(std::move(cloud->points), l);
+}
+
+// OctoMap: the same bytes as .bt and as .ot; what parses stays within the limits and its
+// boxes are finite and inside the bounds.
+void octomap(std::string_view input) {
+  const AdmissionLimits l = limits();
+  OctomapReadOptions options;
+  options.max_leaves = l.max_cloud_points;
+  options.min_resolution = l.min_resolution;
+  for (const char* format : {"bt", "ot"}) {
+    auto tree = read_octomap(input, format, options);
+    if (!tree) {
+      check_error(tree.error());
+      continue;
+    }
+    check(tree->resolution >= l.min_resolution, "the finest leaf is at least min_resolution");
+    check(tree->boxes.occupied.size() + tree->boxes.known_free.size() <= l.max_cloud_points,
+          "no more leaves than max_cloud_points");
+    for (const auto& b : tree->boxes.occupied)
+      check(b.min().allFinite() && b.max().allFinite() && tree->bounds.contains(b),
+            "occupied leaves are finite and inside the bounds");
+  }
 }
 
 void mpmap(std::string_view input) {

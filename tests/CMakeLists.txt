@@ -35,10 +35,12 @@ target_compile_definitions(mpbench_frontend_tests PRIVATE
 add_dependencies(mpbench_frontend_tests grid_astar_planner)
 mpbench_test_area(backend RUNS_CLI DEPS mpbench_backend mpbench_frontend mpbench_sim)
 mpbench_test_area(sim DEPS mpbench_sim)
-mpbench_test_area(experiment RUNS_CLI DEPS mpbench_experiment)
+mpbench_test_area(experiment RUNS_CLI DEPS mpbench_experiment mpbench_fuzz_spec)
 mpbench_test_area(db RUNS_CLI DEPS mpbench_db)
 mpbench_test_area(server RUNS_CLI DEPS mpbench_server)
-mpbench_test_area(fuzz DEPS mpbench_fuzz_spec)  # replays fuzz/corpus/ (docs/benchmarks.md)
+# Replays fuzz/corpus/ of the map and number targets with the map area alone, so its sanitizer
+# build (scripts/sanitize.sh) needs no planner; the spec corpus is replayed by the experiment suite.
+mpbench_test_area(fuzz DEPS mpbench_fuzz_maps)
 
 # Browser end-to-end tests: real headless Chromium driven by playwright-core against a real
 # `mpbench serve`. They need the npm packages installed by scripts/setup.sh.
