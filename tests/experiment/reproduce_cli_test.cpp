@@ -80,7 +80,9 @@ TEST_F(RealCli, CropsOfARealScanAreFilesWithTheirRecord) {
 }
 
 TEST_F(RealCli, ImportReadsLasAndOctomapAndRefusesLaz) {
-  auto las = run("map import " + scan("urban.las") + " --drop-class 2 --out " + path("u.mpmap"));
+  // 0.2 m: at 0.1 m the tile is 919 x 700 x 319 cells, above the CLI's max_grid_cells (issue 14).
+  auto las = run("map import " + scan("urban.las") + " --drop-class 2 --resolution 0.2 --out " +
+                 path("u.mpmap"));
   ASSERT_EQ(las.status, 0) << las.err;
   auto map = load_mpmap(path("u.mpmap"));
   ASSERT_TRUE(map.ok());

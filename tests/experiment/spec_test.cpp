@@ -170,6 +170,20 @@ TEST_F(SpecLimits, Item2_ARadiusThatWrapsTheEcsGridIsRefused) {
   EXPECT_NE(cells.message.find("max_grid_cells"), std::string::npos);
 }
 
+// A real set's maps are crops at its crop size: a sane one is accepted, a 200 m crop at 0.1 m
+// (8e9 cells) refused before any scan is read.
+TEST_F(SpecLimits, RealSetsAreAdmittedAtTheirCropSize) {
+  json j = spec();
+  j["maps"] =
+      json::array({{{"kind", "real"}, {"source", "scans/city.las"}, {"size", {20, 10, 5}}}});
+  auto ok = parse_experiment_spec(j);
+  EXPECT_TRUE(ok.ok()) << ok.error().message;
+  j["maps"][0]["size"] = {200, 200, 200};
+  const Error e = refusal(j);
+  EXPECT_EQ(e.code, kLimitExceeded);
+  EXPECT_NE(e.message.find("max_grid_cells"), std::string::npos) << e.message;
+}
+
 // Item 11: a 200 x 200 x 50 maze at 0.02 m is 2.5e11 cells; a 0.01 m robot radius ~9 GB of ECS.
 TEST_F(SpecLimits, Item11_GeneratedMapsAreAdmittedAtTheirLargestBox) {
   json j = spec();
@@ -251,7 +265,8 @@ TEST_F(SpecLimits, StoredMapsAreAdmittedWhenLoaded) {
   auto r = parse_experiment_spec(j, small);
   ASSERT_TRUE(r.ok()) << r.error().message;
   const StoredMapLoader loader = [](int64_t) -> Result<StoredMap> {
-    return StoredMap{VoxelMap(Eigen::Vector3d::Zero(), 0.5, Eigen::Vector3i(40, 20, 10)), "big"};
+    return StoredMap{VoxelMap(Eigen::Vector3d::Zero(), 0.5, Eigen::Vector3i(40, 20, 10)), "big", "",
+                     ""};
   };
   auto made = prepare_map(*r, 0, loader);  // 20 x 10 x 5 m at 0.1 m: 1e6 cells
   ASSERT_FALSE(made.ok());

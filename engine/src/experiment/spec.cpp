@@ -352,12 +352,15 @@ Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j,
                            static_cast<uint64_t>(spec.trial_count()), limits.max_trials);
       !s)
     return s.error();
-  // Every grid a generated map implies, at the largest box its parameters allow. Stored maps
-  // (files, database ids) are admitted when they are loaded (prepare_map), by the same rule.
+  // Every grid a generated map implies, at the largest box its parameters allow (a real set's,
+  // at its crop size). Stored maps (files, database ids) are admitted when they are loaded
+  // (prepare_map), by the same rule.
   for (size_t i = 0; i < spec.maps.size(); ++i) {
     const MapSetSpec& m = spec.maps[i];
     if (m.kind == "file" || m.kind == "db") continue;
-    auto size = generated_size_bound(m.kind, m.params);
+    // A real set's maps are crops of its scan at the crop size.
+    auto size = m.kind == "real" ? Result<Eigen::Vector3d>(m.real.size)
+                                 : generated_size_bound(m.kind, m.params);
     if (!size) return fail("maps[" + std::to_string(i) + "]: " + size.error().message);
     if (auto s = admit_map("maps[" + std::to_string(i) + "]", Eigen::Vector3d::Zero(), *size,
                            spec.map_grids(), limits);
