@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>  // Vector3d::cross
+
 namespace mpb {
 namespace {
 
