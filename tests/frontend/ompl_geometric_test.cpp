@@ -39,12 +39,16 @@ const ParamSpec* find(const ParamSpecs& specs, const std::string& name) {
 
 TEST(OmplGeometric, NamesAreKnownToTheRegistryAndSpecs) {
   const auto known = known_frontend_names();
-  for (const char* name : {"ompl:RRTConnect", "ompl:ABITstar", "ompl:BITstar",
-                           "ompl:PRMstar", "ompl:LazyPRMstar", "ompl:FMT", "ompl:KPIECE1"}) {
+  for (const char* name : {"ompl:RRTConnect", "ompl:SPARS", "ompl:PRMstar", "ompl:KPIECE1"}) {
     EXPECT_NE(std::find(known.begin(), known.end(), name), known.end()) << name;
     EXPECT_TRUE(frontend_params(name).ok()) << name;
   }
   EXPECT_FALSE(make_frontend("ompl:NoSuchPlanner").ok());
+  // Planners whose work an iteration budget does not bound (or that found no path on the
+  // default map) are not offered: a trial must never hold a worker thread unbounded.
+  for (const char* name : {"ompl:BITstar", "ompl:LazyPRM", "ompl:SPARStwo", "ompl:BFMT", "ompl:FMT",
+                           "ompl:InformedRRTstar"})
+    EXPECT_FALSE(make_frontend(name).ok()) << name;
   // The built-in list (demo, bench) is unchanged: OMPL's planners are opt-in by name.
   const auto builtin = frontend_names();
   EXPECT_EQ(std::count_if(builtin.begin(), builtin.end(),
@@ -62,26 +66,21 @@ TEST(OmplGeometric, ParametersAreOmplsDeclarations) {
   EXPECT_EQ(range->min, 0.0);
   EXPECT_EQ(range->max, 10000.0);
   EXPECT_FALSE(range->integer);
-  // FMT: an integer sample count "10:10:1000000", default 1000, and flags "0,1".
-  auto fmt = frontend_params("ompl:FMT");
-  ASSERT_TRUE(fmt.ok());
-  const ParamSpec* samples = find(*fmt, "num_samples");
-  ASSERT_TRUE(samples);
-  EXPECT_TRUE(samples->integer);
-  EXPECT_EQ(samples->default_value, 1000.0);
-  EXPECT_EQ(samples->min, 10.0);
-  EXPECT_EQ(samples->max, 1000000.0);
-  const ParamSpec* heuristics = find(*fmt, "heuristics");
-  ASSERT_TRUE(heuristics);
-  EXPECT_TRUE(heuristics->integer);
-  EXPECT_EQ(heuristics->max, 1.0);
-  // A default outside OMPL's suggested range widens the range (SPARStwo: 5000 vs 100:10:3000).
-  auto spars2 = frontend_params("ompl:SPARStwo");
-  ASSERT_TRUE(spars2.ok());
-  const ParamSpec* failures = find(*spars2, "max_failures");
+  // PRM: an integer neighbour count, its default inside the range OMPL declares.
+  auto prm = frontend_params("ompl:PRM");
+  ASSERT_TRUE(prm.ok());
+  const ParamSpec* neighbours = find(*prm, "max_nearest_neighbors");
+  ASSERT_TRUE(neighbours);
+  EXPECT_TRUE(neighbours->integer);
+  EXPECT_LE(neighbours->min, neighbours->default_value);
+  EXPECT_LE(neighbours->default_value, neighbours->max);
+  // SPARS: max_failures an integer whose range covers its default.
+  auto spars = frontend_params("ompl:SPARS");
+  ASSERT_TRUE(spars.ok());
+  const ParamSpec* failures = find(*spars, "max_failures");
   ASSERT_TRUE(failures);
-  EXPECT_EQ(failures->default_value, 5000.0);
-  EXPECT_GE(failures->max, 5000.0);
+  EXPECT_TRUE(failures->integer);
+  EXPECT_GE(failures->max, failures->default_value);
   // Bad values are refused with the name and range, as for built-in planners.
   auto bad = make_frontend("ompl:RRTConnect", {{"range", -1.0}});
   ASSERT_FALSE(bad.ok());

@@ -9,21 +9,13 @@
 #include <ompl/geometric/planners/est/BiEST.h>
 #include <ompl/geometric/planners/est/EST.h>
 #include <ompl/geometric/planners/est/ProjEST.h>
-#include <ompl/geometric/planners/fmt/BFMT.h>
-#include <ompl/geometric/planners/fmt/FMT.h>
-#include <ompl/geometric/planners/informedtrees/ABITstar.h>
-#include <ompl/geometric/planners/informedtrees/AITstar.h>
-#include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/kpiece/BKPIECE1.h>
 #include <ompl/geometric/planners/kpiece/KPIECE1.h>
 #include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
 #include <ompl/geometric/planners/pdst/PDST.h>
-#include <ompl/geometric/planners/prm/LazyPRM.h>
-#include <ompl/geometric/planners/prm/LazyPRMstar.h>
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/prm/PRMstar.h>
 #include <ompl/geometric/planners/prm/SPARS.h>
-#include <ompl/geometric/planners/prm/SPARStwo.h>
 #include <ompl/geometric/planners/rlrt/BiRLRT.h>
 #include <ompl/geometric/planners/rlrt/RLRT.h>
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
@@ -36,7 +28,6 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/geometric/planners/rrt/TRRT.h>
 #include <ompl/geometric/planners/sbl/SBL.h>
-#include <ompl/geometric/planners/sst/SST.h>
 #include <ompl/geometric/planners/stride/STRIDE.h>
 
 #include "mpbench/core/stopwatch.hpp"
@@ -66,9 +57,11 @@ struct PlannerType {
 // field), XXL (a workspace decomposition), QRRT (a sequence of quotient spaces), and the
 // experience planners LightningRetrieveRepair/ThunderRetrieveRepair (an experience database), and
 // LazyLBTRRT, whose OMPL 1.5 solution on the default obstacle map (seed 9) crossed an obstacle,
-// and InformedRRTstar and SORRTstar, which under an iteration budget (30000 checks and informed
-// draws) did not finish within 300 s on that map: their work outside those units is not yet
-// bounded here (docs/planners.md).
+// and InformedRRTstar, SORRTstar, LazyPRM, LazyPRMstar, SPARStwo, BITstar, ABITstar and AITstar,
+// which under an iteration budget (30000 checks and informed draws) did not finish within 40 s
+// on that map (their work outside those units is not yet bounded here), and BFMT and SST, which
+// found no path on it within that budget, and FMT, which crashed in OMPL's
+// FMT::expandTreeFromNode on it (docs/planners.md).
 const PlannerType kPlanners[] = {
     {"RRT", &allocate<og::RRT>},
     {"RRTConnect", &allocate<og::RRTConnect>},
@@ -81,10 +74,7 @@ const PlannerType kPlanners[] = {
     {"LBTRRT", &allocate<og::LBTRRT>},
     {"PRM", &allocate<og::PRM>},
     {"PRMstar", &allocate<og::PRMstar>},
-    {"LazyPRM", &allocate<og::LazyPRM>},
-    {"LazyPRMstar", &allocate<og::LazyPRMstar>},
     {"SPARS", &allocate<og::SPARS>},
-    {"SPARStwo", &allocate<og::SPARStwo>},
     {"EST", &allocate<og::EST>},
     {"BiEST", &allocate<og::BiEST>},
     {"ProjEST", &allocate<og::ProjEST>},
@@ -92,16 +82,10 @@ const PlannerType kPlanners[] = {
     {"BKPIECE1", &allocate<og::BKPIECE1>},
     {"LBKPIECE1", &allocate<og::LBKPIECE1>},
     {"SBL", &allocate<og::SBL>},
-    {"FMT", &allocate<og::FMT>},
-    {"BFMT", &allocate<og::BFMT>},
-    {"BITstar", &allocate<og::BITstar>},
-    {"ABITstar", &allocate<og::ABITstar>},
-    {"AITstar", &allocate<og::AITstar>},
     {"PDST", &allocate<og::PDST>},
     {"STRIDE", &allocate<og::STRIDE>},
     {"RLRT", &allocate<og::RLRT>},
     {"BiRLRT", &allocate<og::BiRLRT>},
-    {"SST", &allocate<og::SST>},
 };
 
 const PlannerType* find_type(std::string_view name) {
