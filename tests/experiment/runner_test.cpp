@@ -99,8 +99,9 @@ TEST_F(RunnerTest, StopFlagEndsTheRunWithFinishedTasksDelivered) {
   EXPECT_EQ(got, 0u);
 }
 
-// The pipeline fills the whole record: on a successful trial only the budget kind not given is
-// null. A field added to the table but never set by run_trial fails here.
+// The pipeline fills the whole record: on a successful trial only the budget kind not given and
+// the external planners' round trip (built-in front-ends have none) are null. A field added to
+// the table but never set by run_trial fails here.
 TEST_F(RunnerTest, ASuccessfulTrialFillsEveryField) {
   size_t successes = 0;
   for (const auto& line : run_lines(spec_, 2)) {
@@ -108,6 +109,11 @@ TEST_F(RunnerTest, ASuccessfulTrialFillsEveryField) {
     ++successes;
     for (const auto& f : trial_fields()) {
       if (f.name == "budget_ms") continue;
+      if (f.name == "frontend_roundtrip_ms") {
+        EXPECT_TRUE(line[std::string(f.name)].is_null())
+            << "a built-in front-end has no round trip";
+        continue;
+      }
       EXPECT_FALSE(line[std::string(f.name)].is_null()) << f.name << " is null";
     }
     EXPECT_TRUE(line["frontend_params"].is_object());
