@@ -40,6 +40,20 @@ pid_t wait_busy_worker(ServerProcess& server, httplib::Client& c, pid_t other_th
   return 0;
 }
 
+// The experiment's one task is leased for its attempt-th run (the DB counts a lease as an
+// attempt): a worker killed before that moment would not use up an attempt, and the health
+// counters that wait_busy_worker reads are refreshed only every second.
+bool wait_task_attempt(const std::string& db_path, int attempt) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline) {
+    db::Connection db(db_path);
+    db::Statement st(db, "SELECT attempts FROM trial_tasks WHERE state = 'running'");
+    if (st.step() && st.int64(0) == attempt) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
 bool process_gone(pid_t pid, int seconds = 60) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
   while (std::chrono::steady_clock::now() < deadline) {
@@ -100,6 +114,7 @@ TEST(TaskWorkers, ATaskThatKillsItsWorkerIsFailedAfterItsAttempts) {
   const int64_t id = submit(c, endless_spec("crashy"));
   pid_t last = 0;
   for (int attempt = 1; attempt <= 2; ++attempt) {
+    ASSERT_TRUE(wait_task_attempt(dir.file("a.db"), attempt)) << "attempt " << attempt;
     const pid_t worker = wait_busy_worker(server, c, last);
     ASSERT_GT(worker, 0) << "attempt " << attempt;
     ::kill(worker, SIGSEGV);  // as a bug in a planner would
