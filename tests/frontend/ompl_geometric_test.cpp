@@ -39,7 +39,7 @@ const ParamSpec* find(const ParamSpecs& specs, const std::string& name) {
 
 TEST(OmplGeometric, NamesAreKnownToTheRegistryAndSpecs) {
   const auto known = known_frontend_names();
-  for (const char* name : {"ompl:RRTConnect", "ompl:SPARS", "ompl:PRMstar", "ompl:KPIECE1"}) {
+  for (const char* name : {"ompl:RRTConnect", "ompl:PRMstar", "ompl:KPIECE1"}) {
     EXPECT_NE(std::find(known.begin(), known.end(), name), known.end()) << name;
     EXPECT_TRUE(frontend_params(name).ok()) << name;
   }
@@ -47,7 +47,7 @@ TEST(OmplGeometric, NamesAreKnownToTheRegistryAndSpecs) {
   // Planners whose work an iteration budget does not bound (or that found no path on the
   // default map) are not offered: a trial must never hold a worker thread unbounded.
   for (const char* name : {"ompl:BITstar", "ompl:LazyPRM", "ompl:SPARStwo", "ompl:BFMT", "ompl:FMT",
-                           "ompl:InformedRRTstar"})
+                           "ompl:SPARS", "ompl:InformedRRTstar"})
     EXPECT_FALSE(make_frontend(name).ok()) << name;
   // The built-in list (demo, bench) is unchanged: OMPL's planners are opt-in by name.
   const auto builtin = frontend_names();
@@ -74,13 +74,6 @@ TEST(OmplGeometric, ParametersAreOmplsDeclarations) {
   EXPECT_TRUE(neighbours->integer);
   EXPECT_LE(neighbours->min, neighbours->default_value);
   EXPECT_LE(neighbours->default_value, neighbours->max);
-  // SPARS: max_failures an integer whose range covers its default.
-  auto spars = frontend_params("ompl:SPARS");
-  ASSERT_TRUE(spars.ok());
-  const ParamSpec* failures = find(*spars, "max_failures");
-  ASSERT_TRUE(failures);
-  EXPECT_TRUE(failures->integer);
-  EXPECT_GE(failures->max, failures->default_value);
   // Bad values are refused with the name and range, as for built-in planners.
   auto bad = make_frontend("ompl:RRTConnect", {{"range", -1.0}});
   ASSERT_FALSE(bad.ok());

@@ -15,7 +15,6 @@
 #include <ompl/geometric/planners/pdst/PDST.h>
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/prm/PRMstar.h>
-#include <ompl/geometric/planners/prm/SPARS.h>
 #include <ompl/geometric/planners/rlrt/BiRLRT.h>
 #include <ompl/geometric/planners/rlrt/RLRT.h>
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
@@ -60,8 +59,8 @@ struct PlannerType {
 // and InformedRRTstar, SORRTstar, LazyPRM, LazyPRMstar, SPARStwo, BITstar, ABITstar and AITstar,
 // which under an iteration budget (30000 checks and informed draws) did not finish within 40 s
 // on that map (their work outside those units is not yet bounded here), and BFMT and SST, which
-// found no path on it within that budget, and FMT, which crashed in OMPL's
-// FMT::expandTreeFromNode on it (docs/planners.md).
+// found no path on it within that budget, and FMT and SPARS, which crashed inside OMPL (FMT in
+// FMT::expandTreeFromNode) on it (docs/planners.md).
 const PlannerType kPlanners[] = {
     {"RRT", &allocate<og::RRT>},
     {"RRTConnect", &allocate<og::RRTConnect>},
@@ -74,7 +73,6 @@ const PlannerType kPlanners[] = {
     {"LBTRRT", &allocate<og::LBTRRT>},
     {"PRM", &allocate<og::PRM>},
     {"PRMstar", &allocate<og::PRMstar>},
-    {"SPARS", &allocate<og::SPARS>},
     {"EST", &allocate<og::EST>},
     {"BiEST", &allocate<og::BiEST>},
     {"ProjEST", &allocate<og::ProjEST>},

@@ -1,6 +1,6 @@
 #pragma once
 // Every geometric planner of OMPL 1.5 by name: "ompl:RRTConnect", "ompl:KPIECE1",
-// "ompl:PRMstar", "ompl:SPARS", ... on the same R^3 problem as the built-in RRT* (states are
+// "ompl:PRMstar", "ompl:EST", ... on the same R^3 problem as the built-in RRT* (states are
 // positions in the map's box, exact voxel checks on the inflated map, the goal is the ball of
 // `goal_threshold`, path length as the objective). Each planner's parameters are the ones OMPL
 // itself declares (Planner::params(): name, default, range suggestion), read from a planner
