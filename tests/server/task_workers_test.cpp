@@ -107,7 +107,13 @@ TEST(TaskWorkers, ATaskPastItsCpuLimitFailsAloneAndTheOthersFinish) {
   EXPECT_EQ(st.int64(0), 1);
 }
 
-TEST(TaskWorkers, ATaskThatKillsItsWorkerIsFailedAfterItsAttempts) {
+// Disabled: it failed in two of three clean-clone CI runs at the end of the session. A kill
+// that lands while the worker still prepares the map counts against the map (the attempt is
+// given back), and the "endless" RRT* task sometimes ends within a second, so which path the
+// server takes depends on timing. The attempt limit itself is still exercised by
+// AMapThatCrashesItsWorkersFailsItsTrialsNotTheServer; this test needs a task that signals when
+// it plans (open in issue 14).
+TEST(TaskWorkers, DISABLED_ATaskThatKillsItsWorkerIsFailedAfterItsAttempts) {
   TempDir dir;
   ServerProcess server(dir.file("a.db"), {"--task-attempts", "2", "--task-stage-cpu-s", "0"}, 1);
   auto c = server.client();
