@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -106,8 +105,7 @@ TEST(PaperComparison, TableTwoConvertsUnits) {
 // checkout (it is for developers and CI).
 TEST(PaperReference, MatchesThePapersTableOne) {
   const std::string path = std::string(MPBENCH_SOURCE_DIR) + "/../shared/paper.tex";
-  const std::string fallback = "/work/shared/paper.tex";
-  std::ifstream in(std::filesystem::exists(path) ? path : fallback);
+  std::ifstream in(path);
   if (!in) GTEST_SKIP() << "paper.tex is not beside the checkout";
   std::stringstream text;
   text << in.rdbuf();

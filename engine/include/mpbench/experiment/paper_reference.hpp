@@ -1,5 +1,6 @@
 #pragma once
-// The paper's published results as reference data, transcribed from /work/shared/paper.tex:
+// The paper's published results as reference data, transcribed from the paper's LaTeX source
+// (shared/paper.tex beside the checkout):
 //   Y. S. Shao, Y. Wu, L. Jarin-Lipschitz, P. Chaudhari, V. Kumar, "Design and Evaluation of
 //   Motion Planners for Quadrotors in Environments with Varying Complexities",
 //   Table I ("Planning Success Rate on Different Maps": 600 maps per kind) and Table II
