@@ -114,6 +114,33 @@ TEST(Problems, SampledProblemsAreFreeFarApartConnectedAndDeterministic) {
   EXPECT_NE(sample_problems(inflated, map.record, 1, 18, 14.0)[0].start, problems[0].start);
 }
 
+// With a body, start and goal keep the robot radius from every face of the map as well as from
+// every obstacle box: the floor is a face, and a start on it leaves the map in flight.
+TEST(Problems, TheBodyFitsInsideTheMapAtStartAndGoal) {
+  const VoxelMap map = generate_environment("obstacle", {{"fraction", 0.1}}, 5)->rasterize(0.1);
+  const VoxelMap inflated = map.inflated(0.3);
+  const double radius = 0.2;
+  const auto problems = sample_problems(inflated, map.record, 60, 3, 14.0, {&map, radius});
+  ASSERT_EQ(problems.size(), 60u);
+  const Eigen::Vector3d lo = map.origin(), hi = map.max_corner();
+  double nearest_face = 1e9;
+  for (const auto& p : problems)
+    for (const Eigen::Vector3d& q : {p.start, p.goal}) {
+      nearest_face = std::min({nearest_face, (q - lo).minCoeff(), (hi - q).minCoeff()});
+      EXPECT_GE(point_clearance(map, q, radius), radius);
+    }
+  EXPECT_GE(nearest_face, radius);
+  // Without a body the whole box is drawn from: some of 60 pairs come closer to a face.
+  double nearest_without = 1e9;
+  for (const auto& p : sample_problems(inflated, map.record, 60, 3, 14.0))
+    for (const Eigen::Vector3d& q : {p.start, p.goal})
+      nearest_without = std::min({nearest_without, (q - lo).minCoeff(), (hi - q).minCoeff()});
+  EXPECT_LT(nearest_without, radius);
+  // A map too small for the body has no problems.
+  VoxelMap thin(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(200, 100, 3));
+  EXPECT_TRUE(sample_problems(thin, MapRecord{}, 2, 1, 14.0, {&thin, radius}).empty());
+}
+
 TEST(Problems, MazeGivesItsFixedProblemFirst) {
   auto env = generate_environment("maze", {{"p", 0.1}}, 8);
   const VoxelMap inflated = env->rasterize(0.1).inflated(0.3);

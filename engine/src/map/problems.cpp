@@ -101,11 +101,23 @@ std::vector<Problem> sample_problems(const VoxelMap& inflated, const MapRecord& 
     if (inflated.blocked(p)) return -1;
     return label[inflated.linear(inflated.to_index(p))];
   };
+  // The body must also be inside the map: a start 2 cm above the floor of an obstacle map puts
+  // most of a 0.2 m robot under it, and the flown path, which trails the reference by
+  // centimetres, leaves the map (a collision) in the first second of flight.
+  const Eigen::Vector3d lo = inflated.origin(), hi = inflated.max_corner();
+  const double margin = body.obstacles ? std::max(0.0, body.radius) : 0.0;
+  const Eigen::Vector3d inner_lo = (lo.array() + margin).matrix();
+  const Eigen::Vector3d inner_hi = (hi.array() - margin).matrix();
+  auto inside = [&](const Eigen::Vector3d& q) {
+    return (q.array() >= inner_lo.array()).all() && (q.array() <= inner_hi.array()).all();
+  };
   auto fits = [&](const Problem& p) {
     if (!body.obstacles) return true;
-    return point_clearance(*body.obstacles, p.start, body.radius) >= body.radius &&
+    return inside(p.start) && inside(p.goal) &&
+           point_clearance(*body.obstacles, p.start, body.radius) >= body.radius &&
            point_clearance(*body.obstacles, p.goal, body.radius) >= body.radius;
   };
+  if ((inner_hi.array() < inner_lo.array()).any()) return out;  // the body fits nowhere
   if (record.fixed_problem) {
     const int32_t ls = label_at(record.fixed_problem->start);
     if (ls >= 0 && ls == label_at(record.fixed_problem->goal) && fits(*record.fixed_problem))
@@ -114,11 +126,10 @@ std::vector<Problem> sample_problems(const VoxelMap& inflated, const MapRecord& 
   if (static_cast<int>(out.size()) >= count) return out;
 
   Rng rng(seed);
-  const Eigen::Vector3d lo = inflated.origin(), hi = inflated.max_corner();
   const int64_t attempts = int64_t{count} * kProblemAttemptsPerProblem;
   for (int64_t n = 0; n < attempts && static_cast<int>(out.size()) < count; ++n) {
     // Both points are always drawn, so each attempt consumes the same random numbers.
-    Problem p{rng.uniform_in_box(lo, hi), rng.uniform_in_box(lo, hi)};
+    Problem p{rng.uniform_in_box(inner_lo, inner_hi), rng.uniform_in_box(inner_lo, inner_hi)};
     if ((p.goal - p.start).norm() < min_distance) continue;
     const int32_t ls = label_at(p.start);
     if (ls < 0 || ls != label_at(p.goal) || !fits(p)) continue;
