@@ -29,6 +29,7 @@
 #include <ompl/geometric/planners/sbl/SBL.h>
 #include <ompl/geometric/planners/stride/STRIDE.h>
 
+#include "mpbench/core/rng.hpp"
 #include "mpbench/core/stopwatch.hpp"
 #include "ompl_geometric_space.hpp"
 #include "ompl_support.hpp"
@@ -186,8 +187,8 @@ const std::map<std::string, ParamSpecs>& declared_params() {
     ompl_support::silence_ompl();  // reading some deprecated parameters logs a warning
     std::map<std::string, ParamSpecs> out;
     VoxelMap empty(Eigen::Vector3d::Zero(), 1.0, Eigen::Vector3i(4, 4, 4));
-    std::atomic<int64_t> checks{0};
-    auto si = ompl_geometric::make_space(empty, 1, checks);
+    auto si = ompl_support::geometric_space_information(
+        ompl_support::position_space(empty, ompl_support::local_seed(1, 1)), empty);
     for (const auto& t : kPlanners) {
       ob::PlannerPtr planner = t.make(si);
       ParamSpecs specs;
@@ -221,8 +222,11 @@ class OmplGeometricFrontEnd : public FrontEnd {
     FrontEndResult result;
     std::atomic<int64_t> checks{0};
     try {
-      auto si = ompl_geometric::make_space(*request.map, request.seed, checks);
-      auto pdef = ompl_geometric::make_problem(si, request, checks);
+      auto si = ompl_support::geometric_space_information(
+          ompl_support::position_space(*request.map, ompl_support::local_seed(request.seed, 1)),
+          *request.map, &checks);
+      auto pdef = ompl_support::make_problem(si, request, derive_seed(request.seed, 2),
+                                             ompl_geometric::counting_path_length(si, checks));
       ob::PlannerPtr planner = type_.make(si);
       for (const auto& spec : specs_) {
         const double v = values_.get(spec.name);
@@ -242,13 +246,8 @@ class OmplGeometricFrontEnd : public FrontEnd {
         result.status = FrontEndStatus::timeout;
         result.reason = "no path reached the goal region within the budget";
       } else {
-        auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-        for (const ob::State* s : path->getStates())
-          result.path.push_back(ompl_geometric::position(s));
-        // End at the goal itself when the last leg is free, as every front-end does.
-        if (request.map->segment_free(result.path.back(), request.problem.goal) &&
-            result.path.back() != request.problem.goal)
-          result.path.push_back(request.problem.goal);
+        result.path = ompl_support::waypoints_to_goal(
+            *pdef->getSolutionPath()->as<og::PathGeometric>(), request);
         // OMPL reports a path it holds exact; we check it as every answer is checked.
         if (auto why = invalid_path_reason(request, result.path)) {
           result.status = FrontEndStatus::invalid_path;
@@ -259,9 +258,7 @@ class OmplGeometricFrontEnd : public FrontEnd {
         result.length_m = path_length(result.path);
       }
     } catch (const std::exception& e) {
-      result = FrontEndResult{};
-      result.status = FrontEndStatus::crash;
-      result.reason = std::string("OMPL: ") + e.what();
+      return ompl_support::crash_result(e, clock);
     }
     result.time_ms = clock.elapsed_ms();
     return result;

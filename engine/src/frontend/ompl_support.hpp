@@ -1,24 +1,39 @@
 #pragma once
-// Private glue between mpbench and OMPL, shared by the RRT* and SST front-ends. It includes OMPL,
-// so only .cpp files of this folder may include it (OMPL stays private to mpbench_frontend).
+// Private glue between mpbench and OMPL, shared by the RRT*, SST and "ompl:" front-ends: the
+// pieces every one of them sets up the same way (map bounds, voxel checks, the goal ball, the
+// start state, seeded RNGs, the termination condition, the path and crash results), one
+// function or class per job. It includes OMPL, so only .cpp files of this folder may include it
+// (OMPL stays private to mpbench_frontend).
 //
 // Determinism with many threads planning at once: ompl::RNG::setSeed is process-global and
 // may be called only once, so it is never used. Instead every RNG that influences a plan is
 // reseeded per plan with RNG::setLocalSeed, with seeds derived from the request seed:
-//   - the planner's own rng_ (goal bias, SST's control duration) via a thin subclass,
+//   - the planner's own rng_ (goal bias, SST's control duration) via Seeded<Planner>,
 //   - the state sampler via the state space's sampler allocator (SeededRealVectorSampler),
 //   - SST's control sampler via the control space's sampler allocator,
 //   - goal-region samples via an mpb::Rng owned by the goal.
 // Nearest-neighbour structures (GNAT) draw their own unseeded pivots, but their queries are
 // exact, so the tree does not depend on them. The remaining global, OMPL's log handler, is set
 // once (std::call_once) to "no output", which OMPL guards with a mutex.
+#include <atomic>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <memory>
+#include <mutex>
+#include <optional>
+#include <vector>
 
+#include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
 
+#include "mpbench/core/rng.hpp"
 #include "mpbench/core/stopwatch.hpp"
 #include "mpbench/frontend/frontend.hpp"
 #include "mpbench/frontend/geodesic_informed_set.hpp"
@@ -39,6 +54,13 @@ ompl::base::PlannerTerminationCondition make_termination(const Budget& budget,
                                                          const Stopwatch& plan_started,
                                                          std::function<int64_t()> iterations);
 
+// The position of a state: the first three coordinates of a RealVectorStateSpace state (every
+// state space here puts the position first).
+Eigen::Vector3d position(const ompl::base::State* s);
+
+// Sets the first three bounds to the map's box.
+void set_map_bounds(ompl::base::RealVectorBounds& bounds, const VoxelMap& map);
+
 // Uniform samples in the bounds of a RealVectorStateSpace, from a locally seeded RNG.
 class SeededRealVectorSampler : public ompl::base::RealVectorStateSampler {
  public:
@@ -55,24 +77,111 @@ std::shared_ptr<const GeodesicInformedSet> informed_set(const FrontEndRequest& r
 
 // Uniform samples, except that with probability `share` the first three coordinates (the
 // position) are redrawn from the geodesic informed set (docs/frontends-sampling.md). A set that
-// yields no point in its tries leaves the uniform sample.
+// yields no point in its tries leaves the uniform sample. Without a set it draws exactly what
+// SeededRealVectorSampler draws.
 class InformedRealVectorSampler : public SeededRealVectorSampler {
  public:
   InformedRealVectorSampler(const ompl::base::StateSpace* space, std::uint_fast32_t seed,
                             std::shared_ptr<const GeodesicInformedSet> set, double share)
       : SeededRealVectorSampler(space, seed), set_(std::move(set)), share_(share) {}
-  void sampleUniform(ompl::base::State* state) override {
-    SeededRealVectorSampler::sampleUniform(state);
-    if (!set_ || rng_.uniform01() >= share_) return;
-    if (auto p = set_->sample([this] { return rng_.uniform01(); })) {
-      double* v = state->as<ompl::base::RealVectorStateSpace::StateType>()->values;
-      for (int k = 0; k < 3; ++k) v[k] = (*p)[k];
-    }
-  }
+  void sampleUniform(ompl::base::State* state) override;
 
  private:
   std::shared_ptr<const GeodesicInformedSet> set_;
   double share_;
 };
+
+// R^3 bounded by the map's box, sampled by an InformedRealVectorSampler seeded with
+// `sampler_seed` (no set: uniform).
+std::shared_ptr<ompl::base::RealVectorStateSpace> position_space(
+    const VoxelMap& map, std::uint_fast32_t sampler_seed,
+    std::shared_ptr<const GeodesicInformedSet> informed = nullptr, double informed_share = 0);
+
+// A state is valid when its position's voxel is free on the inflated map. Counts each check
+// into `checks` when given (the iteration unit of the "ompl:" planners).
+class VoxelStateChecker : public ompl::base::StateValidityChecker {
+ public:
+  VoxelStateChecker(const ompl::base::SpaceInformationPtr& si, const VoxelMap& map,
+                    std::atomic<int64_t>* checks = nullptr)
+      : StateValidityChecker(si), map_(map), checks_(checks) {}
+  bool isValid(const ompl::base::State* s) const override;
+
+ private:
+  const VoxelMap& map_;
+  std::atomic<int64_t>* checks_;
+};
+
+// A motion is valid when the exact voxel traversal of its segment is free: no discretised checks
+// that could skip a thin wall. Counts each check into `checks` when given.
+class VoxelSegmentValidator : public ompl::base::MotionValidator {
+ public:
+  VoxelSegmentValidator(const ompl::base::SpaceInformationPtr& si, const VoxelMap& map,
+                        std::atomic<int64_t>* checks = nullptr)
+      : MotionValidator(si), map_(map), checks_(checks) {}
+  bool checkMotion(const ompl::base::State* a, const ompl::base::State* b) const override;
+  // For planners that keep the free part of a blocked motion (RRT-Connect, KPIECE, SBL, ...): the
+  // last free point, found by bisection on the exact segment check to 1/1024 of the motion.
+  // (RRT* never asks.)
+  bool checkMotion(const ompl::base::State* a, const ompl::base::State* b,
+                   std::pair<ompl::base::State*, double>& last_valid) const override;
+
+ private:
+  const VoxelMap& map_;
+  std::atomic<int64_t>* checks_;
+};
+
+// Space information for geometric planning on `map`: the voxel checks above (counting into
+// `checks` when given), set up and ready for a problem definition.
+ompl::base::SpaceInformationPtr geometric_space_information(
+    const std::shared_ptr<ompl::base::RealVectorStateSpace>& space, const VoxelMap& map,
+    std::atomic<int64_t>* checks = nullptr);
+
+// The ball of radius `threshold` around the goal position (any other coordinates). Goal samples
+// are positions uniform in the ball (not the centre itself, which would stack zero-length edges
+// onto one point), drawn from a seeded mpb::Rng under a mutex (PRM-style planners sample goals
+// from their solution thread); `complete`, when given, then fills the other coordinates of the
+// sample (SST: at rest) and may note it.
+class GoalBall : public ompl::base::GoalSampleableRegion {
+ public:
+  using Complete = std::function<void(ompl::base::State*)>;
+  GoalBall(const ompl::base::SpaceInformationPtr& si, const Eigen::Vector3d& goal, double threshold,
+           uint64_t seed, Complete complete = nullptr);
+  double distanceGoal(const ompl::base::State* s) const override;
+  void sampleGoal(ompl::base::State* s) const override;
+  unsigned int maxSampleCount() const override;
+
+ private:
+  Eigen::Vector3d goal_;
+  Complete complete_;
+  mutable std::mutex mutex_;
+  mutable Rng rng_;
+};
+
+// The problem: start at the request's start position (every other coordinate 0: at rest, time
+// 0), the goal ball of the request's goal_threshold with samples seeded from `goal_seed`, and
+// `objective`.
+ompl::base::ProblemDefinitionPtr make_problem(const ompl::base::SpaceInformationPtr& si,
+                                              const FrontEndRequest& request, uint64_t goal_seed,
+                                              ompl::base::OptimizationObjectivePtr objective,
+                                              GoalBall::Complete complete_goal = nullptr);
+
+// An OMPL planner whose own RNG (goal-bias draws, SST's control durations) is seeded per plan.
+template <typename Planner>
+class Seeded : public Planner {
+ public:
+  template <typename SpaceInformationPtr>
+  Seeded(const SpaceInformationPtr& si, std::uint_fast32_t seed) : Planner(si) {
+    this->rng_.setLocalSeed(seed);
+  }
+};
+
+// The waypoints of a geometric solution. The tree ends somewhere in the goal ball; the path
+// finishes at the goal itself when that last leg is free, so every front-end hands the corridor
+// a path that ends where the problem does.
+std::vector<Eigen::Vector3d> waypoints_to_goal(const ompl::geometric::PathGeometric& path,
+                                               const FrontEndRequest& request);
+
+// What a plan returns when OMPL threw: status crash with OMPL's message, the time so far.
+FrontEndResult crash_result(const std::exception& e, const Stopwatch& clock);
 
 }  // namespace mpb::ompl_support

@@ -1,15 +1,8 @@
 #include "mpbench/frontend/rrtstar.hpp"
 
-#include <cmath>
 #include <exception>
-#include <limits>
 #include <memory>
 
-#include <ompl/base/MotionValidator.h>
-#include <ompl/base/ProblemDefinition.h>
-#include <ompl/base/SpaceInformation.h>
-#include <ompl/base/StateValidityChecker.h>
-#include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
@@ -24,80 +17,7 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-Eigen::Vector3d position(const ob::State* s) {
-  const auto* r = s->as<ob::RealVectorStateSpace::StateType>();
-  return {r->values[0], r->values[1], r->values[2]};
-}
-
-class VoxelValidityChecker : public ob::StateValidityChecker {
- public:
-  VoxelValidityChecker(const ob::SpaceInformationPtr& si, const VoxelMap& map)
-      : StateValidityChecker(si), map_(map) {}
-  bool isValid(const ob::State* s) const override { return map_.free(position(s)); }
-
- private:
-  const VoxelMap& map_;
-};
-
-// Exact voxel traversal instead of OMPL's default discretised checks: no thin wall is skipped.
-class VoxelMotionValidator : public ob::MotionValidator {
- public:
-  VoxelMotionValidator(const ob::SpaceInformationPtr& si, const VoxelMap& map)
-      : MotionValidator(si), map_(map) {}
-  bool checkMotion(const ob::State* a, const ob::State* b) const override {
-    const bool ok = map_.segment_free(position(a), position(b));
-    if (ok)
-      ++valid_;
-    else
-      ++invalid_;
-    return ok;
-  }
-  bool checkMotion(const ob::State* a, const ob::State* b,
-                   std::pair<ob::State*, double>& last_valid) const override {
-    if (checkMotion(a, b)) return true;
-    // Only RRT-Connect-style planners ask where a blocked motion stops; RRT* does not, so the
-    // start of the motion is a correct (if conservative) answer.
-    if (last_valid.first) si_->copyState(last_valid.first, a);
-    last_valid.second = 0.0;
-    return false;
-  }
-
- private:
-  const VoxelMap& map_;
-};
-
-// The ball of radius `threshold` around the goal. Goal-biased samples are uniform in the ball
-// (not the centre itself, which would stack zero-length edges onto one point).
-class GoalBall : public ob::GoalSampleableRegion {
- public:
-  GoalBall(const ob::SpaceInformationPtr& si, const Eigen::Vector3d& goal, double threshold,
-           uint64_t seed)
-      : GoalSampleableRegion(si), goal_(goal), rng_(seed) {
-    setThreshold(threshold);
-  }
-  double distanceGoal(const ob::State* s) const override { return (position(s) - goal_).norm(); }
-  void sampleGoal(ob::State* s) const override {
-    Eigen::Vector3d d;
-    do d = rng_.uniform_in_box(-Eigen::Vector3d::Ones(), Eigen::Vector3d::Ones());
-    while (d.squaredNorm() > 1.0);
-    const Eigen::Vector3d p = goal_ + getThreshold() * d;
-    auto* r = s->as<ob::RealVectorStateSpace::StateType>();
-    for (int k = 0; k < 3; ++k) r->values[k] = p[k];
-  }
-  unsigned int maxSampleCount() const override { return std::numeric_limits<unsigned>::max(); }
-
- private:
-  Eigen::Vector3d goal_;
-  mutable Rng rng_;
-};
-
-// RRTstar whose own RNG (goal-bias draws) is seeded per plan.
-class SeededRrtStar : public og::RRTstar {
- public:
-  SeededRrtStar(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed) : RRTstar(si) {
-    rng_.setLocalSeed(seed);
-  }
-};
+using SeededRrtStar = ompl_support::Seeded<og::RRTstar>;
 
 }  // namespace
 
@@ -163,40 +83,17 @@ RrtStarFrontEnd::RrtStarFrontEnd(const ParamValues& params)
 FrontEndResult RrtStarFrontEnd::plan(const FrontEndRequest& request) {
   if (auto failed = check_request(request)) return *failed;
   const Stopwatch clock;
-  const VoxelMap& map = *request.map;
   FrontEndResult result;
   try {
-    auto space = std::make_shared<ob::RealVectorStateSpace>(3);
-    ob::RealVectorBounds bounds(3);
-    const Eigen::Vector3d lo = map.origin(), hi = map.max_corner();
-    for (int k = 0; k < 3; ++k) {
-      bounds.setLow(k, lo[k]);
-      bounds.setHigh(k, hi[k]);
-    }
-    space->setBounds(bounds);
-    const auto sampler_seed = ompl_support::local_seed(request.seed, 1);
-    const auto informed = ompl_support::informed_set(request, informed_share_, informed_factor_);
-    const double informed_share = informed_share_;
-    space->setStateSamplerAllocator(
-        [sampler_seed, informed, informed_share](const ob::StateSpace* s) {
-          return std::make_shared<ompl_support::InformedRealVectorSampler>(
-              s, sampler_seed, informed, informed_share);
-        });
-
-    auto si = std::make_shared<ob::SpaceInformation>(space);
-    si->setStateValidityChecker(std::make_shared<VoxelValidityChecker>(si, map));
-    si->setMotionValidator(std::make_shared<VoxelMotionValidator>(si, map));
-    si->setup();
-
-    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-    ob::ScopedState<ob::RealVectorStateSpace> start(space);
-    for (int k = 0; k < 3; ++k) start[k] = request.problem.start[k];
-    pdef->addStartState(start);
-    pdef->setGoal(std::make_shared<GoalBall>(si, request.problem.goal, request.goal_threshold,
-                                             derive_seed(request.seed, 2)));
+    auto space = ompl_support::position_space(
+        *request.map, ompl_support::local_seed(request.seed, 1),
+        ompl_support::informed_set(request, informed_share_, informed_factor_), informed_share_);
+    auto si = ompl_support::geometric_space_information(space, *request.map);
     // Path length with OMPL's default threshold of 0 is never "good enough": RRT* uses the
     // whole budget, as in the paper.
-    pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+    auto pdef =
+        ompl_support::make_problem(si, request, derive_seed(request.seed, 2),
+                                   std::make_shared<ob::PathLengthOptimizationObjective>(si));
 
     auto planner = std::make_shared<SeededRrtStar>(si, ompl_support::local_seed(request.seed, 3));
     planner->setRange(range_);
@@ -216,23 +113,15 @@ FrontEndResult RrtStarFrontEnd::plan(const FrontEndRequest& request) {
       result.status = FrontEndStatus::timeout;
       result.reason = "no path reached the goal region within the budget";
     } else {
-      auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-      for (const ob::State* s : path->getStates()) result.path.push_back(position(s));
-      // The tree ends somewhere in the goal ball; finish at the goal itself when the last leg
-      // is free, so every front-end hands the corridor a path that ends where the problem does.
-      if (map.segment_free(result.path.back(), request.problem.goal) &&
-          result.path.back() != request.problem.goal)
-        result.path.push_back(request.problem.goal);
+      result.path = ompl_support::waypoints_to_goal(
+          *pdef->getSolutionPath()->as<og::PathGeometric>(), request);
       result.status = FrontEndStatus::solved;
       result.length_m = path_length(result.path);
     }
     // Planning ends here; freeing the tree as the OMPL objects go out of scope is bookkeeping.
     result.time_ms = clock.elapsed_ms();
   } catch (const std::exception& e) {
-    result = FrontEndResult{};
-    result.status = FrontEndStatus::crash;
-    result.reason = std::string("OMPL: ") + e.what();
-    result.time_ms = clock.elapsed_ms();
+    result = ompl_support::crash_result(e, clock);
   }
   return result;
 }

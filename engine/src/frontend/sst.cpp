@@ -6,9 +6,7 @@
 #include <memory>
 
 #include <ompl/base/OptimizationObjective.h>
-#include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/StateValidityChecker.h>
-#include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/control/ControlSampler.h>
 #include <ompl/control/PathControl.h>
 #include <ompl/control/SpaceInformation.h>
@@ -202,42 +200,7 @@ class MinimumTime : public ob::OptimizationObjective {
   }
 };
 
-// Goal: the position ball of goal_threshold, any velocity. Goal-biased samples (which only bias
-// which tree node SST extends) are positions in the ball at rest.
-class GoalBall : public ob::GoalSampleableRegion {
- public:
-  GoalBall(const ob::SpaceInformationPtr& si, const Eigen::Vector3d& goal, double threshold,
-           uint64_t seed, std::shared_ptr<LastSample> last)
-      : GoalSampleableRegion(si), goal_(goal), rng_(seed), last_(std::move(last)) {
-    setThreshold(threshold);
-  }
-  double distanceGoal(const ob::State* s) const override { return (pos(s) - goal_).norm(); }
-  void sampleGoal(ob::State* s) const override {
-    Eigen::Vector3d d;
-    do d = rng_.uniform_in_box(-Eigen::Vector3d::Ones(), Eigen::Vector3d::Ones());
-    while (d.squaredNorm() > 1.0);
-    double* out = values(s);
-    for (int k = 0; k < 3; ++k) {
-      out[k] = goal_[k] + getThreshold() * d[k];
-      out[k + 3] = 0;
-    }
-    out[kT] = 0;
-    last_->p = pos(s);
-  }
-  unsigned int maxSampleCount() const override { return std::numeric_limits<unsigned>::max(); }
-
- private:
-  Eigen::Vector3d goal_;
-  mutable Rng rng_;
-  std::shared_ptr<LastSample> last_;
-};
-
-class SeededSst : public oc::SST {
- public:
-  SeededSst(const oc::SpaceInformationPtr& si, std::uint_fast32_t seed) : SST(si) {
-    rng_.setLocalSeed(seed);
-  }
-};
+using SeededSst = ompl_support::Seeded<oc::SST>;
 
 }  // namespace
 
@@ -333,9 +296,8 @@ FrontEndResult SstFrontEnd::plan(const FrontEndRequest& request) {
   try {
     auto space = std::make_shared<DoubleIntegratorSpace>(velocity_weight_);
     ob::RealVectorBounds bounds(kDim);
+    ompl_support::set_map_bounds(bounds, map);
     for (int k = 0; k < 3; ++k) {
-      bounds.setLow(k, map.origin()[k]);
-      bounds.setHigh(k, map.max_corner()[k]);
       bounds.setLow(k + 3, -limits.v_max);
       bounds.setHigh(k + 3, limits.v_max);
     }
@@ -382,17 +344,14 @@ FrontEndResult SstFrontEnd::plan(const FrontEndRequest& request) {
     si->setMinMaxControlDuration(min_steps_, max_steps_);
     si->setup();
 
-    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-    ob::ScopedState<> start(space);
-    for (int k = 0; k < 3; ++k) {
-      start[k] = request.problem.start[k];
-      start[k + 3] = 0;
-    }
-    start[kT] = 0;
-    pdef->addStartState(start);
-    pdef->setGoal(std::make_shared<GoalBall>(si, request.problem.goal, request.goal_threshold,
-                                             derive_seed(request.seed, 13), last));
-    pdef->setOptimizationObjective(std::make_shared<MinimumTime>(si));
+    // Goal: the position ball of goal_threshold, any velocity. Goal-biased samples (which only
+    // bias which tree node SST extends) are positions in the ball at rest, noted for steering.
+    auto pdef = ompl_support::make_problem(si, request, derive_seed(request.seed, 13),
+                                           std::make_shared<MinimumTime>(si), [last](ob::State* s) {
+                                             double* out = values(s);
+                                             for (int k = 3; k < kDim; ++k) out[k] = 0;
+                                             last->p = pos(s);
+                                           });
 
     auto planner = std::make_shared<SeededSst>(si, ompl_support::local_seed(request.seed, 14));
     planner->setGoalBias(goal_bias_);
@@ -448,10 +407,7 @@ FrontEndResult SstFrontEnd::plan(const FrontEndRequest& request) {
     // go out of scope is bookkeeping, not planning time.
     result.time_ms = clock.elapsed_ms();
   } catch (const std::exception& e) {
-    result = FrontEndResult{};
-    result.status = FrontEndStatus::crash;
-    result.reason = std::string("OMPL: ") + e.what();
-    result.time_ms = clock.elapsed_ms();
+    result = ompl_support::crash_result(e, clock);
   }
   return result;
 }
