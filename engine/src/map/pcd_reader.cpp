@@ -2,6 +2,7 @@
 // of any numeric type. Our own reader rather than pcl::PCDReader, which sizes its buffers from
 // the header before reading a byte (a 150-byte file claiming 1e8 points cost 1.1 GB) and reads
 // only from files; tests/map/pcd_reader_test.cpp checks it against PCL's writer.
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <optional>
@@ -203,38 +204,48 @@ bool lzf_decompress(std::string_view in, std::vector<uint8_t>& out) {
   return op == out.size();
 }
 
-// The field named `axis`'s first value in every point, via `value_of(field, point)`.
-template <typename ValueOf>
-Result<Points> gather(const Header& h, ValueOf value_of) {
-  const Field* axis[3] = {nullptr, nullptr, nullptr};
+// The fields named x, y and z (their first values are the point's coordinates).
+using Axes = std::array<const Field*, 3>;
+Result<Axes> find_axes(const Header& h) {
+  Axes axis{nullptr, nullptr, nullptr};
   for (const auto& f : h.fields)
     for (int a = 0; a < 3; ++a)
       if (f.name.size() == 1 && f.name[0] == 'x' + a) axis[a] = &f;
   for (int a = 0; a < 3; ++a)
     if (!axis[a]) return fail(std::string("no '") + char('x' + a) + "' field");
+  return axis;
+}
+
+// Binary bodies, point-major (binary: x y z of point 0, then of point 1, ...) or field-major
+// (binary_compressed, once decompressed: every point's x, then every y, ...). `data` holds
+// h.points x h.point_step bytes.
+Points read_fields(const uint8_t* data, const Header& h, const Axes& axis, bool field_major) {
+  // Where field f's value of point i starts: data + i * stride + start.
+  size_t stride[3], start[3];
+  for (int a = 0; a < 3; ++a) {
+    stride[a] = field_major ? axis[a]->size * axis[a]->count : h.point_step;
+    start[a] = field_major ? h.points * axis[a]->offset : axis[a]->offset;
+  }
   Points points;
   points.reserve(h.points);
   for (uint64_t i = 0; i < h.points; ++i) {
     Eigen::Vector3d p;
-    for (int a = 0; a < 3; ++a) p[a] = value_of(*axis[a], i);
+    for (int a = 0; a < 3; ++a) p[a] = scalar_at(data + i * stride[a] + start[a], *axis[a]);
     if (p.allFinite()) points.push_back(p);
   }
   return points;
 }
 
-Result<Points> read_binary(std::string_view body, const Header& h) {
+Result<Points> read_binary(std::string_view body, const Header& h, const Axes& axis) {
   const auto needed = checked_mul(h.points, h.point_step);
   if (!needed || *needed > body.size())
     return fail("binary data is truncated: " + std::to_string(h.points) + " points of " +
                 std::to_string(h.point_step) + " bytes need more than the " +
                 std::to_string(body.size()) + " bytes present");
-  const auto* base = reinterpret_cast<const uint8_t*>(body.data());
-  return gather(h, [&](const Field& f, uint64_t i) {
-    return scalar_at(base + i * h.point_step + f.offset, f);
-  });
+  return read_fields(reinterpret_cast<const uint8_t*>(body.data()), h, axis, false);
 }
 
-Result<Points> read_compressed(std::string_view body, const Header& h) {
+Result<Points> read_compressed(std::string_view body, const Header& h, const Axes& axis) {
   if (h.points == 0) return Points{};
   if (body.size() < 8) return fail("compressed data is truncated");
   uint32_t compressed = 0, raw = 0;
@@ -251,14 +262,10 @@ Result<Points> read_compressed(std::string_view body, const Header& h) {
   std::vector<uint8_t> data(raw);
   if (!lzf_decompress(body.substr(8, compressed), data))
     return fail("compressed data is corrupt (LZF)");
-  // Decompressed, the fields are stored one after the other: all x values, then all y, ...
-  return gather(h, [&](const Field& f, uint64_t i) {
-    const size_t field_bytes = f.size * f.count;
-    return scalar_at(data.data() + h.points * f.offset + i * field_bytes, f);
-  });
+  return read_fields(data.data(), h, axis, true);
 }
 
-Result<Points> read_ascii(std::string_view body, const Header& h) {
+Result<Points> read_ascii(std::string_view body, const Header& h, const Axes& axis) {
   // Every value is at least one character and one separator: a count the body cannot hold is
   // refused before anything is reserved for it.
   const auto values = checked_mul(h.points, h.values_per_point);
@@ -267,12 +274,6 @@ Result<Points> read_ascii(std::string_view body, const Header& h) {
                 std::to_string(body.size()) + " bytes");
   Tokens tokens(body);
   std::vector<std::string_view> point(h.values_per_point);
-  const Field* axis[3] = {nullptr, nullptr, nullptr};
-  for (const auto& f : h.fields)
-    for (int a = 0; a < 3; ++a)
-      if (f.name.size() == 1 && f.name[0] == 'x' + a) axis[a] = &f;
-  for (int a = 0; a < 3; ++a)
-    if (!axis[a]) return fail(std::string("no '") + char('x' + a) + "' field");
   Points points;
   points.reserve(h.points);
   for (uint64_t i = 0; i < h.points; ++i) {
@@ -297,10 +298,12 @@ Result<Points> read_ascii(std::string_view body, const Header& h) {
 Result<Points> read_pcd(std::string_view bytes, const AdmissionLimits& limits) {
   auto header = parse_header(bytes, limits);
   if (!header) return header.error();
+  const auto axis = find_axes(*header);
+  if (!axis) return axis.error();
   const std::string_view body = bytes.substr(header->body);
-  if (header->data == "binary") return read_binary(body, *header);
-  if (header->data == "binary_compressed") return read_compressed(body, *header);
-  return read_ascii(body, *header);
+  if (header->data == "binary") return read_binary(body, *header, *axis);
+  if (header->data == "binary_compressed") return read_compressed(body, *header, *axis);
+  return read_ascii(body, *header, *axis);
 }
 
 }  // namespace mpb::cloud
