@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "db/temp_dir.hpp"
+#include "mpbench/core/limits.hpp"
 #include "mpbench/db/sqlite.hpp"
 #include "server/server_process.hpp"
 
@@ -14,11 +15,13 @@ using nlohmann::json;
 using testing_support::ServerProcess;
 using testing_support::TempDir;
 
-// One RRT* task that runs (far) longer than any test: a billion iterations on a small maze.
+// One RRT* task that runs (far) longer than any test: the largest wall-clock budget a spec may
+// ask for (10 minutes; RRT* uses all of it, its path-length objective is never "good enough").
 json endless_spec(const std::string& name) {
   json spec = testing_support::small_spec(name, 1, 1);
   spec["frontends"] = {"rrtstar"};
-  spec["budget_iters"] = 1000000000;
+  spec.erase("budget_iters");
+  spec["budget_ms"] = AdmissionLimits{}.max_budget_ms;
   return spec;
 }
 
@@ -28,30 +31,28 @@ int64_t submit(httplib::Client& c, const json& spec) {
   return json::parse(r->body)["id"];
 }
 
-// Waits until the server runs a task in a worker process; returns that process's pid.
-pid_t wait_busy_worker(ServerProcess& server, httplib::Client& c, pid_t other_than = 0) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+// Waits until the server's one worker process (not `other_than`) runs a task -- past its map
+// and planning, when `planning` -- and returns that process's pid.
+pid_t wait_worker(ServerProcess& server, httplib::Client& c, bool planning, pid_t other_than = 0) {
+  const char* counter = planning ? "planning_workers" : "busy_workers";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
   while (std::chrono::steady_clock::now() < deadline) {
     const json h = testing_support::body_json(c.Get("/api/health"));
     const auto kids = server.children();
-    if (h["busy_workers"] == 1 && kids.size() == 1 && kids[0] != other_than) return kids[0];
+    if (h[counter] == 1 && kids.size() == 1 && kids[0] != other_than) return kids[0];
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return 0;
 }
+pid_t wait_busy_worker(ServerProcess& server, httplib::Client& c) {
+  return wait_worker(server, c, false);
+}
 
-// The experiment's one task is leased for its attempt-th run (the DB counts a lease as an
-// attempt): a worker killed before that moment would not use up an attempt, and the health
-// counters that wait_busy_worker reads are refreshed only every second.
-bool wait_task_attempt(const std::string& db_path, int attempt) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (std::chrono::steady_clock::now() < deadline) {
-    db::Connection db(db_path);
-    db::Statement st(db, "SELECT attempts FROM trial_tasks WHERE state = 'running'");
-    if (st.step() && st.int64(0) == attempt) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
+// The leases of the experiment's one running task (the DB counts a lease as an attempt).
+int64_t running_task_attempts(const std::string& db_path) {
+  db::Connection db(db_path);
+  db::Statement st(db, "SELECT attempts FROM trial_tasks WHERE state = 'running'");
+  return st.step() ? st.int64(0) : -1;
 }
 
 bool process_gone(pid_t pid, int seconds = 60) {
@@ -107,22 +108,19 @@ TEST(TaskWorkers, ATaskPastItsCpuLimitFailsAloneAndTheOthersFinish) {
   EXPECT_EQ(st.int64(0), 1);
 }
 
-// Disabled: it failed in two of three clean-clone CI runs at the end of the session. A kill
-// that lands while the worker still prepares the map counts against the map (the attempt is
-// given back), and the "endless" RRT* task sometimes ends within a second, so which path the
-// server takes depends on timing. The attempt limit itself is still exercised by
-// AMapThatCrashesItsWorkersFailsItsTrialsNotTheServer; this test needs a task that signals when
-// it plans (open in issue 14).
-TEST(TaskWorkers, DISABLED_ATaskThatKillsItsWorkerIsFailedAfterItsAttempts) {
+// A kill is a task's death only once the worker plans: one during the map's preparation counts
+// against the map (and twice gives the map up, so its trial fails at stage "map" at once). The
+// worker says when it plans (health's planning_workers), so every kill here lands in the trial.
+TEST(TaskWorkers, ATaskThatKillsItsWorkerIsFailedAfterItsAttempts) {
   TempDir dir;
   ServerProcess server(dir.file("a.db"), {"--task-attempts", "2", "--task-stage-cpu-s", "0"}, 1);
   auto c = server.client();
   const int64_t id = submit(c, endless_spec("crashy"));
   pid_t last = 0;
   for (int attempt = 1; attempt <= 2; ++attempt) {
-    ASSERT_TRUE(wait_task_attempt(dir.file("a.db"), attempt)) << "attempt " << attempt;
-    const pid_t worker = wait_busy_worker(server, c, last);
+    const pid_t worker = wait_worker(server, c, true, last);
     ASSERT_GT(worker, 0) << "attempt " << attempt;
+    ASSERT_EQ(running_task_attempts(dir.file("a.db")), attempt);
     ::kill(worker, SIGSEGV);  // as a bug in a planner would
     ASSERT_TRUE(process_gone(worker));
     last = worker;

@@ -22,6 +22,7 @@ std::string health_body(App& app) {
                         {"version", "0.1.0"},
                         {"workers", app.queue.workers()},
                         {"busy_workers", app.queue.busy()},
+                        {"planning_workers", app.queue.planning()},
                         {"queue", {{"queued", n.queued}, {"running", n.running}}},
                         {"connections", app.http.connections()},
                         {"requests", app.http.requests_in_flight()},

@@ -115,6 +115,12 @@ int JobQueue::busy() const {
   return n;
 }
 
+int JobQueue::planning() const {
+  int n = 0;
+  for (const auto& w : workers_) n += w->process.planning();
+  return n;
+}
+
 void JobQueue::recount(bool now) {
   const int64_t ms = std::chrono::duration_cast<std::chrono::milliseconds>(
                          std::chrono::steady_clock::now().time_since_epoch())

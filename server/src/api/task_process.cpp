@@ -131,6 +131,7 @@ void TaskProcess::kill() {
 void TaskProcess::stop_running() {
   std::lock_guard<std::mutex> lock(mutex_);
   running_ = false;
+  planning_ = false;
 }
 
 TaskOutcome TaskProcess::run(const nlohmann::json& request,
@@ -152,7 +153,9 @@ TaskOutcome TaskProcess::run(const nlohmann::json& request,
     nlohmann::json message;
     const FrameStatus s = read_frame(from_child_, deadline, message);
     if (s == FrameStatus::ok && message.contains("phase")) {
-      out.preparing_map = message.value("phase", std::string()) == std::string("map");
+      const std::string phase = message.value("phase", std::string());
+      out.preparing_map = phase == "map";
+      planning_ = phase == "task";
       continue;
     }
     if (s == FrameStatus::ok && message.contains("ok")) {
@@ -165,6 +168,7 @@ TaskOutcome TaskProcess::run(const nlohmann::json& request,
       {
         std::lock_guard<std::mutex> lock(mutex_);
         running_ = false;
+        planning_ = false;
         ::kill(pid_, SIGKILL);
       }
       reap();
@@ -179,6 +183,7 @@ TaskOutcome TaskProcess::run(const nlohmann::json& request,
   {
     std::lock_guard<std::mutex> lock(mutex_);
     running_ = false;
+    planning_ = false;
     killed = aborted_;
     ::kill(pid_, SIGKILL);  // a broken pipe or frame: make sure it is gone
   }

@@ -51,6 +51,9 @@ class TaskProcess {
   bool knows(int64_t experiment) const { return known_.count(experiment) > 0; }
   void learned(int64_t experiment) { known_.insert(experiment); }
   pid_t pid() const;
+  // The worker has its map and runs the task's trial ({"phase":"task"}): a death from now on is
+  // the task's. False again once run() returns (before the process is reaped).
+  bool planning() const { return planning_.load(); }
 
  private:
   bool start(std::string& why);
@@ -63,6 +66,7 @@ class TaskProcess {
   pid_t pid_ = -1;
   bool aborted_ = false;
   bool running_ = false;
+  std::atomic<bool> planning_{false};
   int to_child_ = -1;
   int from_child_ = -1;
   std::set<int64_t> known_;

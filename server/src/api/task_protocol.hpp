@@ -6,7 +6,8 @@
 //   queue -> worker  {"experiment", "map_index", "problem_index", "frontend_index",
 //                     "cpu_limit_s", ["spec"] (first task of an experiment on this worker),
 //                     ["map_error"] (the map killed its workers: use an unavailable map)}
-//   worker -> queue  {"phase": "map"} before preparing a map, {"phase": "task"} after; then
+//   worker -> queue  {"phase": "map"} before preparing a map, {"phase": "task"} before running
+//                    the trial (every task, its map prepared or cached); then
 //                    {"ok": true, "map_uid", "map": MapReport|null, "results": [{"line" (the
 //                     record as JSON),
 //                     "artifacts"}]} or {"ok": false, "error": "..."}

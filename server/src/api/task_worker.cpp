@@ -103,10 +103,11 @@ class Worker {
                    : std::make_shared<const MapInstance>(
                          unavailable_map(spec, key.map_index, made.error().message));
         if (map->error.empty()) report = map_report(*map);
-        write_frame(options_.out_fd, {{"phase", "task"}});
       }
       maps_.put(experiment, key.map_index, map);
     }
+    // From here a death is the task's, not its map's (and the queue shows the worker planning).
+    write_frame(options_.out_fd, {{"phase", "task"}});
     json results = json::array();
     for (const auto& r : run_trial(spec, *map, key))
       results.push_back(

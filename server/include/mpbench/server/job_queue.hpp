@@ -62,6 +62,8 @@ class JobQueue {
   int workers() const { return options_.workers; }
   // Workers running a task now (for /api/health).
   int busy() const;
+  // Of those, the workers whose process has its map and runs the trial (for /api/health).
+  int planning() const;
   // Queued and running tasks of every experiment, as last counted (for /api/health, which must
   // not query): recounted when the queue changes here, and at most every second by idle workers.
   struct Counts {
