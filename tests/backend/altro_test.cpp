@@ -9,6 +9,7 @@
 #include "backend/backend_fixtures.hpp"
 #include "mpbench/backend/altro.hpp"
 #include "mpbench/backend/altro_dynamics.hpp"
+#include "mpbench/backend/altro_initial_guess.hpp"
 #include "mpbench/backend/altro_reference.hpp"
 #include "mpbench/backend/altro_retiming.hpp"
 #include "mpbench/backend/registry.hpp"
@@ -243,7 +244,9 @@ TEST(AltroReference, SparseKinodynamicStatesAreInterpolatedExactlyForConstantAcc
   for (int i = 0; i <= 2; ++i)
     p.frontend.states.push_back(timed(i, {x_at(i), 1, 1.5}, {v_at(i), 0, 0}));
   p.frontend.duration_s = 2.0;
-  const auto ref = build_altro_reference(p.frontend, p.corridor, RobotLimits{}, {});
+  AltroHorizonOptions own_clock;  // the plan is slower than the pace: keep its clock
+  own_clock.kinodynamic_pace = 0;
+  const auto ref = build_altro_reference(p.frontend, p.corridor, RobotLimits{}, own_clock);
   ASSERT_TRUE(ref.ok()) << ref.error().message;
   ASSERT_EQ(ref->knots(), 21);
   EXPECT_TRUE(ref->has_velocity);
@@ -264,7 +267,9 @@ TEST(AltroReference, PlanEndingAtSpeedBrakesToRestAlongItsPath) {
     p.frontend.states.push_back(timed(i, {1 + 0.5 * a * i * i, 1, 1.5}, {a * i, 0, 0}));
   p.frontend.duration_s = 2.0;
   const RobotLimits limits;
-  const auto ref = build_altro_reference(p.frontend, p.corridor, limits, {});
+  AltroHorizonOptions own_clock;  // below the pace at first: keep the plan's clock there
+  own_clock.kinodynamic_pace = 0;
+  const auto ref = build_altro_reference(p.frontend, p.corridor, limits, own_clock);
   ASSERT_TRUE(ref.ok()) << ref.error().message;
   EXPECT_NEAR(ref->duration(), 2.0 + 3.0 / (2 * limits.a_max), 0.15);
   EXPECT_EQ(ref->v.back(), Eigen::Vector3d::Zero());
@@ -409,6 +414,147 @@ TEST(AltroReference, RetimingSoftensAPlansSpeedStepToAMax) {
   EXPECT_LT((ref->p.back() - Eigen::Vector3d(1, 1, 6)).norm(), 1e-9);
 }
 
+// SST and Dispersion plans crawl (0.9-1 m/s on a 3 m/s robot) and may rest on the way. With a
+// pace the reference keeps the plan's path but flies it at least at the pace where the limits
+// allow, skips the rest, and still changes speed within a_max and ends at rest at the plan's end;
+// without one it keeps the plan's clock, rest included.
+TEST(AltroReference, SlowPlanIsFlownAtThePaceAndItsRestIsSkipped) {
+  Problem1 p = straight_problem();
+  for (int i = 0; i <= 100; ++i) {  // 1 m/s for 4 s, at rest for 2 s, 1 m/s for 4 s
+    const double t = 0.1 * i;
+    const double x = t <= 4 ? 1 + t : (t <= 6 ? 5 : 5 + (t - 6));
+    const bool resting = t > 4 - 1e-9 && t < 6 + 1e-9;
+    p.frontend.states.push_back(timed(t, {x, 1, 1.5}, {resting ? 0.0 : 1.0, 0, 0}));
+  }
+  p.frontend.duration_s = 10;
+  const RobotLimits limits;
+  AltroHorizonOptions paced;
+  paced.kinodynamic_pace = 0.7;
+  const auto ref = build_altro_reference(p.frontend, p.corridor, limits, paced);
+  ASSERT_TRUE(ref.ok()) << ref.error().message;
+  const double pace = 0.7 * limits.v_max;
+  // 8 m at 2.1 m/s, from 1 m/s at the start, braking to rest at the end: about 5 s.
+  EXPECT_LT(ref->duration(), 8 / pace + 1.5);
+  EXPECT_GT(ref->duration(), 8 / pace);
+  double top = 0;
+  for (int k = 1; k < ref->knots(); ++k) {
+    EXPECT_GE(ref->p[k].x(), ref->p[k - 1].x() - 1e-12) << k;
+    EXPECT_NEAR(ref->p[k].y(), 1, 1e-12) << k;
+    EXPECT_LE(ref->v[k].norm(), pace + 1e-9) << k;
+    EXPECT_LE((ref->v[k] - ref->v[k - 1]).norm(), limits.a_max * ref->dt + 0.05) << k;
+    top = std::max(top, ref->v[k].norm());
+  }
+  EXPECT_GT(top, pace - 0.05);
+  EXPECT_EQ(ref->p.back(), p.frontend.states.back().p);
+  EXPECT_EQ(ref->v.back(), Eigen::Vector3d::Zero());
+
+  AltroHorizonOptions own_clock;
+  own_clock.kinodynamic_pace = 0;
+  const auto slow = build_altro_reference(p.frontend, p.corridor, limits, own_clock);
+  ASSERT_TRUE(slow.ok()) << slow.error().message;
+  EXPECT_GT(slow->duration(), 10.0);  // the rest is kept, and braking at the end adds a little
+}
+
+// A smooth rest-to-rest plan: 8 m along x and 1.5 m up in 6 s (quintic profiles), peak 2.5 m/s.
+Problem1 smooth_plan_problem() {
+  Problem1 p;
+  p.frontend.status = FrontEndStatus::solved;
+  const double T = 6.0;
+  const Eigen::Vector3d start(1, 1, 1), travel(8, 0, 1.5);
+  for (int i = 0; i <= 60; ++i) {
+    const double t = T * i / 60.0, r = t / T;
+    const double s = 10 * std::pow(r, 3) - 15 * std::pow(r, 4) + 6 * std::pow(r, 5);
+    const double ds = (30 * r * r - 60 * r * r * r + 30 * std::pow(r, 4)) / T;
+    p.frontend.states.push_back(timed(t, start + s * travel, ds * travel));
+  }
+  p.frontend.duration_s = T;
+  p.frontend.path = {start, start + travel};
+  p.corridor.path = p.frontend.path;
+  p.corridor.polytopes = {box({0.5, 0.5, 0.5}, {9.5, 1.5, 3.0})};
+  return p;
+}
+
+// Differential flatness on a circle flown at constant speed (r = 2 m, 2 m/s, yaw fixed): the flat
+// states give back the circle's acceleration (centripetal 2 m/s^2) and jerk (2 m/s^3) through the
+// solver's own dynamics, and keep the collective thrust constant.
+TEST(AltroInitialGuess, FlatStatesReproduceTheAccelerationAndJerkOfACircle) {
+  const double r = 2, omega = 1, dt = 0.1;
+  AltroReference ref;
+  ref.dt = dt;
+  for (int k = 0; k <= 63; ++k) {
+    const double th = omega * k * dt;
+    ref.p.push_back(Eigen::Vector3d(5 + r * std::cos(th), 5 + r * std::sin(th), 2));
+    ref.v.push_back(r * omega * Eigen::Vector3d(-std::sin(th), std::cos(th), 0));
+  }
+  ref.has_velocity = true;
+  const QuadrotorParams P;
+  std::vector<AltroState> X;
+  std::vector<Eigen::Vector4d> U;
+  flat_reference(ref, P, 0, P.rotor_max_thrust(), X, U);
+  ASSERT_EQ(X.size(), ref.p.size());
+  ASSERT_EQ(U.size() + 1, X.size());
+  const AltroDynamics dyn(P, dt, 4);
+  for (int k = 3; k + 3 < ref.knots(); ++k) {
+    const double th = omega * k * dt;
+    const Eigen::Vector3d a = -r * omega * omega * Eigen::Vector3d(std::cos(th), std::sin(th), 0);
+    const Eigen::Vector3d j =
+        r * std::pow(omega, 3) * Eigen::Vector3d(std::sin(th), -std::cos(th), 0);
+    EXPECT_LT((dyn.acceleration(X[k]) - a).norm(), 0.02) << k;
+    EXPECT_LT((dyn.jerk(X[k], U[k]) - j).norm(), 0.05) << k;
+    EXPECT_NEAR(X[k].thrust.sum(), P.mass * std::sqrt(4 + P.gravity * P.gravity), 1e-2) << k;
+    EXPECT_NEAR(X[k].body.q.norm(), 1, 1e-12) << k;
+  }
+}
+
+// The seed follows the plan: the LQR-tracked rollout of the flat states stays within centimetres
+// of the plan (hovering stays metres away), and the solve started from it converges.
+TEST(AltroInitialGuess, TrackedRolloutFollowsTheKinodynamicPlanAndSeedsTheSolve) {
+  const Problem1 p = smooth_plan_problem();
+  AltroHorizonOptions own_clock;
+  own_clock.kinodynamic_pace = 0;
+  const auto ref = build_altro_reference(p.frontend, p.corridor, RobotLimits{}, own_clock);
+  ASSERT_TRUE(ref.ok()) << ref.error().message;
+  const QuadrotorParams P;
+  const AltroDynamics dyn(P, ref->dt, 4);
+  std::vector<AltroState> X_flat, X(ref->knots());
+  std::vector<Eigen::Vector4d> U_flat, U;
+  flat_reference(*ref, P, 0, P.rotor_max_thrust(), X_flat, U_flat);
+  X[0].body.p = ref->p[0];
+  X[0].thrust.setConstant(P.hover_thrust());
+  tracked_rollout(dyn, X_flat, U_flat, 0, P.rotor_max_thrust(), X, U);
+  ASSERT_EQ(X.size(), ref->p.size());
+  double worst = 0;
+  for (int k = 0; k < ref->knots(); ++k) {
+    ASSERT_TRUE(X[k].body.p.allFinite()) << k;
+    worst = std::max(worst, (X[k].body.p - ref->p[k]).norm());
+    EXPECT_GE(X[k].thrust.minCoeff(), -1e-9) << k;
+    EXPECT_LE(X[k].thrust.maxCoeff(), P.rotor_max_thrust() + 1e-9) << k;
+  }
+  EXPECT_LT(worst, 0.03);
+
+  AltroOptions options;
+  options.horizon = own_clock;
+  const AltroSolution seeded = AltroBackEnd{options}.solve(p.request());
+  ASSERT_EQ(seeded.result.status, BackEndStatus::solved) << seeded.result.reason;
+  EXPECT_TRUE(seeded.seeded);
+  expect_feasible_solution(p, seeded);
+  options.seed_from_plan = false;
+  const AltroSolution hover = AltroBackEnd{options}.solve(p.request());
+  ASSERT_EQ(hover.result.status, BackEndStatus::solved) << hover.result.reason;
+  EXPECT_FALSE(hover.seeded);
+  // The same problem, so nearly the same optimum, reached in no more iterations from the plan.
+  EXPECT_LE(seeded.result.iterations, hover.result.iterations);
+  EXPECT_LT(std::abs(seeded.result.cost - hover.result.cost), 0.05 * hover.result.cost);
+}
+
+// Geometric paths keep the hover start.
+TEST(AltroInitialGuess, GeometricPathsStartFromHover) {
+  const Problem1 p = straight_problem();
+  const AltroSolution s = AltroBackEnd{AltroOptions{}}.solve(p.request());
+  ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
+  EXPECT_FALSE(s.seeded);
+}
+
 // An input step the rotors cannot follow: a plan that jumps to 3 m/s upwards immediately.
 TEST(Altro, ThrustBoundsHoldWhenTheReferenceAsksForMore) {
   Problem1 p;
@@ -425,7 +571,8 @@ TEST(Altro, ThrustBoundsHoldWhenTheReferenceAsksForMore) {
   AltroOptions cheap_rates;  // thrust may change fast, so the bound is what stops it
   cheap_rates.weights.thrust_rate = 1e-6;
   cheap_rates.horizon.turn_window = 0;  // keep the plan's step (the retiming would soften it)
-  cheap_rates.weights.velocity = 1;     // and track its velocity closely
+  cheap_rates.horizon.kinodynamic_pace = 0;
+  cheap_rates.weights.velocity = 1;  // and track its velocity closely
   const AltroSolution s = AltroBackEnd{cheap_rates}.solve(p.request());
   ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
   expect_feasible_solution(p, s);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "mpbench/backend/altro_initial_guess.hpp"
 #include "mpbench/backend/altro_trajectory.hpp"
 #include "mpbench/core/stopwatch.hpp"
 #include "mpbench/dynamics/quadrotor.hpp"
@@ -33,6 +34,14 @@ ParamSpecs AltroBackEnd::param_specs() {
        10,
        "m; geometric paths slow to sqrt(a_max / curvature) over turns measured on this scale "
        "(0: no turn limit)",
+       false,
+       {}},
+      {"kinodynamic_pace",
+       d.horizon.kinodynamic_pace,
+       0,
+       1.0,
+       "share of v_max below which kinodynamic plans are sped up where the turns allow (0: the "
+       "plan's own clock)",
        false,
        {}},
       {"smooth_geometric",
@@ -74,6 +83,13 @@ ParamSpecs AltroBackEnd::param_specs() {
        "1/m^2; goal position (velocity gets a tenth, rates and hover thrust a hundredth)",
        false,
        {}},
+      {"seed_from_plan",
+       d.seed_from_plan ? 1.0 : 0.0,
+       0,
+       1,
+       "1: kinodynamic plans seed the solve with their flat states tracked by LQR (0: hover)",
+       true,
+       {}},
       {"reassign_polytopes",
        d.reassign_polytopes ? 1.0 : 0.0,
        0,
@@ -92,7 +108,15 @@ ParamSpecs AltroBackEnd::param_specs() {
        d.constraint_tolerance,
        1e-6,
        1.0,
-       "largest violation (m, N, m/s) still counted as solved",
+       "largest violation of the thrust (N) and speed (m/s) bounds still counted as solved",
+       false,
+       {}},
+      {"corridor_tolerance",
+       d.corridor_tolerance,
+       1e-6,
+       0.5,
+       "m; largest excursion of a knot past its margin-shifted corridor face still counted as "
+       "solved",
        false,
        {}},
       {"goal_tolerance",
@@ -132,6 +156,7 @@ AltroBackEnd::AltroBackEnd(const ParamValues& v) {
   options_.horizon.dt = v.get("dt");
   options_.horizon.cruise_fraction = v.get("cruise_fraction");
   options_.horizon.turn_window = v.get("turn_window");
+  options_.horizon.kinodynamic_pace = v.get("kinodynamic_pace");
   options_.substeps = v.get_int("substeps");
   options_.horizon.max_knots = v.get_int("max_knots");
   options_.horizon.smooth_geometric = v.get_int("smooth_geometric") != 0;
@@ -147,7 +172,9 @@ AltroBackEnd::AltroBackEnd(const ParamValues& v) {
   options_.weights.terminal_thrust = v.get("w_terminal") / 100;
   options_.corridor_margin = v.get("corridor_margin");
   options_.reassign_polytopes = v.get_int("reassign_polytopes") != 0;
+  options_.seed_from_plan = v.get_int("seed_from_plan") != 0;
   options_.constraint_tolerance = v.get("constraint_tolerance");
+  options_.corridor_tolerance = v.get("corridor_tolerance");
   options_.goal_tolerance = v.get("goal_tolerance");
   options_.max_outer_iterations = v.get_int("max_outer");
   options_.ilqr.max_iterations = v.get_int("max_inner");
@@ -192,26 +219,44 @@ AltroSolution AltroBackEnd::solve(const BackEndRequest& request) const {
   X[0].body.v = ref.has_velocity ? ref.v[0] : Eigen::Vector3d::Zero();
   X[0].thrust.setConstant(params.hover_thrust());
   for (int k = 0; k + 1 < knots; ++k) X[k + 1] = dynamics.step(X[k], U[k]);
+  if (options_.seed_from_plan && ref.has_velocity) {
+    // The plan's flat states tracked by LQR (altro_initial_guess.hpp), kept when it starts the
+    // solve lower than hovering does.
+    std::vector<AltroState> X_flat, X_seed(knots);
+    std::vector<Eigen::Vector4d> U_flat, U_seed;
+    flat_reference(ref, params, bounds.thrust_min, bounds.thrust_max, X_flat, U_flat);
+    X_seed[0] = X[0];
+    tracked_rollout(dynamics, X_flat, U_flat, bounds.thrust_min, bounds.thrust_max, X_seed, U_seed);
+    const double J_seed = IlqrSolver::objective(cost, constraints, X_seed, U_seed);
+    if (std::isfinite(J_seed) && J_seed < IlqrSolver::objective(cost, constraints, X, U)) {
+      X.swap(X_seed);
+      U.swap(U_seed);
+      solution.seeded = true;
+    }
+  }
 
   int iterations = 0;
   bool solved = false, stalled = false;
   double violation = constraints.max_violation(X);
+  // Feasible: the limits within constraint_tolerance, the knots within corridor_tolerance of
+  // their margin-shifted faces.
+  auto feasible = [&] {
+    const AltroViolation v = constraints.violation(X);
+    violation = std::max(v.limits, v.corridor);
+    return v.limits < options_.constraint_tolerance && v.corridor < options_.corridor_tolerance;
+  };
   for (int outer = 0; outer < options_.max_outer_iterations; ++outer) {
     ++solution.outer_iterations;
     const IlqrStatus inner = ilqr.solve(dynamics, cost, constraints, X, U, options_.ilqr,
                                         options_.max_iterations - iterations, iterations);
-    violation = constraints.max_violation(X);
-    if (violation < options_.constraint_tolerance) {
+    if (feasible()) {
       solved = true;
       break;
     }
     if (iterations >= options_.max_iterations) break;
-    if (options_.reassign_polytopes && constraints.reassign(X) > 0) {
-      violation = constraints.max_violation(X);
-      if (violation < options_.constraint_tolerance) {
-        solved = true;
-        break;
-      }
+    if (options_.reassign_polytopes && constraints.reassign(X) > 0 && feasible()) {
+      solved = true;
+      break;
     }
     constraints.update_multipliers(X);
     if (!constraints.increase_penalty() && inner == IlqrStatus::stalled) {

@@ -142,13 +142,19 @@ bool AltroConstraints::increase_penalty() {
   return true;
 }
 
-double AltroConstraints::max_violation(const std::vector<AltroState>& X) const {
-  double worst = 0;
+AltroViolation AltroConstraints::violation(const std::vector<AltroState>& X) const {
+  AltroViolation worst;
   for (int k = 0; k < knots(); ++k) {
     evaluate(k, X[k], c_);
-    worst = std::max(worst, c_.head(rows(k)).maxCoeff());
+    worst.limits = std::max(worst.limits, c_.head(kFaceRow).maxCoeff());
+    worst.corridor = std::max(worst.corridor, c_.segment(kFaceRow, rows(k) - kFaceRow).maxCoeff());
   }
   return worst;
+}
+
+double AltroConstraints::max_violation(const std::vector<AltroState>& X) const {
+  const AltroViolation v = violation(X);
+  return std::max(v.limits, v.corridor);
 }
 
 }  // namespace mpb

@@ -112,7 +112,8 @@ Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
       if (frontend.states[i].t < frontend.states[i - 1].t)
         return invalid_argument("altro: front-end states are not in time order");
     const PlanCurve plan(frontend.states);
-    const PlanRetiming retiming(plan, limits.v_max, limits.a_max, options.turn_window);
+    const PlanRetiming retiming(plan, limits.v_max, limits.a_max, options.turn_window,
+                                options.kinodynamic_pace * limits.v_max);
     const double horizon = retiming.duration();
     const double N = std::ceil(horizon / options.dt - 1e-9);
     if (N + 1 > options.max_knots)
@@ -120,11 +121,13 @@ Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
                               " knots exceeds max_knots");
     Eigen::Vector3d p, v;
     for (int k = 0; k <= static_cast<int>(N); ++k) {
-      double tau, rate;
-      retiming.lookup(k * options.dt, tau, rate);
+      double tau, speed;
+      retiming.lookup(k * options.dt, tau, speed);
       plan.evaluate(tau, p, v);
       ref.p.push_back(p);
-      ref.v.push_back(rate * v);
+      // Along the plan's direction at the profile's speed (nothing where the plan rests).
+      const double norm = v.norm();
+      ref.v.push_back(norm > 1e-9 ? Eigen::Vector3d(v * (speed / norm)) : Eigen::Vector3d::Zero());
     }
     ref.p.back() = frontend.states.back().p;
     ref.v.back().setZero();

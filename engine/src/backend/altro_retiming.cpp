@@ -110,7 +110,7 @@ void PlanCurve::evaluate(double tau, Eigen::Vector3d& p, Eigen::Vector3d& v) con
 }
 
 PlanRetiming::PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, double turn_window,
-                           double step) {
+                           double pace, double step) {
   const double T = plan.end() - plan.start();
   const int M = std::max(1, static_cast<int>(std::ceil(T / step - 1e-9)));
   std::vector<double> speed(M + 1), length(M + 1, 0.0);
@@ -122,44 +122,51 @@ PlanRetiming::PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, 
     speed[j] = v.norm();
     if (j > 0) length[j] = length[j - 1] + (points[j] - points[j - 1]).norm();
   }
-  // Profile u and rate u / |v|; where the plan is (nearly) at rest its clock runs unchanged.
-  constexpr double kRest = 1e-6;
+  // Profile u: the plan's speed, raised to the pace where the plan is slower (never at the start,
+  // which is the vehicle's own state), capped by v_max, the turns and the braking distance.
   std::vector<double> u(M + 1);
   for (int j = 0; j <= M; ++j) {
     const double left = std::max(0.0, length[M] - length[j]);
-    u[j] = std::min({speed[j], v_max, std::sqrt(2 * a_brake * left)});
+    const double wanted = j == 0 ? speed[j] : std::max(speed[j], pace);
+    u[j] = std::min({wanted, v_max, std::sqrt(2 * a_brake * left)});
     if (turn_window > 0)
       u[j] = std::min(u[j], turn_speed_limit(points, length, length[j], turn_window, a_brake));
   }
-  if (turn_window > 0) limit_acceleration(length, a_brake, u);
-  rate_.resize(M + 1);
-  for (int j = 0; j <= M; ++j) rate_[j] = speed[j] > kRest ? u[j] / speed[j] : 1.0;
+  if (turn_window > 0 || pace > 0) limit_acceleration(length, a_brake, u);
+  speed_ = u;
   // Retimed clock: each plan-time slice takes its length over the mean profile speed (finite at
-  // the end, where u falls to zero like the square root of the distance left).
+  // the end, where u falls to zero like the square root of the distance left). Where the plan is
+  // (nearly) at rest its clock runs unchanged, unless a pace is set: then a rest is skipped, as a
+  // slice of no length takes no time at a positive speed.
+  constexpr double kRest = 1e-6;
   t_.assign(M + 1, 0.0);
   for (int j = 0; j < M; ++j) {
     const double dtau = tau_[j + 1] - tau_[j];
     const double mean_speed = 0.5 * (speed[j] + speed[j + 1]), mean_u = 0.5 * (u[j] + u[j + 1]);
-    const double dt = mean_speed > kRest && mean_u > kRest ? dtau * mean_speed / mean_u : dtau;
+    double dt = dtau;
+    if (mean_speed > kRest && mean_u > kRest)
+      dt = dtau * mean_speed / mean_u;
+    else if (pace > 0 && mean_u > kRest)
+      dt = (length[j + 1] - length[j]) / mean_u;
     t_[j + 1] = t_[j] + dt;
   }
 }
 
-void PlanRetiming::lookup(double t, double& tau, double& rate) const {
+void PlanRetiming::lookup(double t, double& tau, double& speed) const {
   if (t <= 0) {
     tau = tau_.front();
-    rate = rate_.front();
+    speed = speed_.front();
     return;
   }
   if (t >= t_.back()) {
     tau = tau_.back();
-    rate = rate_.back();
+    speed = speed_.back();
     return;
   }
   const size_t j = static_cast<size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
   const double f = t_[j + 1] > t_[j] ? (t - t_[j]) / (t_[j + 1] - t_[j]) : 0.0;
   tau = tau_[j] + f * (tau_[j + 1] - tau_[j]);
-  rate = rate_[j] + f * (rate_[j + 1] - rate_[j]);
+  speed = speed_[j] + f * (speed_[j + 1] - speed_[j]);
 }
 
 }  // namespace mpb

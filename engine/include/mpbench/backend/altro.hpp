@@ -28,9 +28,15 @@ struct AltroOptions {
   // it (AltroConstraints::reassign): the solution, not the reference, picks when it passes from
   // one polytope to the next, as a time allocation would.
   bool reassign_polytopes = true;
-  double constraint_tolerance = 1e-3;  // m, N, m/s: largest violation still counted as solved
-  int max_outer_iterations = 15;       // augmented Lagrangian updates
-  int max_iterations = 300;            // iLQR iterations in total (the deterministic cap)
+  // Kinodynamic plans (references with velocities) seed the solve with their flat states tracked
+  // by LQR (altro_initial_guess.hpp) when that starts lower than the hover rollout.
+  bool seed_from_plan = true;
+  double constraint_tolerance = 1e-3;  // N, m/s: largest thrust or speed violation still solved
+  // m; largest excursion of a knot past its margin-shifted face still counted as solved: the knot
+  // is then at least corridor_margin - corridor_tolerance inside the polytope itself.
+  double corridor_tolerance = 1e-3;
+  int max_outer_iterations = 15;  // augmented Lagrangian updates
+  int max_iterations = 300;       // iLQR iterations in total (the deterministic cap)
   // m; the goal is a soft (terminal) cost, so a feasible solve that ends farther than this from
   // the plan's end is reported as `infeasible` rather than `solved`.
   double goal_tolerance = 0.3;
@@ -47,6 +53,7 @@ struct AltroSolution {
   IlqrWork work;
   int outer_iterations = 0;
   double goal_error = 0;  // m, last knot to the terminal target
+  bool seeded = false;    // the solve started from the plan's tracked flat states, not hover
 };
 
 class AltroBackEnd : public BackEnd {

@@ -30,6 +30,14 @@ struct AltroBounds {
   double corridor_margin = 0;
 };
 
+// Largest violations max(0, c) over all knots: of the thrust and speed bounds (N, m/s), and of
+// the corridor faces including the margin (m; 0.01 there still leaves a knot margin - 0.01
+// inside its polytope).
+struct AltroViolation {
+  double limits = 0;
+  double corridor = 0;
+};
+
 class AltroConstraints {
  public:
   // knot_polytope[k] indexes `polytopes` for each knot; `anchors` are the start and the goal
@@ -54,7 +62,8 @@ class AltroConstraints {
   bool increase_penalty();
   double penalty() const { return mu_; }
 
-  // Largest violation max(0, c) over all knots, in the constraints' units (m, N, m/s).
+  AltroViolation violation(const std::vector<AltroState>& X) const;
+  // The larger of the two, in the constraints' units (m, N, m/s).
   double max_violation(const std::vector<AltroState>& X) const;
 
  private:

@@ -4,10 +4,11 @@
 // Front-end plans (MPL, SST, Dispersion) bound each velocity component, not the speed, and stop
 // anywhere in the goal region at full speed (MPL's end at 3-4.4 m/s); ALTRO flies a fixed horizon
 // that must end at rest at the plan's end with |v| <= v_max. A retiming keeps the plan's path and
-// slows its clock where needed: with tau the plan's time and t ALTRO's, dtau/dt = u / |v(tau)| for
-// the speed profile
-//   u(tau) = min(|v(tau)|, v_max, sqrt(2 a_brake s_left(tau))),
-// s_left the arc length still to go. Where the plan is within both limits time is unchanged; at
+// changes its clock where needed: with tau the plan's time and t ALTRO's, dtau/dt = u / |v(tau)|
+// for the speed profile
+//   u(tau) = min(max(|v(tau)|, pace), v_max, sqrt(2 a_brake s_left(tau))),
+// s_left the arc length still to go. Where the plan is within both limits and at or above the pace
+// time is unchanged; at
 // the end the reference brakes to rest at a_brake along the plan's own path (no overshoot out of
 // the corridor), which lengthens the horizon by about |v_end| / (2 a_brake).
 #include <vector>
@@ -66,14 +67,17 @@ class PlanRetiming {
   // Tabulates the retiming on a grid of plan time `step` (s). turn_window > 0 also caps u at
   // PathTiming's turn limit sqrt(a_brake / kappa) and then keeps u's changes within a_brake
   // (the plan's own acceleration steps, up to sqrt(3) a_max for per-axis bounds, are softened).
+  // pace > 0 (m/s) raises u to at least the pace wherever the plan is slower (the limits above
+  // still apply): a plan that crawls (SST's and Dispersion's average 0.9-1 m/s on a 3 m/s robot)
+  // is flown at the pace of a geometric path instead of the planner's own clock.
   PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, double turn_window = 0,
-               double step = 0.01);
+               double pace = 0, double step = 0.01);
   double duration() const { return t_.back(); }  // the retimed horizon (s)
-  // Plan time and its rate dtau/dt at retimed time t (clamped to [0, duration()]).
-  void lookup(double t, double& tau, double& rate) const;
+  // Plan time and the profile speed u (m/s) at retimed time t (clamped to [0, duration()]).
+  void lookup(double t, double& tau, double& speed) const;
 
  private:
-  std::vector<double> t_, tau_, rate_;
+  std::vector<double> t_, tau_, speed_;
 };
 
 }  // namespace mpb
