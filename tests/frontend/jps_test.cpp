@@ -59,28 +59,28 @@ double reference_cost(const VoxelMap& map, const Eigen::Vector3i& start,
 TEST(BucketQueue, PopsByBucketLastInFirstOutAndKeepsItsLowerBound) {
   BucketQueue q;
   q.reset(10.0, 0.5, 4.0);
-  q.push({11.2, 0, 1});
-  q.push({10.1, 0, 2});
-  q.push({10.3, 0, 3});  // same bucket as 10.1, pushed later: popped first
-  q.push({13.9, 0, 4});
-  BucketQueue::Entry e{};
+  q.push(11.2, 1);
+  q.push(10.1, 2);
+  q.push(10.3, 3);  // same bucket as 10.1, pushed later: popped first
+  q.push(13.9, 4);
+  int32_t e = -1;
   ASSERT_TRUE(q.pop(e));
-  EXPECT_EQ(e.cell, 3);
+  EXPECT_EQ(e, 3);
   EXPECT_DOUBLE_EQ(q.lower_bound(), 10.0);
   ASSERT_TRUE(q.pop(e));
-  EXPECT_EQ(e.cell, 2);
-  q.push({10.2, 0, 5});  // into the current bucket, last in: next out
+  EXPECT_EQ(e, 2);
+  q.push(10.2, 5);  // into the current bucket, last in: next out
   ASSERT_TRUE(q.pop(e));
-  EXPECT_EQ(e.cell, 5);
+  EXPECT_EQ(e, 5);
   ASSERT_TRUE(q.pop(e));
-  EXPECT_EQ(e.cell, 1);
+  EXPECT_EQ(e, 1);
   EXPECT_DOUBLE_EQ(q.lower_bound(), 11.0);
-  q.push({10.6, 0, 6});  // below the current bucket
+  q.push(10.6, 6);  // below the current bucket
   EXPECT_EQ(q.lower_bound(), -INFINITY);
   ASSERT_TRUE(q.pop(e));
-  EXPECT_EQ(e.cell, 6);
+  EXPECT_EQ(e, 6);
   ASSERT_TRUE(q.pop(e));
-  EXPECT_EQ(e.cell, 4);
+  EXPECT_EQ(e, 4);
   EXPECT_LE(q.lower_bound(), 13.9);
   EXPECT_TRUE(q.empty());
   EXPECT_FALSE(q.pop(e));

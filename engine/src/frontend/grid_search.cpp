@@ -127,6 +127,7 @@ void GridSearch::prepare(const VoxelMap& map, bool project_columns) {
     }
   if (nodes_.size() != n) {
     nodes_.assign(n, Node{});
+    parent_.assign(n, -1);
     run_ = 0;
   }
   if (++run_ >= std::numeric_limits<uint32_t>::max() / 2 - 1) {  // stamps would wrap
@@ -282,7 +283,8 @@ inline void GridSearch::relax(int32_t from, int32_t to, const Eigen::Vector3i& x
   const bool seen = node.stamp == open || node.stamp == closed;
   if (seen && g >= node.g - kTie && !keep_ties) return;
   if (!seen || g < node.g - kTie) {
-    node = {g, from, open, arrival_bit};
+    node = {g, open, arrival_bit};
+    parent_[static_cast<size_t>(to)] = from;
     push(to, xyz, g);
   } else if (keep_ties && g <= node.g + kTie && !(node.arrival & arrival_bit)) {
     // JPS prunes by arrival direction, so an equally short arrival from another direction must
@@ -298,7 +300,7 @@ inline void GridSearch::relax(int32_t from, int32_t to, const Eigen::Vector3i& x
 void GridSearch::push(int32_t cell, const Eigen::Vector3i& xyz, double g) {
   const double f = g + heuristic(xyz.x(), xyz.y(), xyz.z());
   if (f == std::numeric_limits<double>::infinity()) return;  // the goal is unreachable from it
-  queue_.push({f, g, cell});
+  queue_.push(f, cell);
 }
 
 GridSearchResult GridSearch::search(const VoxelMap& map, const Eigen::Vector3i& start,
@@ -328,18 +330,22 @@ GridSearchResult GridSearch::search(const VoxelMap& map, const Eigen::Vector3i& 
                span);
   relax(-1, s, start_xyz, 0.0, kRootBit, false);
   const int32_t plane = pdims_.x() * pdims_.y();
-  BucketQueue::Entry top;
-  while (queue_.pop(top)) {
+  int32_t n = 0;
+  while (queue_.pop(n)) {
+    Node& node = nodes_[static_cast<size_t>(n)];
+    // A closed cell's entry is stale; an open cell is expanded with its current g whichever of
+    // its entries comes first (a later, lower g was pushed into an earlier bucket or on top).
+    if (node.stamp != open) continue;
+    const int32_t z = n / plane, y = (n - z * plane) / pdims_.x();
+    const Eigen::Vector3i xyz(n - z * plane - y * pdims_.x(), y, z);
     // Once the goal is reached, a cell whose f is not below the goal's g cannot lead to a
     // cheaper path; when no cell in the queue can, the goal's g is optimal.
     const Node& target = nodes_[static_cast<size_t>(goal_)];
-    if ((target.stamp == open || target.stamp == closed) && top.f >= target.g - kTie) {
+    if ((target.stamp == open || target.stamp == closed) &&
+        node.g + GridSearch::heuristic(xyz.x(), xyz.y(), xyz.z()) >= target.g - kTie) {
       if (queue_.lower_bound() >= target.g - kTie) break;
       continue;
     }
-    const int32_t n = top.cell;
-    Node& node = nodes_[static_cast<size_t>(n)];
-    if (node.stamp == closed || top.g > node.g + kTie) continue;  // stale entry
     if (max_expansions >= 0 ? result.expansions >= max_expansions
                             : ((result.expansions & 255) == 0 && clock.elapsed_ms() > time_ms)) {
       result.status = FrontEndStatus::timeout;
@@ -349,14 +355,26 @@ GridSearchResult GridSearch::search(const VoxelMap& map, const Eigen::Vector3i& 
     ++result.expansions;
     const double g = node.g;
     const uint32_t around = blocked_around(n);
-    const int32_t z = n / plane, y = (n - z * plane) / pdims_.x();
-    const Eigen::Vector3i xyz(n - z * plane - y * pdims_.x(), y, z);
     if (mode == GridExpansion::astar) {
       uint32_t blocked_moves = 0;
       for (uint32_t m = around; m; m &= m - 1) blocked_moves |= t.blocked_by[__builtin_ctz(m)];
       for (uint32_t m = ~blocked_moves & kAllDirs; m; m &= m - 1) {
         const int dir = __builtin_ctz(m);
         relax(n, n + off_[dir], xyz + t.d[dir], g + t.cost[dir], 0, false);
+        ++result.generated;
+      }
+    } else if (max_jump_ == 1) {
+      // Every successor is the neighbour itself. Their records are fetched together before any
+      // is compared: the relaxations' cache misses then overlap instead of queueing behind one
+      // another's branches (they were most of the search's time).
+      uint32_t blocked_moves = 0;
+      for (uint32_t m = around; m; m &= m - 1) blocked_moves |= t.blocked_by[__builtin_ctz(m)];
+      const uint32_t succ = jps_successors(around, node.arrival) & ~blocked_moves;
+      for (uint32_t m = succ; m; m &= m - 1)
+        __builtin_prefetch(&nodes_[static_cast<size_t>(n + off_[__builtin_ctz(m)])]);
+      for (uint32_t m = succ; m; m &= m - 1) {
+        const int dir = __builtin_ctz(m);
+        relax(n, n + off_[dir], xyz + t.d[dir], g + t.cost[dir], 1u << dir, true);
         ++result.generated;
       }
     } else {
@@ -377,7 +395,7 @@ GridSearchResult GridSearch::search(const VoxelMap& map, const Eigen::Vector3i& 
   result.status = FrontEndStatus::solved;
   result.cost = target.g * resolution_;
   std::vector<Eigen::Vector3i> cells;
-  for (int32_t c = goal_; c >= 0; c = nodes_[static_cast<size_t>(c)].parent) {
+  for (int32_t c = goal_; c >= 0; c = parent_[static_cast<size_t>(c)]) {
     const int x = c % pdims_.x(), y = (c / pdims_.x()) % pdims_.y(),
               z = c / (pdims_.x() * pdims_.y());
     cells.emplace_back(x - 1, y - 1, z - 1);

@@ -21,13 +21,10 @@
 
 namespace mpb {
 
+// Entries are bare cell indices (4 bytes): the search reads a popped cell's g from the cell's own
+// record, and a cell's current g is the one to expand it with, so nothing else is stored.
 class BucketQueue {
  public:
-  struct Entry {
-    double f, g;
-    int32_t cell;
-  };
-
   // Empties the queue for keys >= f_min; keeps the buckets' storage.
   void reset(double f_min, double width, double span) {
     const size_t ring = static_cast<size_t>(std::ceil(span / width)) + 2;
@@ -42,28 +39,28 @@ class BucketQueue {
     size_ = 0;
   }
 
-  void push(const Entry& entry) {
-    const double offset = (entry.f - base_) * inverse_width_;
+  void push(double f, int32_t cell) {
+    const double offset = (f - base_) * inverse_width_;
     if (!(offset >= static_cast<double>(current_))) {
-      below_.push_back(entry);
+      below_.push_back(cell);
       return;
     }
-    buckets_[static_cast<uint64_t>(offset) % ring_].push_back(entry);
+    buckets_[static_cast<uint64_t>(offset) % ring_].push_back(cell);
     ++size_;
   }
 
   // The entry pushed last below the bound, else the one pushed last into the lowest non-empty
   // bucket; false when the queue is empty.
-  bool pop(Entry& entry) {
+  bool pop(int32_t& cell) {
     if (!below_.empty()) {
-      entry = below_.back();
+      cell = below_.back();
       below_.pop_back();
       return true;
     }
     if (size_ == 0) return false;
     while (buckets_[current_ % ring_].empty()) ++current_;
-    std::vector<Entry>& bucket = buckets_[current_ % ring_];
-    entry = bucket.back();
+    std::vector<int32_t>& bucket = buckets_[current_ % ring_];
+    cell = bucket.back();
     bucket.pop_back();
     --size_;
     return true;
@@ -76,8 +73,8 @@ class BucketQueue {
   bool empty() const { return size_ == 0 && below_.empty(); }
 
  private:
-  std::vector<std::vector<Entry>> buckets_;
-  std::vector<Entry> below_;
+  std::vector<std::vector<int32_t>> buckets_;
+  std::vector<int32_t> below_;
   size_t ring_ = 1;
   double base_ = 0, inverse_width_ = 1, width_ = 1;
   uint64_t current_ = 0;  // absolute index of the lowest bucket that may be non-empty

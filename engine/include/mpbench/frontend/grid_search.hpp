@@ -97,14 +97,16 @@ class GridSearch {
   bool use_columns_ = false;
   int max_jump_ = 1;
   double bucket_width_ = 1.0 / 16;
-  // Per cell, in one record so a relaxation touches one cache line.
+  // Per cell, what a relaxation reads, in one 16-byte record (four to a cache line); the parent
+  // is only written on an improvement and read when the path is traced, so it lives apart.
   struct Node {
     double g = 0;
-    int32_t parent = -1;
     uint32_t stamp = 0;    // 2 * run_: open this run; 2 * run_ + 1: closed this run
     uint32_t arrival = 0;  // JPS: the directions by which the best g was reached
   };
+  static_assert(sizeof(Node) == 16);
   std::vector<Node> nodes_;
+  std::vector<int32_t> parent_;
   BucketQueue queue_;
   uint32_t run_ = 0;
   int32_t goal_ = 0;
