@@ -11,10 +11,13 @@
 // each (default 5), and takes each problem's least time (other processes' load only adds to
 // it) — the problems to profile:
 //   perf record -g ./build/bench/mpbench_jps_bench --benchmark_filter=Slow
-// The budget is the paper's 0.2 s unless MPB_BENCH_BUDGET_MS says otherwise; MPB_BENCH_PARAMS_JPS
-// sets the planner's parameters (bench_support.hpp).
+// The budget is the paper's 0.2 s unless MPB_BENCH_BUDGET_MS says otherwise (5000: unclipped
+// times; `within_200ms` still counts the plans a 0.2 s wall-clock budget would have kept);
+// MPB_BENCH_PARAMS_JPS sets the planner's parameters (bench_support.hpp). MPB_BENCH_DUMP=FILE
+// appends one line per problem: map index, CPU ms, wall ms, expansions, solved.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <map>
 #include <string>
@@ -90,13 +93,17 @@ void plan_cases(benchmark::State& state, const std::vector<int>& indices, int re
   for (int index : indices)
     if (const Case& c = prepared(index); c.inflated.cell_count() > 0) cases.push_back(&c);
   std::vector<double> cpu, wall;
-  int solved = 0, total = 0;
+  int solved = 0, total = 0, within = 0;
+  const char* dump_path = std::getenv("MPB_BENCH_DUMP");
+  std::FILE* dump = dump_path ? std::fopen(dump_path, "a") : nullptr;
   double expansions = 0;
   const int budget_ms = env_int("MPB_BENCH_BUDGET_MS", 200);
   for (auto _ : state) {
     for (const Case* c : cases) {
       // Each problem's least time over its repeats: the load of other processes only adds.
       double best_cpu = INFINITY, best_wall = INFINITY;
+      int64_t last_expansions = 0;
+      bool last_solved = false;
       for (int r = 0; r < repeat; ++r) {
         FrontEndRequest req;
         req.map = &c->inflated;
@@ -108,10 +115,16 @@ void plan_cases(benchmark::State& state, const std::vector<int>& indices, int re
         best_wall = std::min(best_wall, result.time_ms);
         solved += result.success() ? 1 : 0;
         expansions += static_cast<double>(result.expansions);
+        last_expansions = result.expansions;
+        last_solved = result.success();
         ++total;
       }
       cpu.push_back(best_cpu);
       wall.push_back(best_wall);
+      within += last_solved && best_wall <= 200.0 ? 1 : 0;
+      if (dump)
+        std::fprintf(dump, "%d %.3f %.3f %lld %d\n", c->map_index, best_cpu, best_wall,
+                     static_cast<long long>(last_expansions), last_solved ? 1 : 0);
     }
     state.SetIterationTime(percentile(cpu, 0.5) / 1000.0);
   }
@@ -122,7 +135,9 @@ void plan_cases(benchmark::State& state, const std::vector<int>& indices, int re
   state.counters["wall_median_ms"] = percentile(wall, 0.5);
   state.counters["wall_p99_ms"] = percentile(wall, 0.99);
   state.counters["success"] = total ? static_cast<double>(solved) / total : 0;
+  state.counters["within_200ms"] = cases.empty() ? 0 : static_cast<double>(within) / cases.size();
   state.counters["plans"] = total;
+  if (dump) std::fclose(dump);
   state.counters["expansions"] = total ? expansions / total : 0;
 }
 
