@@ -270,6 +270,38 @@ TEST(Jps, CostEqualsReferenceOnGeneratedMaps) {
   EXPECT_LT(jps_generated, astar_generated / 2);
 }
 
+// The feasibility filter and JPS agree (issue 12 item 2): sample_problems keeps a pair only when
+// start and goal share a 6-connected free component of the inflated map, which is exactly what
+// the grid planners' no-corner-cutting moves connect; so on the paper's default 20 x 10 x 5 m
+// obstacle maps at 0.1 m every kept problem is solved by JPS, with a deterministic expansion
+// cap in place of the wall clock, at A*'s cost.
+TEST(Jps, SolvesEveryFeasibilityFilteredProblemOnDefaultObstacleMaps) {
+  JpsFrontEnd jps{*resolve_params(JpsFrontEnd::param_specs(), nullptr, "jps")};
+  GridSearch astar;
+  int checked = 0;
+  for (uint64_t seed = 600; seed < 612; ++seed) {
+    auto env = generate_environment("obstacle", nlohmann::json::object(), seed);
+    ASSERT_TRUE(env.ok()) << env.error().message;
+    const VoxelMap map = env->rasterize(0.1).inflated(0.3);
+    for (const Problem& p : sample_problems(map, env->record, 2, seed)) {
+      FrontEndRequest req;
+      req.map = &map;
+      req.problem = p;
+      req.budget.iterations = 20000000;  // far above any search on 10^6 cells: never the limit
+      const FrontEndResult r = jps.plan(req);
+      ASSERT_TRUE(r.success()) << "seed " << seed << ": " << r.reason;
+      const auto a = astar.search(map, map.to_index(p.start), map.to_index(p.goal),
+                                  GridExpansion::astar, 1e9, -1);
+      ASSERT_EQ(a.status, FrontEndStatus::solved) << "seed " << seed;
+      const auto j = astar.search(map, map.to_index(p.start), map.to_index(p.goal),
+                                  GridExpansion::jps, 1e9, -1, GridHeuristic::column);
+      EXPECT_NEAR(j.cost, a.cost, 1e-9) << "seed " << seed;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 20);
+}
+
 TEST(Jps, WaypointSegmentsAreCollisionFreeAndCostMatchesLength) {
   JpsFrontEnd jps{*resolve_params(JpsFrontEnd::param_specs(), nullptr, "jps")};
   for (uint64_t seed = 200; seed < 230; ++seed) {

@@ -25,6 +25,8 @@
 // - the open list is a bucket queue (bucket_queue.hpp), exact by label correcting;
 // - a cell's 26 neighbours are read once into a bit mask; legal moves and forced neighbours are
 //   table lookups on it;
+// - the search is bound by memory latency (cache misses on the cell records, read in f order all
+//   over the region), so JPS prefetches all successors' records before comparing any;
 // - JPS's pruning (natural and forced successors only) cuts the successors generated per
 //   expansion from up to 26 to about 3. Its jumps are one cell long by default (`max_jump`):
 //   in cluttered 3-D maps nearly every scanned cell has a forced neighbour or a sub-scan that
