@@ -18,6 +18,8 @@ The core (everything above `main`) is meant to be reused by `mpbench tune` (issu
   - `trial_spec(base, planner, params, stage)`: the experiment a parameter set is judged on;
   - `run_study(evaluate, space, defaults, trials, seed)`: TPE with a fixed seed, the defaults
     enqueued as trial 0 so the study starts from them and can only report an improvement.
+`--serve` is the server's tuning child (docs/tuning.md, "Studies in the server"): the same TPE
+study over JSON lines on stdin/stdout, where the server judges each parameter set (`serve`).
 Runs are deterministic for a seed when the spec budgets iterations (`budget_iters`); with the
 paper's wall-clock budget the objective carries the machine's load as noise.
 """
@@ -209,6 +211,69 @@ def run_study(evaluate, space, defaults, trials, seed, storage=None, name=None):
     return study
 
 
+def param_from_json(entry):
+    """A Param from the server's space entry: {name, low, high, integer, log} or {name, choices}."""
+    if "choices" in entry:
+        return Param(entry["name"], choices=list(entry["choices"]))
+    return Param(entry["name"], float(entry["low"]), float(entry["high"]),
+                 bool(entry.get("integer")), bool(entry.get("log")))
+
+
+def distributions_of(space):
+    """Optuna distributions of the space, as `suggest` draws them."""
+    from optuna.distributions import (CategoricalDistribution, FloatDistribution,
+                                      IntDistribution)
+    out = {}
+    for p in space:
+        if p.choices:
+            out[p.name] = CategoricalDistribution(p.choices)
+        elif p.integer:
+            out[p.name] = IntDistribution(int(math.ceil(p.low)), int(math.floor(p.high)), log=p.log)
+        else:
+            out[p.name] = FloatDistribution(p.low, p.high, log=p.log)
+    return out
+
+
+def typed(space, params):
+    """Parameter values as the distributions hold them (integers as int)."""
+    kinds = {p.name: p for p in space}
+    return {k: (int(round(v)) if kinds[k].integer and not kinds[k].choices else v)
+            for k, v in params.items() if k in kinds}
+
+
+def importances(trials, space, bins=4):
+    """Each parameter's share of the objective's variance: a one-way ANOVA (eta squared) of the
+    objective over the parameter's choices, or over `bins` equal-count bins of its sorted values;
+    the shares are normalised to sum to 1. This is the first-order term fANOVA estimates, taken
+    from the trials directly instead of a random-forest surrogate (Optuna's fANOVA needs
+    scikit-learn, which the server does not install). Pairs `(params, value)` in; {} while fewer
+    than 3 trials or no variance."""
+    values = [v for _, v in trials]
+    n = len(values)
+    if n < 3:
+        return {}
+    mean = sum(values) / n
+    total = sum((v - mean) ** 2 for v in values)
+    if total <= 0:
+        return {p.name: 0.0 for p in space}
+    raw = {}
+    for p in space:
+        pairs = [(params[p.name], v) for params, v in trials if p.name in params]
+        groups = {}
+        if p.choices:
+            for x, v in pairs:
+                groups.setdefault(x, []).append(v)
+        else:
+            pairs.sort(key=lambda xv: xv[0])
+            k = max(2, min(bins, len(pairs) // 2))
+            for i, (_, v) in enumerate(pairs):
+                groups.setdefault(i * k // len(pairs), []).append(v)
+        between = sum(len(g) * (sum(g) / len(g) - mean) ** 2 for g in groups.values())
+        raw[p.name] = between / total
+    norm = sum(raw.values())
+    return {k: round(v / norm, 6) if norm > 0 else 0.0 for k, v in raw.items()}
+
+
 # ---------------------------------------------------------------------------------------------
 # Driving mpbench
 
@@ -267,7 +332,78 @@ def load_json(path):
         return json.load(f)
 
 
+# ---------------------------------------------------------------------------------------------
+# The server's tuning child
+
+
+def serve(inp, out):
+    """Ask/tell over JSON lines (docs/tuning.md). In: {"setup": {space, seed, n_trials, start,
+    done: [{number, params, value}], pending: [{number, params}]}}, then one {"tell": {number,
+    trials, successes, cost, cost_ref}} per ask. Out: {"ask": {number, params}}, {"told":
+    {number, value, importances}}, and last {"best": {number, params, value}}; {"error": text}
+    on failure. `done` and `pending` resume a study after a server restart."""
+
+    def send(message):
+        out.write(json.dumps(message) + "\n")
+        out.flush()
+
+    def receive():
+        line = inp.readline()
+        if not line:
+            raise EOFError("the server closed the pipe")
+        return json.loads(line)
+
+    try:
+        import optuna  # Debian: python3-optuna
+    except ImportError as e:
+        send({"error": f"python3-optuna is not installed ({e})"})
+        return 1
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    setup = receive()["setup"]
+    space = [param_from_json(e) for e in setup["space"]]
+    dists = distributions_of(space)
+    n = int(setup["n_trials"])
+    sampler = optuna.samplers.TPESampler(seed=int(setup["seed"]),
+                                         n_startup_trials=min(10, max(1, n // 4)))
+    study = optuna.create_study(direction="maximize", sampler=sampler)
+    for t in setup.get("done", []):
+        study.add_trial(optuna.trial.create_trial(params=typed(space, t["params"]),
+                                                  distributions=dists, value=t["value"]))
+    if not setup.get("done") and not setup.get("pending"):
+        study.enqueue_trial(typed(space, setup["start"]))
+    for t in setup.get("pending", []):
+        study.enqueue_trial(typed(space, t["params"]))
+    while len(study.trials) < n:
+        trial = study.ask(dists)
+        send({"ask": {"number": trial.number, "params": trial.params}})
+        tell = receive()["tell"]
+        ref = float(tell["cost_ref"])
+        cost = tell.get("cost")
+        score = Score(int(tell["trials"]), int(tell["successes"]),
+                      ref if cost is None else float(cost))
+        value = objective(score, ref)
+        study.tell(trial, value)
+        done = [(t.params, t.value) for t in study.trials if t.value is not None]
+        send({"told": {"number": trial.number, "value": value,
+                       "importances": importances(done, space)}})
+    best = study.best_trial
+    send({"best": {"number": best.number, "params": best.params, "value": best.value}})
+    return 0
+
+
 def main(argv=None):
+    if (argv if argv is not None else sys.argv[1:]) == ["--serve"]:
+        try:
+            return serve(sys.stdin, sys.stdout)
+        except (EOFError, BrokenPipeError):
+            return 0  # the server stopped the study (cancel, delete, shutdown)
+        except Exception as e:  # the server shows this as the study's error
+            try:
+                sys.stdout.write(json.dumps({"error": f"{type(e).__name__}: {e}"}) + "\n")
+                sys.stdout.flush()
+            except BrokenPipeError:
+                pass
+            return 1
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--mpbench", default="build/mpbench")
     ap.add_argument("--spec", required=True, help="tuning experiment spec (its map sets)")

@@ -3,6 +3,7 @@
 scoring result lines, trial specs, and a seeded TPE study that is reproducible and improves a
 deliberately bad start. Run: python3 -m unittest scripts/tune_test.py (ctest: scripts.tune)."""
 
+import json
 import os
 import sys
 import unittest
@@ -108,6 +109,74 @@ class Study(unittest.TestCase):
                            a.trials[0].user_attrs["successes"] + 20)
         c = tune.run_study(self.evaluate, space, defaults, 25, seed=4)
         self.assertNotEqual([t.params for t in a.trials], [t.params for t in c.trials])
+
+
+class Serve(unittest.TestCase):
+    """The server's tuning child (`--serve`): ask/tell over JSON lines, as studies_runner.cpp
+    speaks it, against the same synthetic planner."""
+
+    SPACE = [{"name": "range", "low": 0.1, "high": 20.0, "integer": False, "log": True}]
+
+    class Pipe:
+        """stdin and stdout of the child at once: each tell answers the last ask."""
+
+        def __init__(self, setup):
+            self.setup, self.sent, self.messages = setup, False, []
+
+        def write(self, text):
+            self.messages.append(json.loads(text))
+
+        def flush(self):
+            pass
+
+        def readline(self):
+            if not self.sent:
+                self.sent = True
+                return json.dumps({"setup": self.setup}) + "\n"
+            ask = self.messages[-1]["ask"]
+            n = 100
+            ok = max(0, n - int(round(8 * abs(ask["params"]["range"] - 6.0))))
+            return json.dumps({"tell": {"number": ask["number"], "trials": n, "successes": ok,
+                                        "cost": 100.0, "cost_ref": 200.0}}) + "\n"
+
+    def serve(self, seed, n=12, done=(), pending=()):
+        pipe = self.Pipe({"space": self.SPACE, "seed": seed, "n_trials": n,
+                          "start": {"range": 0.1}, "done": list(done), "pending": list(pending)})
+        self.assertEqual(tune.serve(pipe, pipe), 0)
+        return pipe.messages
+
+    def test_asks_are_reproducible_start_from_the_start_and_improve_it(self):
+        a, b = self.serve(3), self.serve(3)
+        self.assertEqual(a, b)
+        asks = [m["ask"] for m in a if "ask" in m]
+        told = [m["told"] for m in a if "told" in m]
+        self.assertEqual(len(asks), 12)
+        self.assertEqual(asks[0], {"number": 0, "params": {"range": 0.1}})
+        best = a[-1]["best"]
+        self.assertGreater(best["value"], told[0]["value"] + 0.2)
+        self.assertEqual(told[-1]["importances"], {"range": 1.0})
+        self.assertNotEqual(self.serve(4), a)
+
+    def test_a_resumed_study_keeps_its_history_and_asks_the_pending_set_again(self):
+        first = self.serve(3, n=12)
+        asks = [m["ask"] for m in first if "ask" in m]
+        values = [m["told"]["value"] for m in first if "told" in m]
+        done = [{"number": i, "params": asks[i]["params"], "value": values[i]} for i in range(3)]
+        resumed = self.serve(3, n=12, done=done, pending=[{"number": 3, "params": asks[3]["params"]}])
+        again = [m["ask"] for m in resumed if "ask" in m]
+        self.assertEqual(again[0], asks[3])  # the unfinished one, under its number
+        self.assertEqual([a["number"] for a in again], list(range(3, 12)))
+
+    def test_importances_find_the_parameter_that_matters(self):
+        space = [tune.Param("a", 0, 1), tune.Param("b", 0, 1), tune.Param("c", choices=["x", "y"])]
+        trials = [({"a": i / 20, "b": (i * 7 % 20) / 20, "c": "xy"[i % 2]}, (i / 20) ** 2)
+                  for i in range(20)]
+        imp = tune.importances(trials, space)
+        self.assertAlmostEqual(sum(imp.values()), 1.0, places=5)
+        self.assertGreater(imp["a"], 0.8)
+        self.assertEqual(tune.importances(trials[:2], space), {})
+        flat = [(p, 1.0) for p, _ in trials]
+        self.assertEqual(tune.importances(flat, space), {"a": 0.0, "b": 0.0, "c": 0.0})
 
 
 if __name__ == "__main__":

@@ -191,6 +191,38 @@ CREATE INDEX trial_tasks_state ON trial_tasks(state, experiment_id, task_index);
 ALTER TABLE experiments ADD COLUMN trial_count INTEGER NOT NULL DEFAULT 0;
 UPDATE experiments SET trial_count = (SELECT COUNT(*) FROM trials t WHERE t.experiment_id = experiments.id);
 )sql"},
+    // 5: tuning studies (docs/tuning.md, db/include/mpbench/db/studies.hpp): the canonical request
+    // and status of each, and per judged parameter set its experiment and objective.
+    {R"sql(
+CREATE TABLE studies (
+  id          INTEGER PRIMARY KEY AUTOINCREMENT,
+  name        TEXT NOT NULL,
+  request     TEXT NOT NULL,
+  status      TEXT NOT NULL CHECK (status IN ('queued','running','done','failed','cancelled')),
+  owner       TEXT NOT NULL DEFAULT '',
+  created     TEXT NOT NULL,
+  started     TEXT,
+  finished    TEXT,
+  error       TEXT,
+  n_trials    INTEGER NOT NULL,
+  importances TEXT NOT NULL DEFAULT '{}'
+);
+CREATE TABLE study_trials (
+  study_id      INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  role          TEXT NOT NULL CHECK (role IN ('search','held_out_start','held_out_tuned')),
+  number        INTEGER NOT NULL,
+  params        TEXT NOT NULL,
+  experiment_id INTEGER REFERENCES experiments(id) ON DELETE SET NULL,
+  state         TEXT NOT NULL CHECK (state IN ('running','done','failed')),
+  value         REAL,
+  trials        INTEGER NOT NULL DEFAULT 0,
+  successes     INTEGER NOT NULL DEFAULT 0,
+  cost          REAL,
+  error         TEXT,
+  PRIMARY KEY (study_id, role, number)
+);
+CREATE INDEX study_trials_experiment ON study_trials(experiment_id);
+)sql"},
 };
 
 bool has_table(Connection& c, const char* name) {

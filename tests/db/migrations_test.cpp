@@ -27,8 +27,8 @@ TEST(Migrations, FromEmptyReachLatestVersionWithEveryTable) {
   EXPECT_EQ(migrate(c), latest_schema_version());
   EXPECT_EQ(schema_version(c), latest_schema_version());
   const std::vector<std::string> expected = {
-      "api_tokens",     "ecs",          "experiments", "json_values", "maps", "problems",
-      "schema_version", "trajectories", "trial_tasks", "trials"};
+      "api_tokens",     "ecs",     "experiments",  "json_values",  "maps",        "problems",
+      "schema_version", "studies", "study_trials", "trajectories", "trial_tasks", "trials"};
   EXPECT_EQ(tables(c), expected);
 }
 

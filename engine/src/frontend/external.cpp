@@ -7,7 +7,7 @@
 #include <mutex>
 #include <regex>
 
-#include "external_process.hpp"
+#include "mpbench/frontend/external_process.hpp"
 #include "external_protocol.hpp"
 #include "mpbench/core/stopwatch.hpp"
 #include "mpbench/frontend/registry.hpp"

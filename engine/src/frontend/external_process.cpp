@@ -1,4 +1,4 @@
-#include "external_process.hpp"
+#include "mpbench/frontend/external_process.hpp"
 
 #include <fcntl.h>
 #include <poll.h>

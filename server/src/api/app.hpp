@@ -21,11 +21,13 @@
 namespace mpb::server {
 
 class HttpServer;
+class StudyRunner;
 
 struct App {
   ServerConfig config;
   db::Database& db;
   JobQueue& queue;
+  StudyRunner& studies;
   EventHub& events;
   const HttpServer& http;
   ResponseCache cache;
@@ -70,6 +72,11 @@ void get_ompl_export(App&, const httplib::Request&, httplib::Response&);
 void get_trial(App&, const httplib::Request&, httplib::Response&);
 void get_ecs(App&, const httplib::Request&, httplib::Response&);
 void get_recommendation(App&, const httplib::Request&, httplib::Response&);
+void post_study(App&, const httplib::Request&, httplib::Response&);
+void list_studies(App&, const httplib::Request&, httplib::Response&);
+void get_study(App&, const httplib::Request&, httplib::Response&);
+void cancel_study(App&, const httplib::Request&, httplib::Response&);
+void delete_study(App&, const httplib::Request&, httplib::Response&);
 void get_events(App&, const httplib::Request&, httplib::Response&);
 void get_static(App&, const httplib::Request&, httplib::Response&);
 

@@ -35,6 +35,11 @@ const std::vector<Route>& routes() {
     {"GET",    "/api/trials/{id}",                       get_trial,         "One trial with its trajectories",        200},
     {"GET",    "/api/ecs",                               get_ecs,           "Every map's ECS with success counts",    200},
     {"GET",    "/api/recommend",                         get_recommendation, "Planner pairs ranked on the ECS-nearest maps", 200},
+    {"POST",   "/api/studies",                           post_study,        "Submit a tuning study (queued)",         202},
+    {"GET",    "/api/studies",                           list_studies,      "Tuning studies, newest first",           200},
+    {"GET",    "/api/studies/{id}",                      get_study,         "A study: history, best, importances, held-out", 200},
+    {"POST",   "/api/studies/{id}/cancel",               cancel_study,      "Cancel a study and its running experiment", 200},
+    {"DELETE", "/api/studies/{id}",                      delete_study,      "Delete a study and its experiments",     204},
     {"GET",    "/api/events",                            get_events,        "Server-sent events: progress, status",   200},
   };
   // clang-format on

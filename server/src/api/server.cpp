@@ -9,6 +9,7 @@
 #include "app.hpp"
 #include "http_server.hpp"
 #include "mpbench/core/limit_fields.hpp"
+#include "studies_runner.hpp"
 
 namespace mpb::server {
 
@@ -50,6 +51,14 @@ QueueOptions queue_options(const ServerConfig& c) {
   return q;
 }
 
+StudyOptions study_options(const ServerConfig& c) {
+  StudyOptions s;
+  // Run by its #!/usr/bin/python3 line: Debian's python3-optuna lives in the system Python.
+  s.child_command = {find_tune_script(), "--serve"};
+  s.limits = c.limits;
+  return s;
+}
+
 EventHubOptions event_options(const ServerConfig& c) {
   EventHubOptions o;
   o.max_streams = c.max_event_streams;
@@ -63,12 +72,14 @@ struct Server::Impl {
       : db(c.db_path),
         events(event_options(c)),
         queue(db, events, queue_options(c)),
+        studies(db, queue, events, study_options(c)),
         http(c.http),
-        app{std::move(c), db, queue, events, http, ResponseCache(1024), {}} {}
+        app{std::move(c), db, queue, studies, events, http, ResponseCache(1024), {}} {}
 
   db::Database db;
   EventHub events;
   JobQueue queue;
+  StudyRunner studies;
   HttpServer http;
   App app;
   std::mutex stop_mutex;
@@ -96,6 +107,7 @@ int Server::bind() {
     throw std::runtime_error("cannot listen on " + c.host + ":" + std::to_string(c.port) +
                              " (address in use or not available)");
   impl_->queue.start();
+  impl_->studies.start();
   return port;
 }
 
@@ -110,6 +122,7 @@ void Server::stop() {
   impl_->app.stopping = true;
   impl_->events.close();
   impl_->http.stop();
+  impl_->studies.stop();  // before the queue: the runner waits on the queue's experiments
   impl_->queue.stop();
 }
 

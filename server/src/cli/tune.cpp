@@ -11,25 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "api/studies_runner.hpp"
 #include "cli/command.hpp"
-
-namespace {
-
-namespace fs = std::filesystem;
-
-// <exe dir>/../scripts/tune.py (the build puts mpbench in build*/), else ./scripts/tune.py;
-// MPBENCH_TUNE_SCRIPT overrides both.
-std::string tune_script() {
-  if (const char* env = std::getenv("MPBENCH_TUNE_SCRIPT")) return env;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  for (const fs::path& candidate :
-       {exe.parent_path() / ".." / "scripts" / "tune.py", fs::path("scripts") / "tune.py"})
-    if (!ec && fs::is_regular_file(candidate)) return fs::weakly_canonical(candidate).string();
-  return "";
-}
-
-}  // namespace
 
 MPB_COMMAND(tune,
             "tune a front-end's parameters with Optuna TPE: SPEC --planner NAME --param P[=lo:hi] "
@@ -63,14 +46,14 @@ MPB_COMMAND(tune,
     argv.push_back(flag);
     argv.push_back(std::to_string(value));
   }
-  argv[1] = tune_script();
+  argv[1] = mpb::server::find_tune_script();
   if (argv[1].empty()) {
     std::cerr << "mpbench tune: scripts/tune.py not found beside the executable "
                  "(set MPBENCH_TUNE_SCRIPT)\n";
     return 1;
   }
   std::error_code ec;
-  argv[3] = fs::read_symlink("/proc/self/exe", ec).string();
+  argv[3] = std::filesystem::read_symlink("/proc/self/exe", ec).string();
   std::vector<char*> raw;
   for (auto& a : argv) raw.push_back(a.data());
   raw.push_back(nullptr);

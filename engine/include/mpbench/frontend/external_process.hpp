@@ -1,6 +1,6 @@
 #pragma once
 // A child process spoken to in lines over its stdin/stdout, with deadlines on every read and
-// write (private to mpbench_frontend; the external front-end's transport). Its stderr is ours,
+// write (the external front-end's transport, and the server's tuning child). Its stderr is ours,
 // so a planner's own diagnostics reach the operator's terminal or the server's log.
 #include <sys/types.h>
 
