@@ -7,6 +7,7 @@
 //   MPBENCH_E2E_SKIP_PERF=1 ...         skips the 2,000-map / 20,000-trial timing part
 //   MPBENCH_E2E_SKIP_FUNCTIONAL=1 ...   skips the small real experiment's checks
 //   MPBENCH_E2E_SKIP_PLOTS=1 ...        skips the plots' checks (a fixture database)
+//   MPBENCH_E2E_SKIP_STUDIES=1 ...      skips the tuning study's checks (a small real study)
 //
 // Prints "N passed, M failed" last and exits non-zero on any failure.
 import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
@@ -18,6 +19,7 @@ import { api, startServer } from './lib/server.mjs';
 import { functionalChecks } from './checks/functional.mjs';
 import { performanceChecks } from './checks/performance.mjs';
 import { plotsChecks } from './checks/plots.mjs';
+import { studiesChecks } from './checks/studies.mjs';
 
 const binary = resolve(process.env.MPBENCH_BINARY || 'build/mpbench');
 const artifacts = resolve(process.env.MPBENCH_ARTIFACTS || 'test-artifacts');
@@ -47,6 +49,7 @@ try {
     await functionalChecks({ ...ctx, base: server.url, db });
   }
   if (process.env.MPBENCH_E2E_SKIP_PLOTS !== '1') await plotsChecks(ctx);
+  if (process.env.MPBENCH_E2E_SKIP_STUDIES !== '1') await studiesChecks(ctx);
   if (process.env.MPBENCH_E2E_SKIP_PERF !== '1') await performanceChecks(ctx);
 } catch (err) {
   await suite.check('e2e setup', () => { throw err; });

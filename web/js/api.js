@@ -153,6 +153,13 @@ export const cancelExperiment = async (id) =>
   fromWireExperiment(await request('POST', `/api/experiments/${id}/cancel`));
 export const deleteExperiment = (id) => request('DELETE', `/api/experiments/${id}`);
 
+// Tuning studies (docs/tuning.md): submit (202 + id), list, one with its history, cancel, delete.
+export const listStudies = async () => (await request('GET', '/api/studies')).studies;
+export const getStudy = (id) => request('GET', `/api/studies/${id}`);
+export const submitStudy = (study) => request('POST', '/api/studies', { body: study });
+export const cancelStudy = (id) => request('POST', `/api/studies/${id}/cancel`);
+export const deleteStudy = (id) => request('DELETE', `/api/studies/${id}`);
+
 // filters: {kind, frontend, backend} as in the experiment page's URL.
 export const getSummary = (id, { kind, frontend, backend } = {}) =>
   request('GET', `/api/experiments/${id}/summary`, {
@@ -215,7 +222,7 @@ export const getRecommendation = ({ mapId, density, clutter, structure, k, exper
 // lives here. Returns a function that closes the stream. The token goes in the query; a stream
 // opened before a token was set stays without one (the router remounts a page whose reads
 // were refused, which opens a new stream).
-export function subscribeEvents({ onProgress, onExperiment, onError } = {}) {
+export function subscribeEvents({ onProgress, onExperiment, onStudy, onError } = {}) {
   if (typeof EventSource === 'undefined') return () => {};
   const source = new EventSource(eventsUrl());
   const parse = (handler) => (ev) => {
@@ -227,6 +234,7 @@ export function subscribeEvents({ onProgress, onExperiment, onError } = {}) {
   };
   source.addEventListener('progress', parse(onProgress));
   source.addEventListener('experiment', parse((e) => onExperiment?.(fromWireExperiment(e))));
+  source.addEventListener('study', parse(onStudy));
   source.onerror = (ev) => onError?.(ev, source.readyState);
   return () => source.close();
 }

@@ -3,7 +3,8 @@
 // rather than rebuilt.
 import { parseHash } from './state.js';
 import {
-  getEcs, getExperiment, getHealth, getMap, getPlanners, getSummary, getVoxels, listExperiments, listMaps, onUnauthorized, prefetch,
+  getEcs, getExperiment, getHealth, getMap, getPlanners, getStudy, getSummary, getVoxels, listExperiments, listMaps, listStudies,
+  onUnauthorized, prefetch,
 } from './api.js';
 import { mapsListQuery } from './maps.js';
 import { loadPlotly } from './plotly.js';
@@ -17,6 +18,8 @@ const pages = {
   ecs: () => import('./pages/ecs.js'),
   map: () => import('./pages/map.js'),
   maps: () => import('./pages/maps.js'),
+  studies: () => import('./pages/studies.js'),
+  study: () => import('./pages/study.js'),
 };
 // Pages whose first paint is a plot start Plotly before their own module arrives.
 const plotFirst = new Set(['ecs']);
@@ -30,9 +33,11 @@ const firstRequests = {
   ecs: (v) => [getEcs({ experimentId: v.params.experiment ?? undefined })],
   map: (v) => [getMap(v.id), getVoxels(v.id)],
   maps: (v) => [listMaps(mapsListQuery(v.params)), getPlanners()],
+  studies: () => [listStudies(), getPlanners()],
+  study: (v) => [getStudy(v.id)],
 };
 // The navigation entry a page belongs to (a single experiment under the list, a map under Maps).
-const navOf = { experiment: 'experiments', map: 'maps' };
+const navOf = { experiment: 'experiments', map: 'maps', study: 'studies' };
 const root = document.getElementById('app');
 let current = null; // {page, id, instance}
 let routing = 0; // guards against a slow page module finishing after a newer route

@@ -7,6 +7,8 @@
 //   #/experiments/3?kind=maze&frontend=jps&backend=gcopter
 //   #/experiments/3?metric=backend_ms&dist=violin&component=density&a=jps/gcopter&b=mpl/altro
 //   #/ecs?experiment=3&colour=pairs&view=3d&component=structure
+//   #/studies                          (tuning studies: the list and the form)
+//   #/studies/4                        (a study: history, importances, held-out, use best)
 //   #/maps?kind=real&offset=25         (upload, generate, and the stored maps a page at a time)
 //   #/maps/7?experiment=3&trials=12,15&selected=12&corridors=1&speed=1&flown=1&k=50
 //
@@ -39,6 +41,8 @@ const pageParams = {
     component: ['str', 'clutter'], // success against complexity, shown for a chosen experiment
     by: ['str', 'pair'],
   },
+  studies: {},
+  study: {},
   maps: { kind: ['str', ''], offset: ['int', 0] }, // the list's kind filter and page
   map: {
     experiment: ['int', null],
@@ -53,8 +57,8 @@ const pageParams = {
 };
 
 // Route path segment -> page; pages with an id take it as the second segment.
-const routes = { experiments: ['experiments', 'experiment'], ecs: ['ecs', null], maps: ['maps', 'map'] };
-const pathOf = { experiments: 'experiments', experiment: 'experiments', ecs: 'ecs', maps: 'maps', map: 'maps' };
+const routes = { experiments: ['experiments', 'experiment'], ecs: ['ecs', null], maps: ['maps', 'map'], studies: ['studies', 'study'] };
+const pathOf = { experiments: 'experiments', experiment: 'experiments', ecs: 'ecs', maps: 'maps', map: 'maps', studies: 'studies', study: 'studies' };
 
 export const defaultView = () => ({ page: 'experiments', id: null, params: {} });
 
@@ -141,4 +145,6 @@ export const experimentLink = (id, params = {}) =>
   formatHash(withDefaults({ page: 'experiment', id, params }));
 export const mapLink = (id, params = {}) => formatHash(withDefaults({ page: 'map', id, params }));
 export const mapsLink = (params = {}) => formatHash(withDefaults({ page: 'maps', id: null, params }));
+export const studiesLink = () => formatHash(withDefaults({ page: 'studies', id: null, params: {} }));
+export const studyLink = (id) => formatHash(withDefaults({ page: 'study', id, params: {} }));
 export const ecsLink = (params = {}) => formatHash(withDefaults({ page: 'ecs', id: null, params }));

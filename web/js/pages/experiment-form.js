@@ -2,7 +2,8 @@
 // front-ends, back-ends), so a new planner or generator parameter appears here with no web
 // change. Validation is spec.js's buildSpec; the server's refusal is shown verbatim. Besides the
 // generators, a map set can be "stored maps" (kind db): maps of the database, picked in
-// stored-maps.js; mapIds (the experiments URL's map=…) opens the form with such a set.
+// stored-maps.js; mapIds (the experiments URL's map=…) opens the form with such a set. preset
+// ({name, frontends, backends, extra}) fills it, e.g. with a tuning study's best parameters.
 import { h, replaceChildren } from '../dom.js';
 import { ApiError, isUnauthorized, submitExperiment } from '../api.js';
 import { unauthorizedNotice } from '../token-control.js';
@@ -11,13 +12,17 @@ import { displayName } from '../format.js';
 import { storedMapPicker } from './stored-maps.js';
 import { storedKinds } from './map-list.js';
 
-export function experimentForm(planners, { onSubmitted, mapIds = [] }) {
+export function experimentForm(planners, { onSubmitted, mapIds = [], preset = null }) {
   const form = defaultForm();
   const kinds = (planners.generators ?? []).map((g) => g.kind);
   form.mapSets.push(mapIds.length ? defaultMapSet(storedKind, mapIds) : defaultMapSet(kinds[0] ?? 'maze'));
   const mapCache = new Map(); // stored map records, shared by the stored sets' pickers
   form.frontends = planners.frontends?.[0] ? [planners.frontends[0].name] : [];
   form.backends = planners.backends?.[0] ? [planners.backends[0].name] : [];
+  if (preset?.name) form.name = preset.name;
+  if (preset?.frontends?.length) form.frontends = [...preset.frontends];
+  if (preset?.backends?.length) form.backends = [...preset.backends];
+  if (preset?.extra) form.extra = preset.extra;
 
   const mapSetsEl = h('div', { class: 'mapsets' });
   const errorsEl = h('div', { class: 'form-errors', role: 'alert', 'data-testid': 'form-errors' });
