@@ -106,6 +106,8 @@ export function experimentForm(planners, { onSubmitted, mapIds = [], preset = nu
     replaceChildren(errorsEl, errors.length ? h('ul', {}, errors.map((e) => h('li', { 'data-field': e.field }, e.message))) : null);
   }
 
+  const extraEl = h('textarea', { rows: 3, cols: 60, spellcheck: false, ...bind('extra') });
+  extraEl.value = form.extra; // a textarea shows its value property (a preset), not the attribute
   const submitButton = h('button', { type: 'submit', class: 'primary' }, 'Submit');
   async function onSubmit(ev) {
     ev.preventDefault();
@@ -143,10 +145,10 @@ export function experimentForm(planners, { onSubmitted, mapIds = [], preset = nu
         h('select', { name: 'budgetMode', onchange: (e) => { form.budgetMode = e.target.value; refreshCount(); } },
           h('option', { value: 'ms', selected: true }, 'ms'),
           h('option', { value: 'iters' }, 'iterations')))),
-    h('details', {},
+    h('details', { open: Boolean(form.extra) },
       h('summary', {}, 'Extra spec (JSON)'),
       h('p', { class: 'hint' }, 'An object merged into the spec, e.g. {"frontend_params":{"rrtstar":{"range":2}},"threads":2}. The server checks every key.'),
-      h('textarea', { rows: 3, cols: 60, spellcheck: false, ...bind('extra') })),
+      extraEl),
     h('div', { class: 'row' }, submitButton, countEl),
     errorsEl,
     statusEl);

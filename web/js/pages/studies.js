@@ -83,8 +83,10 @@ export function studyForm(planners, { onSubmitted }) {
   const costEl = h('select', { name: 'cost' },
     h('option', { value: 'compute_ms' }, 'then compute time'),
     h('option', { value: 'duration_s' }, 'then trajectory duration'));
-  const specEl = h('textarea', { name: 'spec', rows: 6, cols: 70, spellcheck: false, value: pretty(defaultSpec) });
-  const heldEl = h('textarea', { name: 'held_out', rows: 2, cols: 70, spellcheck: false, value: pretty(defaultHeldOut) });
+  const specEl = h('textarea', { name: 'spec', rows: 6, cols: 70, spellcheck: false });
+  const heldEl = h('textarea', { name: 'held_out', rows: 2, cols: 70, spellcheck: false });
+  specEl.value = pretty(defaultSpec); // a textarea's text is its value property, not an attribute
+  heldEl.value = pretty(defaultHeldOut);
 
   function renderParams() {
     state.tuned.clear();
