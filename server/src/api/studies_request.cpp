@@ -57,7 +57,12 @@ std::string range_text(double lo, double hi) {
     json j = v;
     return j.dump();
   };
-  return "[" + f(lo) + ", " + f(hi) + "]";
+  std::string out("[");  // appended, not "[" + ...: GCC 12 warns (-Wrestrict) on that falsely
+  out += f(lo);
+  out += ", ";
+  out += f(hi);
+  out += "]";
+  return out;
 }
 
 TunedParam tuned_param(const std::string& name, const json& j, const ParamSpec& s,
