@@ -341,6 +341,7 @@ TEST(Altro, AugmentedLagrangianEnforcesTheCorridorAgainstTracking) {
   p.corridor.polytopes = {box({0.5, 0.5, 1.0}, {11.5, 1.5, 1.7})};
   AltroOptions tracking;  // follows the bulge closely enough to break the ceiling by > 0.1 m
   tracking.weights.position = 1;
+  tracking.corridor_tolerance = 1e-3;  // held to the millimetre here
   AltroOptions weak = tracking;
   weak.penalty.initial = 1e-4;  // constraints barely priced, never updated
   weak.max_outer_iterations = 1;
@@ -357,6 +358,30 @@ TEST(Altro, AugmentedLagrangianEnforcesTheCorridorAgainstTracking) {
   const double ceiling = 1.7 - AltroOptions{}.corridor_margin;  // the knots keep the margin
   EXPECT_GT(top, ceiling - 0.01) << "it should ride the ceiling, not avoid it";
   EXPECT_LT(top, ceiling + 1e-3);
+}
+
+// Violations are judged per kind: a knot 5 mm past its margin-shifted face is a corridor
+// violation of 5 mm (still 4.5 cm inside the box itself), a knot at 3.002 m/s a limit violation of
+// 2 mm/s; the start knot never counts.
+TEST(AltroConstraints, CorridorAndLimitViolationsAreSeparate) {
+  const std::vector<Polytope> polytopes = {box({0, 0, 0}, {10, 2, 2})};
+  AltroBounds bounds;
+  bounds.thrust_max = 7.75;
+  bounds.v_max = 3;
+  bounds.corridor_margin = 0.05;
+  std::vector<AltroState> X(3);
+  for (auto& x : X) {
+    x.body.p = {5, 1, 1};
+    x.thrust.setConstant(3.7);
+  }
+  X[0].body.p = {5, 1, 1.99};  // the start: outside the margin, but fixed
+  X[1].body.p = {5, 1, 2 - 0.05 + 0.005};
+  X[2].body.v = {3.002, 0, 0};
+  const AltroConstraints c(polytopes, {0, 0, 0}, {{1, 1, 1}, {9, 1, 1}}, bounds, AltroPenalty{});
+  const AltroViolation v = c.violation(X);
+  EXPECT_NEAR(v.corridor, 0.005, 1e-12);
+  EXPECT_NEAR(v.limits, 0.002, 1e-12);
+  EXPECT_NEAR(c.max_violation(X), 0.005, 1e-12);
 }
 
 // A kinodynamic plan that asks for 5.25 m/s on a 3 m/s robot: the reference is retimed to the
@@ -699,6 +724,7 @@ TEST(Altro, ParamsResolveToTheDefaults) {
   AltroBackEnd altro(*values);
   EXPECT_EQ(altro.options().horizon.dt, 0.1);
   EXPECT_EQ(altro.options().constraint_tolerance, 1e-3);
+  EXPECT_EQ(altro.options().corridor_tolerance, 0.01);
   EXPECT_EQ(altro.options().max_iterations, AltroOptions{}.max_iterations);
   nlohmann::json bad = {{"dt", 0}};
   EXPECT_FALSE(resolve_params(AltroBackEnd::param_specs(), bad, "altro").ok());

@@ -34,7 +34,7 @@ struct AltroOptions {
   double constraint_tolerance = 1e-3;  // N, m/s: largest thrust or speed violation still solved
   // m; largest excursion of a knot past its margin-shifted face still counted as solved: the knot
   // is then at least corridor_margin - corridor_tolerance inside the polytope itself.
-  double corridor_tolerance = 1e-3;
+  double corridor_tolerance = 0.01;
   int max_outer_iterations = 15;  // augmented Lagrangian updates
   int max_iterations = 300;       // iLQR iterations in total (the deterministic cap)
   // m; the goal is a soft (terminal) cost, so a feasible solve that ends farther than this from
