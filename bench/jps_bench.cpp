@@ -6,9 +6,9 @@
 //
 // BM_JpsSweep/<kind> plans the first MPB_BENCH_MAPS maps of the kind (default 200) and reports
 // thread CPU time and wall time per plan (median, p90, p99, max), success and expansions.
-// BM_JpsSlow plans the 12 obstacle problems that were slowest on the idle-machine paper-scale
-// run of main 085f281 (/work/evidence/reproduce-paper; 0.2 s budget), MPB_BENCH_REPEAT times
-// each (default 5), and takes each problem's least time (other processes' load only adds to
+// BM_JpsSlow plans the 12 obstacle problems that were slowest in BM_JpsSweep over all 600
+// obstacle maps (the idle-machine evidence run of 085f281 drew other problems), MPB_BENCH_REPEAT
+// times each (default 5), and takes each problem's least time (other processes' load only adds to
 // it) — the problems to profile:
 //   perf record -g ./build/bench/mpbench_jps_bench --benchmark_filter=Slow
 // The budget is the paper's 0.2 s unless MPB_BENCH_BUDGET_MS says otherwise (5000: unclipped
@@ -148,9 +148,10 @@ void BM_JpsSweep(benchmark::State& state, int first_map) {
 }
 
 void BM_JpsSlow(benchmark::State& state) {
-  // The slowest jps obstacle problems of the idle-machine paper-scale run (map_index).
-  static const std::vector<int> kSlow = {602, 649, 1044, 1008, 1103, 1151,
-                                         766, 802, 728,  980,  977,  1022};
+  // The slowest jps obstacle problems (map_index) of the 600-map sweep with problems drawn as
+  // since 42a13d2 (start and goal inside the box shrunk by the robot radius).
+  static const std::vector<int> kSlow = {966, 1103, 977, 633,  1099, 700,
+                                         978, 1154, 794, 1168, 910,  1179};
   plan_cases(state, kSlow, env_int("MPB_BENCH_REPEAT", 5));
 }
 
