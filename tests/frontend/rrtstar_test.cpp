@@ -121,6 +121,23 @@ TEST(RrtStar, WallClockBudgetFindsAPathInOpenSpace) {
   EXPECT_GT(result.expansions, 0);
 }
 
+// With a cost threshold RRT* ends at the first path short enough, long before the budget; without
+// one it uses every iteration. Both nearest-neighbour structures find valid paths.
+TEST(RrtStar, CostThresholdEndsThePlanAtAShortEnoughPath) {
+  const VoxelMap map = VoxelMap::covering({0, 0, 0}, {10, 4, 3}, 0.1);
+  const auto request = request_on(map, {1, 1, 1}, {9, 3, 2}, 20000);
+  const double straight = (request.problem.goal - request.problem.start).norm();
+  const auto stopped = make_rrtstar({{"cost_threshold", 1.5}})->plan(request);
+  expect_valid_path(request, stopped);
+  EXPECT_LT(stopped.expansions, 20000);
+  // OMPL's path ends in the goal ball; ours may add the last leg to the goal itself.
+  EXPECT_LE(stopped.length_m, 1.5 * straight + request.goal_threshold + 1e-9);
+  const auto full = make_rrtstar()->plan(request);
+  expect_valid_path(request, full);
+  EXPECT_EQ(full.expansions, 20000);
+  expect_valid_path(request, make_rrtstar({{"nearest_neighbors", "gnat"}})->plan(request));
+}
+
 TEST(RrtStar, EnclosedGoalFailsWithinTheBudget) {
   VoxelMap raw = VoxelMap::covering({0, 0, 0}, {6, 4, 3}, 0.1);
   // A closed 1.6 m box shell around the goal.

@@ -31,12 +31,15 @@
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/datastructures/NearestNeighbors.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/Exception.h>
 
 #include "mpbench/core/rng.hpp"
 #include "mpbench/core/stopwatch.hpp"
 #include "mpbench/frontend/frontend.hpp"
 #include "mpbench/frontend/geodesic_informed_set.hpp"
+#include "mpbench/frontend/position_kd_tree.hpp"
 
 namespace mpb::ompl_support {
 
@@ -173,6 +176,37 @@ class Seeded : public Planner {
   Seeded(const SpaceInformationPtr& si, std::uint_fast32_t seed) : Planner(si) {
     this->rng_.setLocalSeed(seed);
   }
+};
+
+// OMPL's nearest-neighbour interface over a PositionKdTree of the items' positions: exact
+// Euclidean neighbours, for planners whose distance is the Euclidean distance of the positions
+// (RRT* in R^3), in place of OMPL's default GNAT (docs/frontends-sampling.md).
+template <typename T>
+class KdTreeNeighbors : public ompl::NearestNeighbors<T> {
+ public:
+  using PositionOf = std::function<Eigen::Vector3d(const T&)>;
+  explicit KdTreeNeighbors(PositionOf position_of) : position_of_(std::move(position_of)) {}
+  bool reportsSortedResults() const override { return true; }
+  void clear() override { tree_.clear(); }
+  void add(const T& item) override { tree_.add(item, position_of_(item)); }
+  bool remove(const T& item) override { return tree_.remove(item); }
+  T nearest(const T& item) const override {
+    const T* found = tree_.nearest(position_of_(item));
+    if (!found) throw ompl::Exception("no elements in the nearest-neighbour structure");
+    return *found;
+  }
+  void nearestK(const T& item, std::size_t k, std::vector<T>& out) const override {
+    tree_.nearest_k(position_of_(item), k, out);
+  }
+  void nearestR(const T& item, double radius, std::vector<T>& out) const override {
+    tree_.nearest_r(position_of_(item), radius, out);
+  }
+  std::size_t size() const override { return tree_.size(); }
+  void list(std::vector<T>& out) const override { tree_.list(out); }
+
+ private:
+  PositionOf position_of_;
+  PositionKdTree<T> tree_;
 };
 
 // The waypoints of a geometric solution. The tree ends somewhere in the goal ball; the path

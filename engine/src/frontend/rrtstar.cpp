@@ -17,7 +17,17 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-using SeededRrtStar = ompl_support::Seeded<og::RRTstar>;
+// OMPL's RRTstar, its own RNG seeded per plan, its tree optionally in a k-d tree (exact, as
+// GNAT; RRTstar::setup keeps a structure set before it).
+class SeededRrtStar : public ompl_support::Seeded<og::RRTstar> {
+ public:
+  SeededRrtStar(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed, bool kd_tree)
+      : Seeded(si, seed) {
+    if (kd_tree)
+      nn_ = std::make_shared<ompl_support::KdTreeNeighbors<Motion*>>(
+          [](Motion* const& m) { return ompl_support::position(m->state); });
+  }
+};
 
 }  // namespace
 
@@ -66,6 +76,22 @@ ParamSpecs RrtStarFrontEnd::param_specs() {
        "the informed set: positions on paths up to this multiple of the shortest",
        false,
        {}},
+      {"cost_threshold",
+       0.0,
+       0.0,
+       10.0,
+       "stop at the first path at most this multiple of the start-goal distance (the paper's "
+       "stack: 1.8 with InformedRRT*); 0: improve for the whole budget",
+       false,
+       {}},
+      {"nearest_neighbors",
+       1,
+       0,
+       1,
+       "the tree's nearest-neighbour structure, both exact: gnat (OMPL's default) or kd_tree (a "
+       "k-d tree on positions, several times cheaper per query)",
+       true,
+       {"gnat", "kd_tree"}},
   };
 }
 
@@ -76,7 +102,9 @@ RrtStarFrontEnd::RrtStarFrontEnd(const ParamValues& params)
       k_nearest_(params.get_int("k_nearest") != 0),
       delay_cc_(params.get_int("delay_cc") != 0),
       informed_share_(params.get("informed_share")),
-      informed_factor_(params.get("informed_factor")) {
+      informed_factor_(params.get("informed_factor")),
+      cost_threshold_(params.get("cost_threshold")),
+      kd_tree_(params.get_choice("nearest_neighbors") == "kd_tree") {
   ompl_support::silence_ompl();
 }
 
@@ -89,13 +117,18 @@ FrontEndResult RrtStarFrontEnd::plan(const FrontEndRequest& request) {
         *request.map, ompl_support::local_seed(request.seed, 1),
         ompl_support::informed_set(request, informed_share_, informed_factor_), informed_share_);
     auto si = ompl_support::geometric_space_information(space, *request.map);
-    // Path length with OMPL's default threshold of 0 is never "good enough": RRT* uses the
-    // whole budget, as in the paper.
+    // Path length. OMPL's default threshold of 0 is never "good enough": RRT* uses the whole
+    // budget. With cost_threshold > 0 it stops at the first path no longer than that multiple
+    // of the start-goal distance, as the paper's stack does (docs/frontends-sampling.md).
+    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    if (cost_threshold_ > 0)
+      objective->setCostThreshold(
+          ob::Cost(cost_threshold_ * (request.problem.goal - request.problem.start).norm()));
     auto pdef =
-        ompl_support::make_problem(si, request, derive_seed(request.seed, 2),
-                                   std::make_shared<ob::PathLengthOptimizationObjective>(si));
+        ompl_support::make_problem(si, request, derive_seed(request.seed, 2), std::move(objective));
 
-    auto planner = std::make_shared<SeededRrtStar>(si, ompl_support::local_seed(request.seed, 3));
+    auto planner =
+        std::make_shared<SeededRrtStar>(si, ompl_support::local_seed(request.seed, 3), kd_tree_);
     planner->setRange(range_);
     planner->setGoalBias(goal_bias_);
     planner->setRewireFactor(rewire_factor_);
