@@ -170,8 +170,9 @@ void upload_map(App& app, const httplib::Request& req, httplib::Response& res) {
   }
   const std::string name = query_str(req, "name");
   if (name.size() > 200) throw ApiError(ErrorCode::bad_request, "name is longer than 200 chars");
-  auto scan = read_scan(req.body, format, name.empty() ? "upload." + format : name,
-                        {.limits = app.config.limits});
+  ScanOptions scan_options;
+  scan_options.limits = app.config.limits;
+  auto scan = read_scan(req.body, format, name.empty() ? "upload." + format : name, scan_options);
   if (!scan) throw ApiError(ErrorCode::unprocessable, scan.error().message);
   auto env = environment_from_scan(*scan, crop, resolution);
   if (!env) throw ApiError(ErrorCode::unprocessable, env.error().message);
