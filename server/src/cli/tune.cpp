@@ -17,7 +17,9 @@
 MPB_COMMAND(tune,
             "tune a front-end's parameters with Optuna TPE: SPEC --planner NAME --param P[=lo:hi] "
             "... [--trials N] [--seed S] [--held-out SPEC] [--out STUDY.json] [--planners FILE]") {
-  std::vector<std::string> argv = {"python3", "", "--mpbench", ""};
+  // argv[0]: the script, run by its #!/usr/bin/python3 line (Debian's python3-optuna lives in
+  // the system Python, which a `python3` first on PATH, e.g. pyenv's, may not have).
+  std::vector<std::string> argv = {"", "--mpbench", ""};
   argv.push_back("--spec");
   argv.push_back(args.required_positional("tuning spec (SPEC.json)"));
   argv.push_back("--planner");
@@ -46,18 +48,18 @@ MPB_COMMAND(tune,
     argv.push_back(flag);
     argv.push_back(std::to_string(value));
   }
-  argv[1] = mpb::server::find_tune_script();
-  if (argv[1].empty()) {
+  argv[0] = mpb::server::find_tune_script();
+  if (argv[0].empty()) {
     std::cerr << "mpbench tune: scripts/tune.py not found beside the executable "
                  "(set MPBENCH_TUNE_SCRIPT)\n";
     return 1;
   }
   std::error_code ec;
-  argv[3] = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  argv[2] = std::filesystem::read_symlink("/proc/self/exe", ec).string();
   std::vector<char*> raw;
   for (auto& a : argv) raw.push_back(a.data());
   raw.push_back(nullptr);
-  ::execvp("python3", raw.data());
-  std::cerr << "mpbench tune: cannot run python3: " << std::strerror(errno) << "\n";
+  ::execv(raw[0], raw.data());
+  std::cerr << "mpbench tune: cannot run " << argv[0] << ": " << std::strerror(errno) << "\n";
   return 1;
 }
