@@ -11,6 +11,7 @@ reaped at shutdown:
 
 import argparse
 import json
+import os
 import re
 import signal
 import subprocess
@@ -56,7 +57,11 @@ def main():
                 break
             time.sleep(0.5)
         wall = time.monotonic() - t0
-        server.send_signal(signal.SIGTERM)
+        # SIGTERM to mpbench itself (GNU time does not pass signals on): it stops its workers
+        # and the child, reaps them, and time reports everyone's CPU.
+        with open(f"/proc/{server.pid}/task/{server.pid}/children") as f:
+            for pid in f.read().split():
+                os.kill(int(pid), signal.SIGTERM)
         _, err = server.communicate()
     cpu = {k: float(v) for k, v in re.findall(r"(User|System) time \(seconds\): ([\d.]+)", err)}
     started = datetime.fromisoformat(s["started"].replace("Z", "+00:00"))
