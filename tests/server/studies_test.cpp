@@ -1,7 +1,8 @@
 // Tuning studies through the real server (docs/tuning.md): POST /api/studies is validated whole
 // (422 naming the key), and a seeded study on two small maps with iteration budgets is
 // reproducible (same parameters, same values) and improves a deliberately bad start (RRT* range
-// 0.1 m, its declared minimum). The study's child is the real scripts/tune.py (Debian's python3-optuna).
+// 0.1 m, its declared minimum). The study's child is the real scripts/tune.py (Debian's
+// python3-optuna).
 #include <gtest/gtest.h>
 
 #include "db/temp_dir.hpp"
@@ -201,8 +202,9 @@ TEST(Studies, CancelStopsTheStudyAndItsRunningExperiment) {
   const json after = wait_study(c, id, 5);
   EXPECT_EQ(after["status"], "cancelled");
   EXPECT_LT(after["history"].size(), 50u);
+  // Its last experiment ends too (cancelled, or done if it finished first).
   const int64_t last = after["history"].back()["experiment_id"];
-  const json e = body_json(c.Get(("/api/experiments/" + std::to_string(last)).c_str()));
+  const json e = testing_support::wait_final(c, last, 600);
   EXPECT_TRUE(e["status"] == "cancelled" || e["status"] == "done") << e.dump();
 }
 

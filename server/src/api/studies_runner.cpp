@@ -345,6 +345,16 @@ bool StudyRunner::judge(const db::StudyRow& study, const StudyRequest& request,
     row.state = "running";
     db_.write([&](db::Connection& c) { db::put_study_trial(c, row); });
     publish(study.id);
+    // A cancel that listed the study's experiments before this row was written did not see this
+    // one: the runner, which sees the cancel now, stops it itself.
+    if (!still_running(study.id)) {
+      try {
+        queue_.cancel(*row.experiment_id);
+      } catch (const ApiError&) {
+        // already final
+      }
+      return false;
+    }
   }
   const int64_t id = *row.experiment_id;
   for (;;) {
