@@ -442,7 +442,7 @@ TEST(AltroReference, RetimingSoftensAPlansSpeedStepToAMax) {
 // SST and Dispersion plans crawl (0.9-1 m/s on a 3 m/s robot) and may rest on the way. With a
 // pace the reference keeps the plan's path but flies it at least at the pace where the limits
 // allow, skips the rest, and still changes speed within a_max and ends at rest at the plan's end;
-// without one it keeps the plan's clock, rest included.
+// without one, or for a plan that does not crawl, it keeps the plan's clock, rest included.
 TEST(AltroReference, SlowPlanIsFlownAtThePaceAndItsRestIsSkipped) {
   Problem1 p = straight_problem();
   for (int i = 0; i <= 100; ++i) {  // 1 m/s for 4 s, at rest for 2 s, 1 m/s for 4 s
@@ -478,6 +478,11 @@ TEST(AltroReference, SlowPlanIsFlownAtThePaceAndItsRestIsSkipped) {
   const auto slow = build_altro_reference(p.frontend, p.corridor, limits, own_clock);
   ASSERT_TRUE(slow.ok()) << slow.error().message;
   EXPECT_GT(slow->duration(), 10.0);  // the rest is kept, and braking at the end adds a little
+  AltroHorizonOptions not_crawling = paced;  // 0.8 m/s on average is not below 0.2 v_max
+  not_crawling.crawl_fraction = 0.2;
+  const auto own = build_altro_reference(p.frontend, p.corridor, limits, not_crawling);
+  ASSERT_TRUE(own.ok()) << own.error().message;
+  EXPECT_NEAR(own->duration(), slow->duration(), 1e-9);
 }
 
 // A smooth rest-to-rest plan: 8 m along x and 1.5 m up in 6 s (quintic profiles), peak 2.5 m/s.

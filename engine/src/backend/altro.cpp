@@ -44,6 +44,13 @@ ParamSpecs AltroBackEnd::param_specs() {
        "plan's own clock)",
        false,
        {}},
+      {"crawl_fraction",
+       d.horizon.crawl_fraction,
+       0,
+       1.0,
+       "share of v_max: kinodynamic plans slower than this on average crawl and get the pace",
+       false,
+       {}},
       {"smooth_geometric",
        d.horizon.smooth_geometric ? 1.0 : 0.0,
        0,
@@ -157,6 +164,7 @@ AltroBackEnd::AltroBackEnd(const ParamValues& v) {
   options_.horizon.cruise_fraction = v.get("cruise_fraction");
   options_.horizon.turn_window = v.get("turn_window");
   options_.horizon.kinodynamic_pace = v.get("kinodynamic_pace");
+  options_.horizon.crawl_fraction = v.get("crawl_fraction");
   options_.substeps = v.get_int("substeps");
   options_.horizon.max_knots = v.get_int("max_knots");
   options_.horizon.smooth_geometric = v.get_int("smooth_geometric") != 0;

@@ -113,7 +113,8 @@ Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
         return invalid_argument("altro: front-end states are not in time order");
     const PlanCurve plan(frontend.states);
     const PlanRetiming retiming(plan, limits.v_max, limits.a_max, options.turn_window,
-                                options.kinodynamic_pace * limits.v_max);
+                                options.kinodynamic_pace * limits.v_max,
+                                options.crawl_fraction * limits.v_max);
     const double horizon = retiming.duration();
     const double N = std::ceil(horizon / options.dt - 1e-9);
     if (N + 1 > options.max_knots)

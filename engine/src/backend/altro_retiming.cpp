@@ -110,7 +110,7 @@ void PlanCurve::evaluate(double tau, Eigen::Vector3d& p, Eigen::Vector3d& v) con
 }
 
 PlanRetiming::PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, double turn_window,
-                           double pace, double step) {
+                           double pace, double crawl_speed, double step) {
   const double T = plan.end() - plan.start();
   const int M = std::max(1, static_cast<int>(std::ceil(T / step - 1e-9)));
   std::vector<double> speed(M + 1), length(M + 1, 0.0);
@@ -122,6 +122,8 @@ PlanRetiming::PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, 
     speed[j] = v.norm();
     if (j > 0) length[j] = length[j - 1] + (points[j] - points[j - 1]).norm();
   }
+  // A plan crawls when its mean speed is below crawl_speed; then it is flown at least at the pace.
+  if (!(length[M] < crawl_speed * T)) pace = 0;
   // Profile u: the plan's speed, raised to the pace where the plan is slower (never at the start,
   // which is the vehicle's own state), capped by v_max, the turns and the braking distance.
   std::vector<double> u(M + 1);

@@ -20,9 +20,11 @@ struct AltroHorizonOptions {
   // m; geometric paths slow down for turns measured over this much arc length (PathTiming,
   // altro_retiming.hpp); 0: the plain trapezoid.
   double turn_window = 0.5;
-  // Kinodynamic plans are flown at least this share of v_max where the plan is slower and the
-  // turns allow (PlanRetiming's pace); 0: the plan's own clock wherever it is within the limits.
+  // Kinodynamic plans that crawl (mean speed below crawl_fraction v_max) are flown at least at
+  // kinodynamic_pace v_max where the plan is slower and the turns allow (PlanRetiming's pace);
+  // other plans, or kinodynamic_pace 0: the plan's own clock wherever it is within the limits.
   double kinodynamic_pace = 0.7;
+  double crawl_fraction = 0.5;
   int max_knots = 1000;  // longer horizons are rejected as invalid input
   // Geometric paths: true gives the minimum-jerk spline through the waypoints on the trapezoid
   // clock (positions and velocities); false the polyline itself (positions only).
@@ -47,7 +49,7 @@ struct AltroReference {
 // is too short to reach v_c). The path is resampled along that arc-length profile, stretched to a
 // whole number of knots. Kinodynamic rule: the plan's states, interpolated by cubic Hermite in p
 // and v, on the plan's own clock slowed where the speed exceeds v_max or the turns ask for it,
-// sped up to the pace where the plan is slower, braking to rest at a_max over its end
+// sped up to the pace where a crawling plan is slower, braking to rest at a_max over its end
 // (altro_retiming.hpp); T is that retimed duration (the plan's duration_s when it already keeps
 // every limit and the pace). Errors (invalid_argument) name the bad input: empty corridor, NaN,
 // zero duration, ...

@@ -6,7 +6,7 @@
 // that must end at rest at the plan's end with |v| <= v_max. A retiming keeps the plan's path and
 // changes its clock where needed: with tau the plan's time and t ALTRO's, dtau/dt = u / |v(tau)|
 // for the speed profile
-//   u(tau) = min(max(|v(tau)|, pace), v_max, sqrt(2 a_brake s_left(tau))),
+//   u(tau) = min(max(|v(tau)|, pace), v_max, sqrt(2 a_brake s_left(tau)))   (pace: crawling plans),
 // s_left the arc length still to go. Where the plan is within both limits and at or above the pace
 // time is unchanged; at
 // the end the reference brakes to rest at a_brake along the plan's own path (no overshoot out of
@@ -67,11 +67,13 @@ class PlanRetiming {
   // Tabulates the retiming on a grid of plan time `step` (s). turn_window > 0 also caps u at
   // PathTiming's turn limit sqrt(a_brake / kappa) and then keeps u's changes within a_brake
   // (the plan's own acceleration steps, up to sqrt(3) a_max for per-axis bounds, are softened).
-  // pace > 0 (m/s) raises u to at least the pace wherever the plan is slower (the limits above
-  // still apply): a plan that crawls (SST's and Dispersion's average 0.9-1 m/s on a 3 m/s robot)
-  // is flown at the pace of a geometric path instead of the planner's own clock.
+  // A plan crawls when its mean speed (length over duration) is below crawl_speed (m/s); a
+  // crawling plan has u raised to at least `pace` (m/s) wherever it is slower (the limits above
+  // still apply) and its rests skipped: SST's and Dispersion's plans average 0.6-1.6 m/s on a
+  // 3 m/s robot and are flown at the pace of a geometric path instead of their own clock; MPL's
+  // (1.6-2.5 m/s) keep theirs.
   PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, double turn_window = 0,
-               double pace = 0, double step = 0.01);
+               double pace = 0, double crawl_speed = 0, double step = 0.01);
   double duration() const { return t_.back(); }  // the retimed horizon (s)
   // Plan time and the profile speed u (m/s) at retimed time t (clamped to [0, duration()]).
   void lookup(double t, double& tau, double& speed) const;
