@@ -159,7 +159,13 @@ Result<LasCloud> read_las(std::string_view bytes, const LasReadOptions& options)
     Eigen::Vector3d p;
     for (int a = 0; a < 3; ++a)
       p[a] = static_cast<double>(read_le<int32_t>(bytes, at + 4 * a)) * h.scale[a] + h.offset[a];
-    if (p.allFinite()) cloud.points.push_back(p);
+    // Finite scales and offsets can still overflow (1e300 x 2^31): a header that puts a point
+    // at infinity is refused, never a point silently lost.
+    if (!p.allFinite())
+      return las_error("point " + std::to_string(i + 1) +
+                       ": scale x value + offset is not a finite coordinate (the header's scale "
+                       "factors or offsets are out of range)");
+    cloud.points.push_back(p);
   }
   return cloud;
 }
