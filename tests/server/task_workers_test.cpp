@@ -69,7 +69,10 @@ TEST(TaskWorkers, CancelStopsTheRunningTaskAndTheNextExperimentRuns) {
   ServerProcess server(dir.file("c.db"), {"--task-stage-cpu-s", "0"}, 1);
   auto c = server.client();
   const int64_t endless = submit(c, endless_spec("endless"));
-  const pid_t worker = wait_busy_worker(server, c);
+  // Planning, not only busy: a cancel that lands after the lease but before the task is handed
+  // to the process only withholds the task, and the idle process rightly lives on (a CI failure
+  // under load: "the worker kept its cancelled task").
+  const pid_t worker = wait_worker(server, c, true);
   ASSERT_GT(worker, 0);
   auto r = c.Post(("/api/experiments/" + std::to_string(endless) + "/cancel").c_str(), "",
                   "application/json");
