@@ -9,10 +9,10 @@
 //   node scripts/bench_pages.mjs DB [EXPERIMENT_ID]   (MPBENCH_BINARY=build/mpbench)
 //
 // Make the database with `mpbench fixture --db DB --maps 20000 --trials 1000000`.
-import { readdirSync, readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { launchBrowser } from '../tests/web/lib/browser.mjs';
 import { startServer } from '../tests/web/lib/server.mjs';
+import { browserCpu, cpuOf, loadAverage as load, median } from '../tests/web/lib/process-cpu.mjs';
 
 const [db, idArg = '1'] = process.argv.slice(2);
 if (!db) {
@@ -21,39 +21,6 @@ if (!db) {
 }
 const id = Number(idArg);
 const binary = resolve(process.env.MPBENCH_BINARY || 'build/mpbench');
-const ticks = 100; // USER_HZ on Linux
-const statOf = (pid) => readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ');
-const cpuOf = (pid) => {
-  const f = statOf(pid);
-  return (Number(f[11]) + Number(f[12])) / ticks; // utime + stime
-};
-// CPU seconds of every process below this one except the server's: Chromium's browser, GPU and
-// renderer processes.
-function browserCpu(serverPid) {
-  const parent = new Map();
-  for (const name of readdirSync('/proc')) {
-    if (!/^\d+$/.test(name)) continue;
-    try {
-      parent.set(Number(name), Number(statOf(name)[1]));
-    } catch {
-      // gone meanwhile
-    }
-  }
-  let total = 0;
-  for (const pid of parent.keys()) {
-    let p = pid;
-    while (p > 1 && p !== process.pid && p !== serverPid) p = parent.get(p) ?? 0;
-    if (p !== process.pid || pid === process.pid) continue;
-    try {
-      total += cpuOf(pid);
-    } catch {
-      // gone meanwhile
-    }
-  }
-  return total;
-}
-const load = () => readFileSync('/proc/loadavg', 'utf8').split(' ')[0];
-const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 
 const pages = [
   ['experiment', `#/experiments/${id}`],

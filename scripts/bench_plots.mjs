@@ -9,10 +9,10 @@
 //   node scripts/bench_plots.mjs DB [EXPERIMENT_ID]   (MPBENCH_BINARY=build/mpbench)
 //
 // Make the database with `mpbench fixture --db DB --maps 20000 --trials 1000000`.
-import { readdirSync, readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { launchBrowser } from '../tests/web/lib/browser.mjs';
 import { api, startServer } from '../tests/web/lib/server.mjs';
+import { browserCpu, cpuOf, loadAverage as load, median, rssMb } from '../tests/web/lib/process-cpu.mjs';
 
 const [db, idArg = '1'] = process.argv.slice(2);
 if (!db) {
@@ -21,35 +21,6 @@ if (!db) {
 }
 const id = Number(idArg);
 const binary = resolve(process.env.MPBENCH_BINARY || 'build/mpbench');
-const ticks = 100; // USER_HZ on Linux
-const cpuOf = (pid) => {
-  const f = readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ');
-  return (Number(f[11]) + Number(f[12])) / ticks; // utime + stime
-};
-// CPU seconds of Chromium: every process under this one but the server (browser, GPU, renderer).
-function browserCpu(serverPid) {
-  const parent = new Map();
-  for (const name of readdirSync('/proc')) {
-    if (!/^\d+$/.test(name)) continue;
-    try {
-      const f = readFileSync(`/proc/${name}/stat`, 'utf8').split(') ')[1].split(' ');
-      parent.set(Number(name), Number(f[1]));
-    } catch {
-      // gone meanwhile
-    }
-  }
-  let total = 0;
-  for (const pid of parent.keys()) {
-    let p = pid;
-    while (p > 1 && p !== process.pid && p !== serverPid) p = parent.get(p) ?? 0;
-    if (p === process.pid && pid !== process.pid) {
-      try { total += cpuOf(pid); } catch { /* gone */ }
-    }
-  }
-  return total;
-}
-const load = () => readFileSync('/proc/loadavg', 'utf8').split(' ')[0];
-const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 
 const server = await startServer({ binary, db, log: '/tmp/mpbench-bench-plots-server.log' });
 let browser = null;
@@ -123,7 +94,7 @@ try {
     await timed(`${name}, cold`, path);
     await timed(`${name}, warm`, path);
   }
-  console.log(`== server RSS ${readFileSync(`/proc/${serverPid}/status`, 'utf8').match(/VmRSS:\s+(\d+)/)[1] / 1024 | 0} MB`);
+  console.log(`== server RSS ${rssMb(serverPid) | 0} MB`);
 } finally {
   await browser?.close();
   await server.stop();
