@@ -1,7 +1,8 @@
 // Figure builders: data -> {data, layout}, no DOM.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { clickedMapId, ecsScatterFigure, pointCount } from '../../../web/js/plots/ecs-scatter.js';
+import { clickedMapId, ecsScatterFigure, mapCount, pointCount } from '../../../web/js/plots/ecs-scatter.js';
+import { binMaps, ecsGrid } from '../../../web/js/plots/ecs-bins.js';
 import { speedSeries, speedThrustFigure } from '../../../web/js/plots/speed-thrust.js';
 import { failuresFigure } from '../../../web/js/plots/failures.js';
 import { viridisRgb } from '../../../web/js/plots/palette.js';
@@ -12,11 +13,12 @@ const maps = [
   { id: 3, kind: 'maze', density: 0.3, clutter: 0.2, structure: 0.4, pairs_total: 4, pairs_succeeded: 0 },
 ];
 
-test('ECS by kind: one trace per kind, one point per map; WebGL only for many points', () => {
+test('ECS by kind: one trace per kind, one point per map, SVG', () => {
   const f = ecsScatterFigure(maps, { colourBy: 'kind' });
   assert.deepEqual(f.data.map((t) => [t.type, t.name, t.x.length]), [['scatter', 'maze', 2], ['scatter', 'obstacle', 1]]);
-  assert.equal(ecsScatterFigure(maps, { webglAbove: 2 }).data[0].type, 'scattergl');
+  assert.equal(f.binned, false);
   assert.equal(pointCount(f), 3);
+  assert.equal(mapCount(f), 3);
   assert.deepEqual(f.data[0].customdata[1].slice(0, 2), [3, 'maze']);
   assert.equal(f.layout.xaxis.title.text, 'density');
 });
@@ -32,6 +34,50 @@ test('ECS by pairs and in 3-D', () => {
   assert.deepEqual(ecsScatterFigure(maps, { colourBy: 'structure' }).data[0].marker.color, [0.5, 0.9, 0.4]);
   assert.equal(clickedMapId({ points: [{ customdata: [2, 'obstacle'] }] }), 2);
   assert.equal(clickedMapId({}), null);
+});
+
+test('ECS bins: each map in exactly one cell, cells at their maps\' means, the smallest id kept', () => {
+  // A 2 x 2 grid over density [0, 1] and clutter [0, 1]: hand-placed maps.
+  const ms = [
+    { id: 9, kind: 'maze', density: 0, clutter: 0, structure: 0.2, pairs_total: 2, pairs_succeeded: 2 },
+    { id: 4, kind: 'maze', density: 0.4, clutter: 0.2, structure: 0.4, pairs_total: 2, pairs_succeeded: 0 },
+    { id: 7, kind: 'obstacle', density: 0.1, clutter: 0.3, structure: 0.6, pairs_total: 2, pairs_succeeded: 1 },
+    { id: 5, kind: 'obstacle', density: 1, clutter: 1, structure: 0.9, pairs_total: 2, pairs_succeeded: 1 },
+    { id: 6, kind: 'maze', density: 0.6, clutter: 0.1, structure: 0.5, pairs_total: 2, pairs_succeeded: 2 },
+    { id: 8, kind: 'maze', density: Number.NaN, clutter: 0.1, structure: 0.5 }, // no place: left out
+  ];
+  const grid = ecsGrid(ms, { nx: 2, ny: 2 });
+  assert.deepEqual([grid.x, grid.y], [[0, 1], [0, 1]]);
+  const cells = binMaps(ms, grid);
+  assert.deepEqual(cells.map((c) => [c.id, c.count, c.kind]), [[4, 3, 'maze'], [6, 1, 'maze'], [5, 1, 'obstacle']]);
+  const low = cells[0];
+  assert.ok(Math.abs(low.density - 0.5 / 3) < 1e-12 && Math.abs(low.clutter - 0.5 / 3) < 1e-12);
+  assert.ok(Math.abs(low.pairs_succeeded - 1) < 1e-12 && Math.abs(low.structure - 0.4) < 1e-12);
+  assert.deepEqual(low.kinds, { maze: 2, obstacle: 1 });
+  assert.equal(cells.reduce((n, c) => n + c.count, 0), 5);
+});
+
+test('ECS above the limit: binned SVG markers that account for every map', () => {
+  const many = [];
+  for (let i = 0; i < 3000; i++) {
+    const u = (i * 7919) % 3000 / 3000, v = (i * 104729) % 3001 / 3001;
+    many.push({ id: i + 1, kind: i % 3 ? 'maze' : 'obstacle', density: 0.02 + 0.3 * u, clutter: 0.5 * v, structure: v, pairs_total: 10, pairs_succeeded: i % 11 });
+  }
+  const f = ecsScatterFigure(many, { binAbove: 1000 });
+  assert.equal(f.binned, true);
+  assert.ok(f.data.every((t) => t.type === 'scatter'));
+  assert.equal(mapCount(f), 3000);
+  assert.ok(pointCount(f) <= 2 * 24 * 12 && pointCount(f) < 3000);
+  const sizes = f.data.flatMap((t) => t.marker.size);
+  assert.ok(Math.max(...sizes) <= 14 && Math.min(...sizes) >= 4);
+  // A click on a cell opens a map of that cell and kind.
+  const cell = f.data[0].customdata[0];
+  const map = many.find((m) => m.id === clickedMapId({ points: [{ customdata: cell }] }));
+  assert.equal(map.kind, f.data[0].name);
+  const byPairs = ecsScatterFigure(many, { binAbove: 1000, colourBy: 'pairs' });
+  assert.equal(byPairs.data.length, 1);
+  assert.equal(mapCount(byPairs), 3000);
+  assert.equal(ecsScatterFigure(many, { binAbove: 1000, view: '3d' }).binned, false); // 3-D: every map
 });
 
 test('speed and thrust against time', () => {

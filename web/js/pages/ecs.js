@@ -8,7 +8,7 @@ import { h, replaceChildren } from '../dom.js';
 import { getEcs, isUnauthorized, listExperiments } from '../api.js';
 import { unauthorizedNotice } from '../token-control.js';
 import { formatHash, mapLink, withParams } from '../state.js';
-import { clickedMapId, colourOptions, ecsScatterFigure, pointCount } from '../plots/ecs-scatter.js';
+import { clickedMapId, colourOptions, ecsScatterFigure, mapCount, pointCount } from '../plots/ecs-scatter.js';
 import { purge, react } from '../plotly.js';
 import { markDrawn } from '../perf.js';
 import { successEcsSection } from './success-ecs-section.js';
@@ -72,8 +72,11 @@ export function mount(root, initialView) {
         maps = (await getEcs({ experimentId: view.params.experiment ?? undefined })).maps;
       }
       const figure = ecsScatterFigure(maps, { colourBy: view.params.colour, view: view.params.view });
-      countEl.textContent = `— ${maps.length} maps`;
-      plotEl.dataset.points = String(pointCount(figure));
+      const points = pointCount(figure);
+      countEl.textContent = `— ${maps.length} maps${figure.binned ? ` (in ${points} cells of the density × clutter grid)` : ''}`;
+      plotEl.dataset.points = String(points);
+      plotEl.dataset.maps = String(mapCount(figure));
+      plotEl.dataset.binned = figure.binned ? '1' : '0';
       await react(plotEl, figure);
       if (!drawnOnce) {
         drawnOnce = true;

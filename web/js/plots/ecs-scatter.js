@@ -2,59 +2,82 @@
 // by how many planner pairs succeeded on it, or by structure; or a 3-D scatter with structure
 // as the third axis. Pure: maps (GET /api/ecs) -> {data, layout}.
 //
-// SVG or WebGL: scattergl draws any number of points in one WebGL pass but pays a fixed start-up
-// (context, shaders) that costs more than SVG's per-point DOM below several thousand points
-// where WebGL is emulated in software (measured in docs/web.md: 2,000 points, scattergl ~2x the
-// time of scatter under SwiftShader). So SVG up to glThreshold points, scattergl above.
+// Always SVG in 2-D: up to `binAbove` maps one marker per map; above, the maps are binned on a
+// grid (plots/ecs-bins.js, where the reason is measured), one marker per occupied cell sized by
+// its number of maps. The 3-D view is WebGL (scatter3d) by nature, one point per map.
 import { kindColour } from './palette.js';
+import { binMaps, ecsGrid } from './ecs-bins.js';
 
 export const colourOptions = ['kind', 'pairs', 'structure'];
 export const viewOptions = ['2d', '3d'];
-export const glThreshold = 5000;
+// SVG draws 5,000 markers in about 0.5 s of renderer CPU on this machine: one marker per map up
+// to that, cells above.
+export const binAbove = 5000;
 
 const hover =
   'map %{customdata[0]} (%{customdata[1]})<br>density %{customdata[2]:.4f}<br>clutter %{customdata[3]:.4f}' +
   '<br>structure %{customdata[4]:.4f}<br>pairs succeeded %{customdata[5]} / %{customdata[6]}<extra></extra>';
+const binnedHover =
+  '%{customdata[7]} maps (%{customdata[1]}) around<br>density %{customdata[2]:.4f}, clutter %{customdata[3]:.4f}' +
+  '<br>mean structure %{customdata[4]:.4f}<br>mean pairs succeeded %{customdata[5]:.2f} / %{customdata[6]:.2f}' +
+  '<br>click: map %{customdata[0]}<extra></extra>';
 
-function columns(maps, is3d) {
+// Marker columns of maps, or of cells (binMaps: the same fields plus `count`).
+function columns(points, is3d) {
   const c = { x: [], y: [], customdata: [] };
   if (is3d) c.z = [];
-  for (const m of maps) {
+  for (const m of points) {
     c.x.push(m.density);
     c.y.push(m.clutter);
     if (is3d) c.z.push(m.structure);
-    c.customdata.push([m.id, m.kind, m.density, m.clutter, m.structure, m.pairs_succeeded ?? 0, m.pairs_total ?? 0]);
+    const row = [m.id, m.kind, m.density, m.clutter, m.structure, m.pairs_succeeded ?? 0, m.pairs_total ?? 0];
+    if (m.count !== undefined) row.push(m.count);
+    c.customdata.push(row);
   }
   return c;
 }
 
-export function ecsScatterFigure(maps, { colourBy = 'kind', view = '2d', webglAbove = glThreshold } = {}) {
+export function ecsScatterFigure(maps, { colourBy = 'kind', view = '2d', binAbove: limit = binAbove } = {}) {
   const is3d = view === '3d';
-  const type = is3d ? 'scatter3d' : maps.length > webglAbove ? 'scattergl' : 'scatter';
-  const size = is3d ? 3 : 7;
-  const base = { type, mode: 'markers', hovertemplate: hover };
-  let data;
+  const binned = !is3d && maps.length > limit;
+  const grid = binned ? ecsGrid(maps) : null;
+  const points = (subset) => (binned ? binMaps(subset, grid) : subset);
+  let maxCount = 1;
+  const sized = (cells) => {
+    for (const c of cells) maxCount = Math.max(maxCount, c.count ?? 1);
+    return cells;
+  };
+  const base = { type: is3d ? 'scatter3d' : 'scatter', mode: 'markers', hovertemplate: binned ? binnedHover : hover };
+  let groups;
   if (colourBy === 'kind') {
     const kinds = [...new Set(maps.map((m) => m.kind))];
-    data = kinds.map((kind, i) => ({
+    groups = kinds.map((kind, i) => ({ kind, i, points: sized(points(maps.filter((m) => m.kind === kind))) }));
+  } else {
+    groups = [{ points: sized(points(maps)) }];
+  }
+  const size = (cells) => (binned ? cells.map((c) => 4 + 10 * Math.sqrt(c.count / maxCount)) : is3d ? 3 : 7);
+  let data;
+  if (colourBy === 'kind') {
+    data = groups.map(({ kind, i, points: p }) => ({
       ...base,
-      ...columns(maps.filter((m) => m.kind === kind), is3d),
+      ...columns(p, is3d),
       name: kind,
-      marker: { size, color: kindColour(kind, i), opacity: 0.8 },
+      marker: { size: size(p), color: kindColour(kind, i), opacity: 0.8 },
     }));
   } else {
     const byPairs = colourBy === 'pairs';
+    const p = groups[0].points;
     const maxPairs = Math.max(1, ...maps.map((m) => m.pairs_total ?? 0));
     data = [
       {
         ...base,
-        ...columns(maps, is3d),
+        ...columns(p, is3d),
         name: 'maps',
         showlegend: false,
         marker: {
-          size,
+          size: size(p),
           opacity: 0.85,
-          color: maps.map((m) => (byPairs ? m.pairs_succeeded ?? 0 : m.structure)),
+          color: p.map((m) => (byPairs ? m.pairs_succeeded ?? 0 : m.structure)),
           colorscale: 'Viridis',
           cmin: 0,
           cmax: byPairs ? maxPairs : undefined,
@@ -81,11 +104,15 @@ export function ecsScatterFigure(maps, { colourBy = 'kind', view = '2d', webglAb
     layout.xaxis = axes.x;
     layout.yaxis = axes.y;
   }
-  return { data, layout };
+  return { data, layout, binned };
 }
 
-// Total points in a figure (the browser test: one point per map).
+// Total markers in a figure (the browser test: one per map unless binned).
 export const pointCount = (figure) => figure.data.reduce((n, t) => n + (t.x?.length ?? 0), 0);
 
-// Map id of a clicked point (Plotly's plotly_click event data).
+// Maps a figure stands for: its markers, or the cells' counts when binned.
+export const mapCount = (figure) =>
+  figure.data.reduce((n, t) => n + (t.customdata ?? []).reduce((k, row) => k + (row[7] ?? 1), 0), 0);
+
+// Map id of a clicked point (Plotly's plotly_click event data): the map, or a cell's smallest id.
 export const clickedMapId = (event) => event?.points?.[0]?.customdata?.[0] ?? null;
