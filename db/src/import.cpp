@@ -6,13 +6,16 @@
 #include "mpbench/db/compress.hpp"
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/maps.hpp"
+#include "mpbench/db/trial_schema.hpp"
 #include "mpbench/experiment/jsonl.hpp"
 #include "mpbench/map/environment.hpp"
 
 namespace mpb::db {
 
-ResultImporter::ResultImporter(Connection& c, std::string default_name)
-    : c_(c), default_name_(std::move(default_name)), inserter_(c) {}
+ResultImporter::ResultImporter(Connection& c, std::string default_name, bool bulk)
+    : c_(c), default_name_(std::move(default_name)), bulk_(bulk), inserter_(c) {
+  if (bulk_) drop_trial_indexes(c_);
+}
 
 int64_t ResultImporter::experiment_for(const std::string& name) {
   if (auto it = experiments_.find(name); it != experiments_.end()) return it->second;
@@ -91,12 +94,27 @@ std::optional<int64_t> ResultImporter::add(const TrialRecord& r, const nlohmann:
 }
 
 ImportCounts ResultImporter::finish() {
+  if (bulk_) {
+    for (const auto& [id, n] : added_per_experiment_) {  // what the trigger would have counted
+      Statement st(c_, "UPDATE experiments SET trial_count = trial_count + ? WHERE id = ?");
+      st.bind_all(n, id).run();
+    }
+    ensure_trial_schema(c_);
+    bulk_ = false;
+  }
   for (const auto& [id, n] : added_per_experiment_) {
     auto e = get_experiment(c_, id);
     if (e && e->total_trials < e->done_trials) set_total_trials(c_, id, e->done_trials);
   }
   added_per_experiment_.clear();
   return counts_;
+}
+
+bool worth_bulk_loading(Connection& c, int64_t incoming) {
+  // The largest trial id bounds the rows stored (ids are never reused), read in O(1).
+  Statement st(c, "SELECT COALESCE(MAX(seq), 0) FROM sqlite_sequence WHERE name = 'trials'");
+  st.step();
+  return incoming > 0 && incoming >= st.int64(0);
 }
 
 Result<ImportCounts> import_lines(Connection& c, const std::vector<nlohmann::json>& lines,

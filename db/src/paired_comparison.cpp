@@ -39,13 +39,21 @@ std::string problem_key(const std::string& uid, int64_t problem) {
 nlohmann::json paired_comparison(Connection& c, int64_t experiment_id, const PairedQuery& q) {
   const PlotMetric* metric = find_plot_metric(q.metric);
   if (!metric) throw std::invalid_argument("unknown plot metric " + q.metric);
-  // The map kinds listed first, so the search runs on the index trials(experiment_id, map_kind,
-  // frontend, backend): the pair's trials only, not every trial of the experiment. `+id` keeps
-  // the planner from walking the (experiment_id, id) index instead to save the sort.
-  Statement st(c, "SELECT id, map_id, map_uid, problem_index, success, " + metric->sql +
-                      " FROM trials WHERE experiment_id = ?1 AND map_kind IN (SELECT DISTINCT "
-                      "map_kind FROM trials WHERE experiment_id = ?1 AND (?4 = '' OR map_kind = "
-                      "?4)) AND frontend = ?2 AND backend = ?3 ORDER BY +id");
+  // The map kinds listed first, so the search runs on the covering index trials_summary
+  // (experiment_id, map_kind, frontend, backend, ..., map_id, problem_index, map_uid): the pair's
+  // index entries only, never the table's rows nor the other pairs' entries. The kinds come from
+  // a walk of that index's second column (one seek per kind; a DISTINCT would read every entry
+  // of the experiment). `+id` keeps the planner from walking the (experiment_id, id) index
+  // instead to save the sort.
+  Statement st(c,
+               "WITH RECURSIVE kinds(kind) AS (SELECT MIN(map_kind) FROM trials WHERE "
+               "experiment_id = ?1 UNION ALL SELECT (SELECT MIN(map_kind) FROM trials WHERE "
+               "experiment_id = ?1 AND map_kind > kinds.kind) FROM kinds WHERE kinds.kind IS NOT "
+               "NULL) SELECT id, map_id, map_uid, problem_index, success, " +
+                   metric->sql +
+                   " FROM trials WHERE experiment_id = ?1 AND map_kind IN (SELECT kind FROM kinds "
+                   "WHERE kind IS NOT NULL AND (?4 = '' OR kind = ?4)) AND frontend = ?2 AND "
+                   "backend = ?3 ORDER BY +id");
   auto read = [&](const PlannerPair& p, auto&& each) {
     st.reset();
     st.bind(1, experiment_id).bind(2, p.frontend).bind(3, p.backend).bind(4, q.map_kind);

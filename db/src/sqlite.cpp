@@ -131,6 +131,11 @@ std::string Statement::text(int col) const {
   return std::string(reinterpret_cast<const char*>(p),
                      static_cast<size_t>(sqlite3_column_bytes(st_, col)));
 }
+std::string_view Statement::text_view(int col) const {
+  const auto* p = sqlite3_column_text(st_, col);
+  if (!p) return {};
+  return {reinterpret_cast<const char*>(p), static_cast<size_t>(sqlite3_column_bytes(st_, col))};
+}
 std::string Statement::blob(int col) const {
   const void* p = sqlite3_column_blob(st_, col);
   if (!p) return {};

@@ -24,11 +24,12 @@ const std::vector<std::pair<std::string, std::string>>& trial_indexes() {
       // Keyset pages and the per-experiment version: WHERE experiment_id = ? AND id > ?.
       {"trials_experiment", "trials(experiment_id, id)"},
       // Tables I and II: GROUP BY map_kind, frontend, backend of one experiment (and the
-      // trials filters on those columns).
+      // trials filters on those columns). Its tail covers the plots' reads of one pair: the
+      // paired comparison's problem identity and every plot metric (paired_comparison.cpp).
       {"trials_summary",
        "trials(experiment_id, map_kind, frontend, backend, success, frontend_success, "
        "frontend_ms, corridor_ms, backend_ms" +
-           mean_columns() + ")"},
+           mean_columns() + ", frontend_roundtrip_ms, map_id, problem_index, map_uid)"},
       // Failures: the unsuccessful trials of one experiment by stage and reason.
       {"trials_failures",
        "trials(experiment_id, success, failure_stage, failure_reason, frontend, backend)"},
@@ -123,14 +124,23 @@ void ensure_trial_schema(Connection& c) {
   for (const char* gone : {"trials_filter", "trials_map"})  // covered by the indexes below
     c.exec(std::string("DROP INDEX IF EXISTS ") + gone);
   for (const auto& [name, on] : trial_indexes()) {
-    // An index whose definition changed (a `mean` field added) is rebuilt.
-    Statement st(c, "SELECT sql FROM sqlite_master WHERE type = 'index' AND name = ?");
-    st.bind(1, name);
+    // An index whose definition changed (a `mean` field added) is rebuilt. The read of its
+    // definition is finished first: SQLite refuses to drop an index while a statement reads
+    // the schema ("database table is locked").
     const std::string wanted = "CREATE INDEX " + name + " ON " + on;
-    if (st.step() && st.text(0) == wanted) continue;
+    {
+      Statement st(c, "SELECT sql FROM sqlite_master WHERE type = 'index' AND name = ?");
+      st.bind(1, name);
+      if (st.step() && st.text(0) == wanted) continue;
+    }
     c.exec("DROP INDEX IF EXISTS " + name);
     c.exec(wanted);
   }
+}
+
+void drop_trial_indexes(Connection& c) {
+  c.exec("DROP TRIGGER IF EXISTS trials_count");
+  for (const auto& index : trial_indexes()) c.exec("DROP INDEX IF EXISTS " + index.first);
 }
 
 void rebuild_trials_from_lines(Connection& c) {

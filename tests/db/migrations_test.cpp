@@ -114,6 +114,28 @@ TEST(Migrations, MissingRecordColumnsAreAddedOnOpen) {
   });
 }
 
+// An index of an older build (fewer columns) is rebuilt to this build's definition on open.
+TEST(Migrations, AnIndexWithAnOlderDefinitionIsRebuiltOnOpen) {
+  TempDir dir;
+  auto definition = [](Connection& c) {
+    Statement st(c, "SELECT sql FROM sqlite_master WHERE name = 'trials_summary'");
+    return st.step() ? st.text(0) : std::string();
+  };
+  std::string wanted;
+  {
+    Database db(dir.file("a.db"));
+    wanted = db.read(definition);
+  }
+  {
+    Connection c(dir.file("a.db"));
+    c.exec("DROP INDEX trials_summary");
+    c.exec("CREATE INDEX trials_summary ON trials(experiment_id, map_kind)");
+  }
+  Database db(dir.file("a.db"));
+  EXPECT_EQ(db.read(definition), wanted);
+  EXPECT_NE(wanted.find("map_uid"), std::string::npos) << wanted;
+}
+
 TEST(Migrations, RefusesANewerSchema) {
   TempDir dir;
   {

@@ -12,6 +12,7 @@
 #include "db/temp_dir.hpp"
 #include "mpbench/db/database.hpp"
 #include "mpbench/db/experiments.hpp"
+#include "mpbench/db/import.hpp"
 #include "mpbench/db/maps.hpp"
 #include "mpbench/db/trials.hpp"
 
@@ -172,6 +173,11 @@ TEST_F(SummaryTest, FiltersNarrowToTheSameTrialsAsTheReference) {
   EXPECT_TRUE(same(sql(pair), reference_summary(where([](auto& r) {
                      return r.frontend == "jps" && r.backend == "altro";
                    }))));
+  TrialFilter failed;  // a filter the summary's index does not lead with
+  failed.success = false;
+  failed.frontend = "mpl";
+  EXPECT_TRUE(same(sql(failed), reference_summary(where(
+                                    [](auto& r) { return !r.success && r.frontend == "mpl"; }))));
   TrialFilter one_map;
   one_map.map_id = map_ids_.at("map-4");
   EXPECT_TRUE(
@@ -180,6 +186,49 @@ TEST_F(SummaryTest, FiltersNarrowToTheSameTrialsAsTheReference) {
 
 TEST_F(SummaryTest, ResultRecordsWithoutADatabaseGiveTheSameSummary) {
   EXPECT_TRUE(same(summarize_records(records_), reference_summary(records_)));
+}
+
+// A bulk import (indexes and the trial-count trigger dropped, built once at the end) leaves the
+// same database as trial-by-trial inserts: the same summary, counts, index definitions and
+// trigger, so later imports and inserts go on as usual.
+TEST_F(SummaryTest, BulkImportLeavesTheSameDatabaseAsInsertsOneByOne) {
+  auto schema = [](Connection& c) {
+    std::vector<std::string> out;
+    Statement st(c,
+                 "SELECT type || ' ' || name || ' ' || COALESCE(sql, '') FROM sqlite_master "
+                 "WHERE tbl_name = 'trials' ORDER BY name");
+    while (st.step()) out.push_back(st.text(0));
+    return out;
+  };
+  auto trial_count = [](Connection& c) {
+    Statement st(c, "SELECT trial_count FROM experiments WHERE name = 'random'");
+    return st.step() ? st.int64(0) : -1;
+  };
+  Database bulk(dir_.file("bulk.db"));
+  const auto before = bulk.read(schema);
+  const auto first = records_.size() / 2;
+  ImportCounts n = bulk.write([&](Connection& c) {
+    EXPECT_TRUE(worth_bulk_loading(c, 1));  // an empty table
+    ResultImporter importer(c, "random", /*bulk=*/true);
+    for (size_t i = 0; i < first; ++i) importer.add(records_[i]);
+    importer.add(records_[0]);  // a duplicate is still found without the other indexes
+    return importer.finish();
+  });
+  EXPECT_EQ(n.added, static_cast<int64_t>(first));
+  EXPECT_EQ(n.duplicates, 1);
+  EXPECT_EQ(bulk.read(schema), before);
+  EXPECT_EQ(bulk.read(trial_count), static_cast<int64_t>(first));
+  // The rest one by one: the trigger counts again, and the summary is the reference's.
+  bulk.write([&](Connection& c) {
+    EXPECT_FALSE(worth_bulk_loading(c, static_cast<int64_t>(first) - 1));
+    ResultImporter importer(c, "random");
+    for (size_t i = first; i < records_.size(); ++i) importer.add(records_[i]);
+    importer.finish();
+  });
+  EXPECT_EQ(bulk.read(trial_count), static_cast<int64_t>(records_.size()));
+  const int64_t id = bulk.read([](Connection& c) { return *find_experiment_id(c, "random"); });
+  EXPECT_TRUE(same(bulk.read([&](Connection& c) { return experiment_summary(c, id); }),
+                   reference_summary(records_)));
 }
 
 TEST(Summary, EmptyExperimentHasEmptyTables) {

@@ -35,7 +35,10 @@ MPB_COMMAND(import, "load results.jsonl into a database: FILE... --db DB [--name
       n = db.write([&](mpb::db::Connection& c) {
         // One transaction per file: a large page cache keeps SQLite from spilling it early.
         c.exec("PRAGMA cache_size=-262144");
-        mpb::db::ResultImporter importer(c, fallback);
+        // A result line is 2-3 kB: a file of more lines than the database holds trials is
+        // loaded with the indexes built once at the end.
+        const auto lines = static_cast<int64_t>(std::filesystem::file_size(file) / 2048);
+        mpb::db::ResultImporter importer(c, fallback, mpb::db::worth_bulk_loading(c, lines));
         auto read = mpb::for_each_trial_line(file, [&](mpb::TrialLine&& line) -> mpb::Status {
           auto added = importer.add(line);
           if (!added) return added.error();

@@ -27,13 +27,17 @@ struct ImportCounts {
 // absent; its map (by map_uid) is created from the record's map fields and ECS when absent.
 class ResultImporter {
  public:
-  ResultImporter(Connection& c, std::string default_name);
+  // `bulk`: many more trials than the table holds are coming; the trial indexes are built once
+  // in finish() instead of updated per trial (drop_trial_indexes), so finish() must run before
+  // the transaction commits.
+  ResultImporter(Connection& c, std::string default_name, bool bulk = false);
   // The new trial's id, or nullopt for a trial already present. `artifacts` (artifacts_to_json's
   // shape; null for none) are stored with a new trial.
   std::optional<int64_t> add(const TrialRecord& r, const nlohmann::json& artifacts = nullptr);
   // A line as read from a result file, its artifacts unpacked; an error for malformed artifacts.
   Result<std::optional<int64_t>> add(const TrialLine& line);
-  // Sets each touched experiment's total to what it holds (a shard's spec is not known).
+  // Sets each touched experiment's total to what it holds (a shard's spec is not known); after a
+  // bulk load, builds the indexes.
   ImportCounts finish();
 
  private:
@@ -41,11 +45,16 @@ class ResultImporter {
   std::optional<int64_t> map_for(const TrialRecord& r);
   Connection& c_;
   std::string default_name_;
+  bool bulk_;
   TrialInserter inserter_;
   ImportCounts counts_;
   std::map<std::string, int64_t> experiments_, maps_;
   std::map<int64_t, int64_t> added_per_experiment_;
 };
+
+// Whether loading about `incoming` trials is faster with the indexes built at the end: when they
+// are at least as many as the trials already stored.
+bool worth_bulk_loading(Connection& c, int64_t incoming);
 
 // Every line through a ResultImporter; a line that is not a trial record is an error naming its
 // number (and nothing of the batch should be committed: run inside one transaction).

@@ -84,6 +84,8 @@ class Statement {
   std::optional<double> opt_real(int col) const;
   std::optional<int64_t> opt_int64(int col) const;
   std::string text(int col) const;
+  // The text without a copy: valid until the next step, reset or column call on `col`.
+  std::string_view text_view(int col) const;
   std::string blob(int col) const;
   std::string column_name(int col) const;
   int column_type(int col) const;  // SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, ...

@@ -26,6 +26,13 @@ std::string create_trials_sql(const std::string& table = "trials");
 // run after the migrations every time a database is opened.
 void ensure_trial_schema(Connection& c);
 
+// For a bulk load into the trials table (an import of more trials than it holds), inside the
+// load's transaction: drops the secondary indexes and the trial-count trigger, so each row is
+// one B-tree insert (the table's) plus the identity key's instead of six; ensure_trial_schema()
+// at the end builds each index once, by a sort. The caller then adds the loaded trials to
+// experiments.trial_count itself. The identity key stays: it makes the load idempotent.
+void drop_trial_indexes(Connection& c);
+
 // Migration 2: the version-1 table (34 columns and the line as JSON text) rebuilt as the
 // generated table, every value read from the stored line (json_extract), objects interned.
 // Needs foreign keys off (migrate() does that): the trials table is dropped and replaced.

@@ -61,6 +61,9 @@ std::optional<int64_t> insert_trial(Connection& c, int64_t experiment_id,
 
 std::optional<StoredTrial> get_trial(Connection& c, int64_t trial_id);
 // A page in id order: `after` for keyset pages (any depth in O(log n)), `offset` for the rest.
+// An offset skips that many index entries one by one (0.1 s CPU at 1,000,000), so the API takes
+// offsets up to kMaxTrialOffset and sends deeper pages to `after`.
+constexpr int64_t kMaxTrialOffset = 10000;
 std::vector<StoredTrial> list_trials(Connection& c, int64_t experiment_id, const TrialFilter& f);
 int64_t count_trials_matching(Connection& c, int64_t experiment_id, const TrialFilter& f);
 
