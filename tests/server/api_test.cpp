@@ -87,6 +87,23 @@ TEST_F(ApiTest, TrialsFilterByMapIdReturnsExactlyThatMapsTrials) {
   }
 }
 
+// An offset skips index entries one by one: up to 10,000 it pages, deeper it is refused with a
+// message that names the keyset parameter instead.
+TEST_F(ApiTest, TrialOffsetsPageUpToTheCapAndDeeperOnesPointToAfter) {
+  auto c = server_->client();
+  const std::string base = "/api/experiments/" + std::to_string(id_) + "/trials?limit=1&offset=";
+  const json second = testing_support::body_json(c.Get((base + "1").c_str()));
+  ASSERT_EQ(second["trials"].size(), 1u);
+  EXPECT_EQ(second["trials"][0]["id"], trials_.at(1)["id"]);
+  const json beyond = testing_support::body_json(c.Get((base + "10000").c_str()));
+  EXPECT_TRUE(beyond["trials"].empty());
+  EXPECT_EQ(beyond["total"], trials_.size());
+  auto deep = c.Get((base + "10001").c_str());
+  ASSERT_TRUE(deep);
+  EXPECT_EQ(deep->status, 400);
+  EXPECT_NE(deep->body.find("after="), std::string::npos) << deep->body;
+}
+
 TEST_F(ApiTest, SummaryEqualsNumbersRecomputedFromTrials) {
   auto c = server_->client();
   auto s = testing_support::body_json(

@@ -47,6 +47,10 @@ std::string query_str(const httplib::Request& req, const std::string& name);
 // A finite number, or `fallback` when absent; 400 naming the parameter otherwise.
 double query_number(const httplib::Request& req, const std::string& name, double fallback);
 
+// An experiment's results version (db::experiment_results_version) for the caches of its
+// aggregates, in one database read; 404 when there is no such experiment.
+std::string experiment_version(App& app, int64_t id);
+
 // GET /api/health's body: counters only, cheap enough for the poller thread.
 std::string health_body(App& app);
 

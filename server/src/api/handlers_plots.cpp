@@ -17,18 +17,6 @@ std::string dump(const nlohmann::json& j) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-// The experiment's results version, or 404 when there is no such experiment.
-std::string version_of(App& app, int64_t id) {
-  std::string version;
-  const bool found = app.db.read([&](db::Connection& c) {
-    if (!db::experiment_exists(c, id)) return false;
-    version = db::experiment_results_version(c, id);
-    return true;
-  });
-  if (!found) throw ApiError(ErrorCode::not_found, "no experiment " + std::to_string(id));
-  return version;
-}
-
 // The experiment page's filters: map kind, front-end, back-end.
 db::TrialFilter plot_filter(const httplib::Request& req) {
   db::TrialFilter f;
@@ -69,7 +57,7 @@ db::PlannerPair pair_param(const httplib::Request& req, const char* name) {
 template <typename Compute>
 void send_aggregate(App& app, int64_t id, const std::string& key, httplib::Response& res,
                     Compute&& compute) {
-  const std::string version = version_of(app, id);
+  const std::string version = experiment_version(app, id);
   const std::string body = app.cache.get(key, version, [&] {
     nlohmann::json out = app.db.read([&](db::Connection& c) { return compute(c); });
     out["experiment_id"] = id;

@@ -43,6 +43,12 @@ db::TrialFilter filter_of(const httplib::Request& req) {
   f.after = query_int(req, "after", 0, 0, INT64_MAX);
   f.limit = query_int(req, "limit", 100, 1, 10000);
   f.offset = query_int(req, "offset", 0, 0, INT64_MAX);
+  if (f.offset > db::kMaxTrialOffset)
+    throw ApiError(ErrorCode::bad_request,
+                   "offset " + std::to_string(f.offset) + " is deeper than " +
+                       std::to_string(db::kMaxTrialOffset) +
+                       ": page with after=<the last trial id of the previous page> instead "
+                       "(the same cost at any depth)");
   return f;
 }
 
@@ -69,13 +75,22 @@ std::string filter_key(const db::TrialFilter& f) {
 
 }  // namespace
 
+std::string experiment_version(App& app, int64_t id) {
+  std::string version;
+  const bool found = app.db.read([&](db::Connection& c) {
+    if (!db::experiment_exists(c, id)) return false;
+    version = db::experiment_results_version(c, id);
+    return true;
+  });
+  if (!found) throw ApiError(ErrorCode::not_found, "no experiment " + std::to_string(id));
+  return version;
+}
+
 void list_trials(App& app, const httplib::Request& req, httplib::Response& res) {
   const int64_t id = path_id(req);
-  require_experiment(app, id);
+  const std::string version = experiment_version(app, id);  // 404 before any 400
   const auto f = filter_of(req);
   nlohmann::json trials = nlohmann::json::array();
-  const std::string version =
-      app.db.read([&](db::Connection& c) { return db::experiment_results_version(c, id); });
   app.db.read([&](db::Connection& c) {
     for (const auto& t : db::list_trials(c, id, f)) trials.push_back(db::to_api_json(t));
   });
@@ -92,10 +107,9 @@ void list_trials(App& app, const httplib::Request& req, httplib::Response& res) 
 
 void get_summary(App& app, const httplib::Request& req, httplib::Response& res) {
   const int64_t id = path_id(req);
-  require_experiment(app, id);
+  // The warm path: one database read (existence and version), then the cache.
+  const std::string version = experiment_version(app, id);
   auto f = filter_of(req);
-  const std::string version =
-      app.db.read([&](db::Connection& c) { return db::experiment_results_version(c, id); });
   std::string body =
       app.cache.get("summary:" + std::to_string(id) + ":" + filter_key(f), version, [&] {
         auto summary =
@@ -109,18 +123,17 @@ void get_summary(App& app, const httplib::Request& req, httplib::Response& res) 
 // The summary beside the paper's Tables I and II (paper_comparison.hpp), same filters.
 void get_paper_comparison(App& app, const httplib::Request& req, httplib::Response& res) {
   const int64_t id = path_id(req);
-  require_experiment(app, id);
+  const std::string version = experiment_version(app, id);
   auto f = filter_of(req);
   f.after = 0;
-  const std::string version =
-      app.db.read([&](db::Connection& c) { return db::experiment_results_version(c, id); });
-  std::string body = app.cache.get("paper:" + std::to_string(id) + ":" + filter_key(f), version, [&] {
-    const auto summary =
-        app.db.read([&](db::Connection& c) { return db::experiment_summary(c, id, f); });
-    auto comparison = to_json(compare_with_paper(summary));
-    comparison["experiment_id"] = id;
-    return comparison.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  });
+  std::string body =
+      app.cache.get("paper:" + std::to_string(id) + ":" + filter_key(f), version, [&] {
+        const auto summary =
+            app.db.read([&](db::Connection& c) { return db::experiment_summary(c, id, f); });
+        auto comparison = to_json(compare_with_paper(summary));
+        comparison["experiment_id"] = id;
+        return comparison.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+      });
   send_versioned(req, res, version, std::move(body));
 }
 

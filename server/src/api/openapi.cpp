@@ -41,7 +41,7 @@ nlohmann::json query_params(const std::string& method, const std::string& path) 
       out.push_back(q("map_id", "integer", "only trials on this map"));
       out.push_back(q("after", "integer", "only trials with a larger id"));
       out.push_back(q("limit", "integer", "page size, 1-10000 (100)"));
-      out.push_back(q("offset", "integer", "rows to skip"));
+      out.push_back(q("offset", "integer", "rows to skip, 0-10000 (deeper: after=)"));
     }
   } else if (path == "/api/experiments/{id}/distributions" ||
              path == "/api/experiments/{id}/success-by-ecs") {

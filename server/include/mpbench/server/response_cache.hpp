@@ -3,11 +3,14 @@
 // experiment's largest trial id, say) is unchanged. The fingerprint is read from the database
 // on every request, so writes by other processes (an `mpbench import`) invalidate entries too.
 // Misses are computed once: concurrent requests for the same key and version wait for the first
-// one's answer (single flight) rather than all recomputing it.
+// one's answer (single flight) rather than all recomputing it. Hits take a shared lock and copy
+// the body after releasing it, so readers of a warm cache never wait for each other.
 #include <functional>
 #include <future>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <shared_mutex>
 #include <string>
 
 namespace mpb::server {
@@ -22,12 +25,15 @@ class ResponseCache {
   void clear();
 
  private:
+  std::shared_ptr<const std::string> find(const std::string& key, const std::string& version);
   struct Entry {
-    std::string version, body;
+    std::string version;
+    std::shared_ptr<const std::string> body;
   };
   size_t max_entries_;
-  std::mutex mutex_;
+  std::shared_mutex entries_mutex_;
   std::map<std::string, Entry> entries_;
+  std::mutex flight_mutex_;
   std::map<std::string, std::shared_future<std::string>> in_flight_;  // key + version
 };
 
