@@ -2,8 +2,6 @@
 // One task worker process as the job queue sees it (docs/server.md, "Task workers"): started on
 // first use, sent one task at a time, restarted after it dies. run() waits for the answer under
 // a wall-clock limit; kill() (from another thread: cancel, shutdown) ends the task at once.
-#include <sys/types.h>
-
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -13,6 +11,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "mpbench/core/child_process.hpp"
 
 namespace mpb::server {
 
@@ -62,17 +62,12 @@ class TaskProcess {
   void stop_running();
 
   std::vector<std::string> argv_;
-  mutable std::mutex mutex_;  // pid_, aborted_, running_ (kill() comes from other threads)
-  pid_t pid_ = -1;
+  ChildProcess child_;
+  mutable std::mutex mutex_;  // aborted_, running_ (kill() comes from other threads)
   bool aborted_ = false;
-  bool running_ = false;
+  bool running_ = false;  // while set, the child is not reaped: kill() may signal its pid
   std::atomic<bool> planning_{false};
-  int to_child_ = -1;
-  int from_child_ = -1;
   std::set<int64_t> known_;
 };
-
-// "SIGSEGV (Segmentation fault)".
-std::string describe_signal(int sig);
 
 }  // namespace mpb::server
