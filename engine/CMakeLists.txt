@@ -13,8 +13,9 @@ mpbench_area(mpbench_frontend DIRS src/frontend DEPS mpbench_map Threads::Thread
              PRIVATE_DEPS mpbench_ompl)
 
 # Corridors, the common trajectory type, quadrotor dynamics and the back-ends.
+# External back-ends share the external front-ends' planners file and transport (mpbench_frontend).
 mpbench_area(mpbench_backend DIRS src/corridor src/trajectory src/dynamics src/backend
-             DEPS mpbench_map PRIVATE_DEPS mpbench_lbfgspp)
+             DEPS mpbench_map mpbench_frontend PRIVATE_DEPS mpbench_lbfgspp)
 
 # Simulator, tracking controller and metrics.
 mpbench_area(mpbench_sim DIRS src/sim DEPS mpbench_backend)

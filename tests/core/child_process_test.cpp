@@ -115,6 +115,22 @@ TEST(ChildProcess, TheChildRunsInItsDirectoryUnderItsName) {
   EXPECT_EQ(line, "planner-name");  // sh -c without operands: $0 is the shell's argv[0]
 }
 
+TEST(ChildProcess, HowAChildThatClosedItsOutputEndedIsSaid) {
+  ChildProcess child;
+  EXPECT_EQ(child.ended_how(0), "not running");
+  std::string why;
+  ASSERT_TRUE(child.start(shell("exit 4"), why)) << why;
+  std::string line;
+  EXPECT_EQ(child.read_line(line, kGenerousMs, 1024), ChildProcess::Read::closed);
+  EXPECT_EQ(child.ended_how(kGenerousMs), "exited with status 4");
+  EXPECT_FALSE(child.running());
+  // One that closes its output but lives on is killed.
+  ASSERT_TRUE(child.start(shell("exec 1>&-; exec sleep 3600"), why)) << why;
+  EXPECT_EQ(child.read_line(line, kGenerousMs, 1024), ChildProcess::Read::closed);
+  EXPECT_EQ(child.ended_how(0), "closed its output and was killed");
+  EXPECT_FALSE(child.running());
+}
+
 TEST(DescribeSignal, NamesTheSignalAndSaysWhatItIs) {
   EXPECT_EQ(describe_signal(SIGSEGV), "SIGSEGV (Segmentation fault)");
 }

@@ -109,9 +109,9 @@ TEST_F(RunnerTest, ASuccessfulTrialFillsEveryField) {
     ++successes;
     for (const auto& f : trial_fields()) {
       if (f.name == "budget_ms") continue;
-      if (f.name == "frontend_roundtrip_ms") {
+      if (f.name == "frontend_roundtrip_ms" || f.name == "backend_roundtrip_ms") {
         EXPECT_TRUE(line[std::string(f.name)].is_null())
-            << "a built-in front-end has no round trip";
+            << "a built-in planner has no round trip";
         continue;
       }
       EXPECT_FALSE(line[std::string(f.name)].is_null()) << f.name << " is null";

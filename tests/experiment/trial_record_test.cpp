@@ -136,7 +136,8 @@ TEST(TrialRecord, TimingFieldsAreTheWallClockMeasurements) {
   const auto& timing = timing_fields();
   EXPECT_EQ(
       std::set<std::string>(timing.begin(), timing.end()),
-      (std::set<std::string>{"frontend_ms", "frontend_roundtrip_ms", "corridor_ms", "backend_ms"}));
+      (std::set<std::string>{"frontend_ms", "frontend_roundtrip_ms", "corridor_ms", "backend_ms",
+                             "backend_roundtrip_ms"}));
 }
 
 // docs/experiments.md lists every field of the record with its unit (the table there is what

@@ -144,8 +144,8 @@ TEST(ExternalPlanner, PlannersFilesAreCheckedKeyByKey) {
   ASSERT_TRUE(parse_planners(json{{"planners", {ok}}}, "/tmp").ok());
   EXPECT_EQ(parse_planners(json{{"planners", {ok}}}, "/base")->front().directory, "/base");
   json j = ok;
-  j["kind"] = "backend";
-  refused(j, "back-ends are not supported");
+  j["kind"] = "backend";  // a back-end has no budget to add grace to (back-ends: timeout_ms)
+  refused(j, "'grace_ms' is for front-ends");
   j = ok;
   j["name"] = "Bad Name";
   refused(j, "'name'");

@@ -16,6 +16,12 @@ std::string_view to_string(BackEndStatus status) {
       return "invalid_input";
     case BackEndStatus::crash:
       return "crash";
+    case BackEndStatus::timeout:
+      return "timeout";
+    case BackEndStatus::protocol_error:
+      return "protocol_error";
+    case BackEndStatus::invalid_trajectory:
+      return "invalid_trajectory";
   }
   return "crash";
 }

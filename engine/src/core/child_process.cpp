@@ -208,6 +208,13 @@ void ChildProcess::stop() {
   }
 }
 
+std::string ChildProcess::ended_how(double timeout_ms) {
+  if (!running()) return "not running";
+  if (auto exit = reap_within(timeout_ms)) return exit->describe();
+  stop();
+  return "closed its output and was killed";
+}
+
 bool ChildProcess::write_line(const std::string& line, double timeout_ms, std::string& why) {
   if (to_child_ < 0) {
     why = "not running";

@@ -310,7 +310,7 @@ Result<ExperimentSpec> parse_experiment_spec(const nlohmann::json& j,
                          spec.problems_per_map))
     return fail(*e);
   if (auto e = r.names("frontends", known_frontend_names(), spec.frontends)) return fail(*e);
-  if (auto e = r.names("backends", backend_names(), spec.backends)) return fail(*e);
+  if (auto e = r.names("backends", known_backend_names(), spec.backends)) return fail(*e);
   if (auto e = check_planner_params(
           j, "frontend_params", spec.frontends,
           [](const std::string& n, const json& p) { return make_frontend(n, p); },

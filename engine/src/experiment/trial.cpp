@@ -341,6 +341,7 @@ std::vector<TrialResult> run_trial(const ExperimentSpec& spec, const MapInstance
     r.backend_success = back.success();
     r.backend_reason = back_reason;
     r.backend_ms = back.time_ms;
+    r.backend_roundtrip_ms = back.roundtrip_ms;
     r.backend_iterations = back.iterations;
     if (std::isfinite(back.cost)) r.backend_cost = back.cost;
     if (std::isfinite(back.max_violation)) r.backend_violation = back.max_violation;

@@ -7,9 +7,8 @@
 #include <mutex>
 #include <regex>
 
-#include "mpbench/frontend/external_process.hpp"
 #include "external_protocol.hpp"
-#include "mpbench/core/stopwatch.hpp"
+#include "mpbench/frontend/external_session.hpp"
 #include "mpbench/frontend/registry.hpp"
 
 namespace mpb {
@@ -17,8 +16,6 @@ namespace {
 
 using json = nlohmann::json;
 
-// An answer line may hold a long path, never more (a planner cannot make us allocate more).
-constexpr size_t kMaxAnswerBytes = 16u << 20;
 constexpr size_t kMaxPlanners = 64;
 
 struct Registered {
@@ -30,14 +27,6 @@ struct Registered {
 Registered& registered() {
   static Registered r;
   return r;
-}
-
-const ExternalPlanner* find_planner(const std::string& name) {
-  auto& r = registered();
-  std::lock_guard lock(r.mutex);
-  for (const auto& p : r.planners)
-    if (p.name == name) return &p;  // never erased once loaded: the pointer stays valid
-  return nullptr;
 }
 
 Result<ParamSpec> parse_param(const json& j, const std::string& where) {
@@ -102,7 +91,8 @@ Result<ExternalPlanner> parse_planner(const json& j, const std::string& base_dir
   for (const auto& [key, value] : j.items())
     if (key != "name" && key != "kind" && key != "command" && key != "directory" &&
         key != "params" && key != "grace_ms" && key != "startup_ms" &&
-        key != "iteration_timeout_ms" && key != "description")
+        key != "iteration_timeout_ms" && key != "timeout_ms" && key != "corridor" &&
+        key != "description")
       return invalid_argument(where + ": unknown key '" + key + "'");
   ExternalPlanner p;
   if (!j.contains("name") || !j["name"].is_string() ||
@@ -112,10 +102,20 @@ Result<ExternalPlanner> parse_planner(const json& j, const std::string& base_dir
                             "starting with a letter");
   p.name = j["name"].get<std::string>();
   where += " (" + p.name + ")";
-  p.kind = j.value("kind", "frontend");
-  if (p.kind == "backend")
-    return invalid_argument(where + ": external back-ends are not supported yet (kind frontend)");
-  if (p.kind != "frontend") return invalid_argument(where + ": 'kind' must be frontend");
+  const json kind = j.value("kind", json("frontend"));
+  if (kind != "frontend" && kind != "backend")
+    return invalid_argument(where + ": 'kind' must be frontend or backend");
+  p.kind = kind.get<std::string>();
+  const bool backend = p.kind == "backend";
+  for (const char* key : {"grace_ms", "iteration_timeout_ms"})
+    if (backend && j.contains(key))
+      return invalid_argument(where + ": '" + key + "' is for front-ends (back-ends: timeout_ms)");
+  for (const char* key : {"timeout_ms", "corridor"})
+    if (!backend && j.contains(key))
+      return invalid_argument(where + ": '" + key + "' is for back-ends");
+  const json corridor = j.value("corridor", json(false));
+  if (!corridor.is_boolean()) return invalid_argument(where + ": 'corridor' must be true or false");
+  p.corridor = corridor.get<bool>();
   const json command = j.value("command", json());
   if (!command.is_array() || command.empty() || command.size() > 256)
     return invalid_argument(where + ": 'command' must be a non-empty list of strings (argv)");
@@ -146,24 +146,14 @@ Result<ExternalPlanner> parse_planner(const json& j, const std::string& base_dir
   auto grace = parse_ms(j, "grace_ms", p.grace_ms, 600000, where);
   auto startup = parse_ms(j, "startup_ms", p.startup_ms, 600000, where);
   auto iteration = parse_ms(j, "iteration_timeout_ms", p.iteration_timeout_ms, 3600000, where);
-  for (auto* r : {&grace, &startup, &iteration})
+  auto timeout = parse_ms(j, "timeout_ms", p.timeout_ms, 3600000, where);
+  for (auto* r : {&grace, &startup, &iteration, &timeout})
     if (!*r) return r->error();
   p.grace_ms = *grace;
   p.startup_ms = *startup;
   p.iteration_timeout_ms = *iteration;
+  p.timeout_ms = *timeout;
   return p;
-}
-
-// The process of planner `name` for this thread: one per worker thread, so start-up is paid once
-// per thread and processes never interleave requests. Killed when the thread ends.
-struct Session {
-  external::LineProcess process;
-  std::string map_id;  // the map the process holds
-  int64_t next_id = 1;
-};
-Session& session_of(const std::string& name) {
-  thread_local std::map<std::string, Session> sessions;
-  return sessions[name];
 }
 
 class ExternalFrontEnd : public FrontEnd {
@@ -173,100 +163,24 @@ class ExternalFrontEnd : public FrontEnd {
 
   FrontEndResult plan(const FrontEndRequest& request) override {
     if (auto failed = check_request(request)) return *failed;
-    Session& s = session_of(planner_.name);
-    return exchange(s, request);
-  }
-
- private:
-  // Fails this problem with `status` and stops the process: the next problem starts a new one.
-  static FrontEndResult broken(Session& s, FrontEndStatus status, std::string why) {
-    s.process.stop();
-    s.map_id.clear();
-    FrontEndResult r;
-    r.status = status;
-    r.reason = std::move(why);
-    return r;
-  }
-  static FrontEndResult died(Session& s, const std::string& when) {
-    return broken(s, FrontEndStatus::crash,
-                  "the planner process " + s.process.ended_how(1000) + " " + when);
-  }
-
-  // Reads one line within `timeout_ms`; a failure result when none came.
-  static std::optional<FrontEndResult> read(Session& s, std::string& line, double timeout_ms,
-                                            const std::string& when) {
-    switch (s.process.read_line(line, timeout_ms, kMaxAnswerBytes)) {
-      case external::LineProcess::Read::line:
-        return std::nullopt;
-      case external::LineProcess::Read::closed:
-        return died(s, when);
-      case external::LineProcess::Read::too_long:
-        return broken(s, FrontEndStatus::protocol_error,
-                      "an answer line is longer than " + std::to_string(kMaxAnswerBytes >> 20) +
-                          " MiB " + when);
-      case external::LineProcess::Read::timeout:
-        break;
-    }
-    char ms[32];
-    std::snprintf(ms, sizeof ms, "%.0f", timeout_ms);
-    return broken(
-        s, FrontEndStatus::timeout,
-        std::string("no answer within ") + ms + " ms " + when + "; the process was killed");
-  }
-
-  std::optional<FrontEndResult> ensure_started(Session& s) const {
-    if (s.process.running()) return std::nullopt;
-    std::string why;
-    if (!s.process.start(planner_.command, planner_.directory, why))
-      return broken(s, FrontEndStatus::crash, why);
-    s.map_id.clear();
-    if (!s.process.write_line(external::hello_message(planner_.name).dump(), planner_.startup_ms,
-                              why))
-      return died(s, "at start (" + why + ")");
-    std::string line;
-    if (auto failed = read(s, line, planner_.startup_ms, "to the hello")) return failed;
-    if (auto bad = external::check_hello(line))
-      return broken(s, FrontEndStatus::protocol_error, *bad);
-    return std::nullopt;
-  }
-
-  std::optional<FrontEndResult> ensure_map(Session& s, const VoxelMap& map) const {
-    external::MapMessage m = external::map_message(map);
-    if (s.map_id == m.map_id) return std::nullopt;
-    std::string why;
-    if (!s.process.write_line(m.message.dump(), planner_.startup_ms, why))
-      return died(s, "while reading the map (" + why + ")");
-    std::string line;
-    if (auto failed = read(s, line, planner_.startup_ms, "to the map")) return failed;
-    if (auto bad = external::check_map_ack(line, m.map_id))
-      return broken(s, FrontEndStatus::protocol_error, *bad);
-    s.map_id = m.map_id;
-    return std::nullopt;
-  }
-
-  FrontEndResult exchange(Session& s, const FrontEndRequest& request) const {
-    if (auto failed = ensure_started(s)) return *failed;
-    if (auto failed = ensure_map(s, *request.map)) return *failed;
-    const int64_t id = s.next_id++;
-    const std::string message = external::plan_message(id, s.map_id, request, params_).dump();
+    external::Session& s = external::session_of(planner_.name);
+    if (auto failed = s.prepare(planner_, *request.map)) return failure(*failed);
+    const int64_t id = s.next_id();
     // A wall-clock budget is enforced: the answer is due within it plus the grace period. An
     // iteration budget has no time, so the planner gets iteration_timeout_ms.
     const double limit_ms = request.budget.iterations ? planner_.iteration_timeout_ms
                                                       : request.budget.time_ms + planner_.grace_ms;
-    const Stopwatch round_trip;
-    std::string why;
-    if (!s.process.write_line(message, limit_ms, why))
-      return died(s, "before the request (" + why + ")");
-    std::string line;
-    if (auto failed = read(s, line, limit_ms, "to the request")) {
-      failed->roundtrip_ms = round_trip.elapsed_ms();
-      return *failed;
+    const external::Exchange x =
+        s.exchange(external::plan_message(id, s.map_id(), request, params_).dump(), limit_ms);
+    if (x.failure) {
+      FrontEndResult r = failure(*x.failure);
+      r.roundtrip_ms = x.roundtrip_ms;
+      return r;
     }
-    const double roundtrip_ms = round_trip.elapsed_ms();
-    FrontEndResult r = external::parse_result(line, id);
-    r.roundtrip_ms = roundtrip_ms;
+    FrontEndResult r = external::parse_result(x.line, id);
+    r.roundtrip_ms = x.roundtrip_ms;
     if (r.status == FrontEndStatus::protocol_error) {
-      broken(s, FrontEndStatus::protocol_error, "");
+      s.drop();
       return r;
     }
     if (r.success())
@@ -277,11 +191,46 @@ class ExternalFrontEnd : public FrontEnd {
     return r;
   }
 
+ private:
+  static FrontEndResult failure(const external::Failure& f) {
+    FrontEndResult r;
+    switch (f.kind) {
+      case external::Failure::Kind::crash:
+        r.status = FrontEndStatus::crash;
+        break;
+      case external::Failure::Kind::timeout:
+        r.status = FrontEndStatus::timeout;
+        break;
+      case external::Failure::Kind::protocol_error:
+        r.status = FrontEndStatus::protocol_error;
+        break;
+    }
+    r.reason = f.reason;
+    return r;
+  }
+
   const ExternalPlanner& planner_;
   json params_;
 };
 
 }  // namespace
+
+const ExternalPlanner* find_external_planner(const std::string& name, const std::string& kind) {
+  auto& r = registered();
+  std::lock_guard lock(r.mutex);
+  for (const auto& p : r.planners)
+    if (p.name == name && p.kind == kind) return &p;  // never erased once loaded: stays valid
+  return nullptr;
+}
+
+std::vector<std::string> external_planner_names(const std::string& kind) {
+  auto& r = registered();
+  std::lock_guard lock(r.mutex);
+  std::vector<std::string> out;
+  for (const auto& p : r.planners)
+    if (p.kind == kind) out.push_back(p.name);
+  return out;
+}
 
 Result<std::vector<ExternalPlanner>> parse_planners(const json& j, const std::string& base_dir) {
   if (!j.is_object() || !j.contains("planners") || !j["planners"].is_array())
@@ -308,7 +257,7 @@ Result<std::vector<ExternalPlanner>> parse_planners(const json& j, const std::st
   return out;
 }
 
-Status load_planners_file(const std::string& path) {
+Status load_planners_file(const std::string& path, const std::vector<std::string>& reserved) {
   std::error_code ec;
   const auto absolute = std::filesystem::absolute(path, ec);
   std::ifstream in(path);
@@ -317,10 +266,11 @@ Status load_planners_file(const std::string& path) {
   if (j.is_discarded()) return Error{"parse", "planners file " + path + " is not JSON"};
   auto planners = parse_planners(j, absolute.parent_path().string());
   if (!planners) return Error{planners.error().code, path + ": " + planners.error().message};
-  const auto builtin = frontend_names();
+  auto builtin = frontend_names();
+  builtin.insert(builtin.end(), reserved.begin(), reserved.end());
   for (const auto& p : *planners)
     if (std::find(builtin.begin(), builtin.end(), p.name) != builtin.end())
-      return invalid_argument(path + ": '" + p.name + "' is a built-in front-end's name");
+      return invalid_argument(path + ": '" + p.name + "' is a built-in planner's name");
   auto& r = registered();
   std::lock_guard lock(r.mutex);
   if (r.loaded) return invalid_argument("a planners file is loaded once, at start");
@@ -335,26 +285,22 @@ const std::string& planners_file_path() {
 }
 
 std::vector<std::string> external_frontend_names() {
-  auto& r = registered();
-  std::lock_guard lock(r.mutex);
-  std::vector<std::string> out;
-  for (const auto& p : r.planners) out.push_back(p.name);
-  return out;
+  return external_planner_names("frontend");
 }
 
 bool is_external_frontend(const std::string& name) {
-  return find_planner(name) != nullptr;
+  return find_external_planner(name, "frontend") != nullptr;
 }
 
 Result<ParamSpecs> external_frontend_params(const std::string& name) {
-  const ExternalPlanner* p = find_planner(name);
+  const ExternalPlanner* p = find_external_planner(name, "frontend");
   if (!p) return invalid_argument("unknown external planner '" + name + "'");
   return p->params;
 }
 
 Result<std::unique_ptr<FrontEnd>> make_external_frontend(const std::string& name,
                                                          const json& params) {
-  const ExternalPlanner* p = find_planner(name);
+  const ExternalPlanner* p = find_external_planner(name, "frontend");
   if (!p) return invalid_argument("unknown external planner '" + name + "'");
   auto values = resolve_params(p->params, params, name);
   if (!values) return values.error();

@@ -4,28 +4,12 @@
 
 #include "mpbench/core/hash.hpp"
 #include "mpbench/frontend/external.hpp"
+#include "mpbench/frontend/external_session.hpp"
 
 namespace mpb::external {
 namespace {
 
 using json = nlohmann::json;
-
-json point(const Eigen::Vector3d& p) {
-  return json::array({p.x(), p.y(), p.z()});
-}
-
-std::optional<json> parse_object(const std::string& line, std::string& why) {
-  json j = json::parse(line, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) {
-    why = "not JSON: '" + line.substr(0, 80) + (line.size() > 80 ? "...'" : "'");
-    return std::nullopt;
-  }
-  if (!j.is_object()) {
-    why = "not a JSON object";
-    return std::nullopt;
-  }
-  return j;
-}
 
 // The statuses a planner may report for itself; mpbench decides crash, protocol_error and
 // invalid_path.
@@ -40,10 +24,23 @@ std::optional<FrontEndStatus> reported_status(const std::string& s) {
 
 }  // namespace
 
-json hello_message(const std::string& planner) {
+std::optional<json> parse_object(const std::string& line, std::string& why) {
+  json j = json::parse(line, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) {
+    why = "not JSON: '" + line.substr(0, 80) + (line.size() > 80 ? "...'" : "'");
+    return std::nullopt;
+  }
+  if (!j.is_object()) {
+    why = "not a JSON object";
+    return std::nullopt;
+  }
+  return j;
+}
+
+json hello_message(const std::string& planner, const std::string& kind) {
   return {{"type", "hello"},
           {"protocol", kPlannerProtocolVersion},
-          {"kind", "frontend"},
+          {"kind", kind},
           {"planner", planner}};
 }
 
@@ -77,7 +74,7 @@ MapMessage map_message(const VoxelMap& map) {
   runs.push_back(run);
   const Eigen::Vector3i& d = map.dims();
   json message{{"type", "map"},
-               {"origin", point(map.origin())},
+               {"origin", point_json(map.origin())},
                {"resolution", map.resolution()},
                {"dims", json::array({d.x(), d.y(), d.z()})},
                {"runs", std::move(runs)}};
@@ -103,8 +100,8 @@ json plan_message(int64_t id, const std::string& map_id, const FrontEndRequest& 
   return {{"type", "plan"},
           {"id", id},
           {"map_id", map_id},
-          {"start", point(request.problem.start)},
-          {"goal", point(request.problem.goal)},
+          {"start", point_json(request.problem.start)},
+          {"goal", point_json(request.problem.goal)},
           {"goal_threshold", request.goal_threshold},
           {"budget", std::move(budget)},
           {"seed", request.seed},
@@ -121,12 +118,8 @@ FrontEndResult parse_result(const std::string& line, int64_t id) {
     return r;
   };
   std::string why;
-  auto j = parse_object(line, why);
+  auto j = parse_answer(line, id, why);
   if (!j) return fail(why);
-  if (j->value("type", "") != "result") return fail("expected a result, got " + line.substr(0, 80));
-  if (j->value("id", json()) != id)
-    return fail("the result answers request " + j->value("id", json()).dump() + ", not " +
-                std::to_string(id));
   const json status = j->value("status", json());
   if (!status.is_string()) return fail("'status' must be a string");
   const auto s = reported_status(status.get<std::string>());

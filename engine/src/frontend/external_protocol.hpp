@@ -1,6 +1,7 @@
 #pragma once
 // The messages of the mpbench planner protocol, version 1 (docs/planners.md): what mpbench
-// writes (hello, map, plan) and how it reads the planner's answers. Private to mpbench_frontend.
+// writes (hello, map, plan) and how it reads the planner's answers. Private to mpbench_frontend
+// (external back-ends' messages: backend/external_backend.cpp).
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -9,7 +10,11 @@
 
 namespace mpb::external {
 
-nlohmann::json hello_message(const std::string& planner);
+// kind: "frontend" or "backend".
+// The line as a JSON object, or why it is not one.
+std::optional<nlohmann::json> parse_object(const std::string& line, std::string& why);
+
+nlohmann::json hello_message(const std::string& planner, const std::string& kind);
 // Whether `line` is the planner's hello for our protocol version; the reason when not.
 std::optional<std::string> check_hello(const std::string& line);
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "mpbench/trajectory/polynomial.hpp"
+
 namespace mpb {
 
 void Trajectory::add_piece(double duration, const Coefficients& coefficients) {
@@ -43,16 +45,7 @@ Eigen::Vector3d Trajectory::derivative(double t, int order) const {
   t = std::clamp(t, 0.0, total_);
   auto it = std::upper_bound(starts_.begin(), starts_.end(), t);
   const size_t i = static_cast<size_t>(std::max<ptrdiff_t>(0, (it - starts_.begin()) - 1));
-  const double s = std::min(t - starts_[i], durations_[i]);
-  const Coefficients& c = coefficients_[i];
-  Eigen::Vector3d out = Eigen::Vector3d::Zero();
-  // Horner's rule on the order-th derivative: sum_k k!/(k-order)! c_k s^(k-order).
-  for (int k = static_cast<int>(c.cols()) - 1; k >= order; --k) {
-    double factor = 1;
-    for (int m = 0; m < order; ++m) factor *= (k - m);
-    out = out * s + factor * c.col(k);
-  }
-  return out;
+  return polynomial_derivative(coefficients_[i], std::min(t - starts_[i], durations_[i]), order);
 }
 
 std::vector<TrajectorySample> Trajectory::sample(double dt) const {

@@ -51,7 +51,7 @@ nlohmann::json describe(const std::vector<std::string>& names, ParamsFn params, 
 
 void get_planners(App&, const httplib::Request&, httplib::Response& res) {
   send_json(res, {{"frontends", describe(known_frontend_names(), frontend_params, "name")},
-                  {"backends", describe(backend_names(), backend_params, "name")},
+                  {"backends", describe(known_backend_names(), backend_params, "name")},
                   {"generators", describe(generator_kinds(), generator_params, "kind")}});
 }
 

@@ -7,10 +7,10 @@
 #include <optional>
 #include <utility>
 
+#include "mpbench/core/child_process.hpp"
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/studies.hpp"
 #include "mpbench/experiment/wilson.hpp"
-#include "mpbench/frontend/external_process.hpp"
 #include "mpbench/server/api_error.hpp"
 
 namespace mpb::server {
@@ -235,9 +235,10 @@ void StudyRunner::run(const db::StudyRow& study) {
   }
   if (options_.child_command.empty() || options_.child_command[0].empty())
     throw StudyFailed("scripts/tune.py was not found beside the executable (MPBENCH_TUNE_SCRIPT)");
-  external::LineProcess child;
+  ChildProcess child;
   std::string why;
-  if (!child.start(options_.child_command, "", why))
+  if (!child.start({options_.child_command, "", "", /*search_path=*/true, /*nonblocking=*/true},
+                   why))
     throw StudyFailed("cannot start the tuning child: " + why);
   auto send = [&](const json& message) {
     if (!child.write_line(message.dump(), kChildReplyMs, why))
@@ -246,13 +247,13 @@ void StudyRunner::run(const db::StudyRow& study) {
   auto receive = [&]() {
     std::string line;
     switch (child.read_line(line, kChildReplyMs, kMaxChildLine)) {
-      case external::LineProcess::Read::line:
+      case ChildProcess::Read::line:
         break;
-      case external::LineProcess::Read::closed:
+      case ChildProcess::Read::closed:
         throw StudyFailed("the tuning child ended: " + child.ended_how(2000));
-      case external::LineProcess::Read::timeout:
+      case ChildProcess::Read::timeout:
         throw StudyFailed("the tuning child did not answer within 10 minutes");
-      case external::LineProcess::Read::too_long:
+      case ChildProcess::Read::too_long:
         throw StudyFailed("the tuning child wrote a line over 1 MiB");
     }
     auto message = json::parse(line, nullptr, false);

@@ -90,6 +90,7 @@ void apply_outcome(mpb::TrialRecord& r, bool frontend_ok, bool backend_ok) {
     r.corridor_ms.reset();
     r.polytopes.reset();
     r.backend_ms.reset();
+    r.backend_roundtrip_ms.reset();
     r.backend_iterations.reset();
     r.backend_cost.reset();
     r.backend_violation.reset();

@@ -1,5 +1,6 @@
 #include "cli/planners_option.hpp"
 
+#include "mpbench/backend/registry.hpp"
 #include "mpbench/frontend/external.hpp"
 
 namespace mpb::cli {
@@ -7,7 +8,7 @@ namespace mpb::cli {
 void load_planners_option(Args& args) {
   const auto path = args.option("planners");
   if (!path) return;
-  if (auto loaded = load_planners_file(*path); !loaded)
+  if (auto loaded = load_planners_file(*path, backend_names()); !loaded)
     throw UsageError("--planners: " + loaded.error().message);
 }
 

@@ -18,7 +18,10 @@ enum class BackEndStatus {
   max_iterations,        // stopped at the iteration cap before converging
   constraint_violation,  // converged with a constraint violation above tolerance
   invalid_input,         // empty corridor, zero duration, NaN ...
-  crash,
+  crash,                 // the back-end threw (or an external back-end's process died)
+  timeout,               // an external back-end gave no answer within its timeout_ms
+  protocol_error,        // an external back-end answered something that is not the protocol
+  invalid_trajectory,    // an external back-end's trajectory is malformed or misses its ends
 };
 std::string_view to_string(BackEndStatus status);
 
@@ -39,6 +42,9 @@ struct BackEndResult {
   int iterations = 0;
   double cost = 0;
   double max_violation = 0;  // largest constraint violation of the returned trajectory
+  // External back-ends: wall time from writing the request to reading the answer (time_ms is
+  // the back-end's own report).
+  std::optional<double> roundtrip_ms;
 
   bool success() const { return status == BackEndStatus::solved; }
 };

@@ -61,6 +61,10 @@ class ChildProcess {
   std::optional<ChildExit> reap_within(double timeout_ms);
   // Kills (SIGKILL) and reaps the child; the next start() begins afresh.
   void stop();
+  // After the child closed its output: how it ended ("exited with status 3", "killed by signal
+  // 11 (Segmentation fault)"), waiting at most `timeout_ms` for it to end; "closed its output and
+  // was killed" when it did not, "not running" when there was none. It is reaped either way.
+  std::string ended_how(double timeout_ms);
 
   // Writes `line` and a newline within `timeout_ms` (non-blocking pipes). False with the reason on
   // a dead or stuck child; no SIGPIPE reaches the process.

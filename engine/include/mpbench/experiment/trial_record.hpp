@@ -78,7 +78,8 @@ enum class FieldRole { none, mean, timing };
   X(polytopes,            OptInt,   "",          none,   "polytopes in the corridor") \
   X(backend_success,      OptBool,  "",          none,   "the back-end reported a feasible trajectory") \
   X(backend_reason,       OptText,  "",          none,   "why the back-end failed (status: detail); empty on success") \
-  X(backend_ms,           OptReal,  "ms",        timing, "back-end wall-clock time") \
+  X(backend_ms,           OptReal,  "ms",        timing, "back-end wall-clock time (an external back-end's own report)") \
+  X(backend_roundtrip_ms, OptReal,  "ms",        timing, "external back-ends: wall time from writing the request to reading the answer (backend_ms is the back-end's own report); null for built-in ones") \
   X(backend_iterations,   OptInt,   "",          none,   "back-end solver iterations") \
   X(backend_cost,         OptReal,  "",          none,   "back-end objective at the solution") \
   X(backend_violation,    OptReal,  "",          none,   "largest constraint violation the back-end reports") \

@@ -1,5 +1,6 @@
 #pragma once
-// External front-ends: any executable that speaks the mpbench planner protocol (JSON lines over
+// External front-ends (and, through the same planners file and transport, back-ends:
+// backend/external.hpp): any executable that speaks the mpbench planner protocol (JSON lines over
 // stdin/stdout, docs/planners.md) plans like a built-in one. The operator declares them in a
 // planners file, loaded once at start by `mpbench run/plan --planners FILE` and
 // `mpbench serve --planners FILE`; nothing else ever starts a command, so an API client can only
@@ -26,13 +27,15 @@ inline constexpr int kPlannerProtocolVersion = 1;
 
 struct ExternalPlanner {
   std::string name;                     // as specs name it; not a built-in or "ompl:" name
-  std::string kind = "frontend";        // only front-ends so far
+  std::string kind = "frontend";        // "frontend" or "backend" (backend/external.hpp)
   std::vector<std::string> command;     // argv; argv[0] found on PATH when it has no '/'
   std::string directory;                // working directory (the planners file's folder)
   ParamSpecs params;                    // sent resolved with every request
   double grace_ms = 1000;               // an answer may come this long after the budget
   double startup_ms = 10000;            // the hello must come within this after the start
   double iteration_timeout_ms = 60000;  // the wait for an answer under an iteration budget
+  double timeout_ms = 10000;            // back-ends: the wait for an answer
+  bool corridor = false;                // back-ends: send the safe flight corridor
 };
 
 // Parses a planners file's JSON ({"planners": [{...}, ...]}, docs/planners.md); relative
@@ -40,10 +43,15 @@ struct ExternalPlanner {
 Result<std::vector<ExternalPlanner>> parse_planners(const nlohmann::json& j,
                                                     const std::string& base_dir);
 // Reads and parses the file, then registers its planners for this process (once: a second call
-// is an error, so a running server's set never changes).
-Status load_planners_file(const std::string& path);
+// is an error, so a running server's set never changes). Built-in front-end names and
+// `reserved` (the built-in back-ends', which this area cannot see) are refused.
+Status load_planners_file(const std::string& path, const std::vector<std::string>& reserved = {});
 // The file given to load_planners_file as an absolute path ("" when none), for child processes.
 const std::string& planners_file_path();
+
+// A registered planner of `kind` ("frontend" or "backend"), or null; valid for the process's life.
+const ExternalPlanner* find_external_planner(const std::string& name, const std::string& kind);
+std::vector<std::string> external_planner_names(const std::string& kind);
 
 // The registered external front-ends.
 std::vector<std::string> external_frontend_names();
