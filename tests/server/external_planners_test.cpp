@@ -58,24 +58,24 @@ TEST(ExternalPlannersServer, OnlyThePlannersFilesPlannersAreAcceptedAndTheyRunIn
   spec["frontends"] = {"not_registered"};
   auto refused = post(spec);
   ASSERT_TRUE(refused);
-  EXPECT_EQ(refused->status, 400) << refused->body;
+  EXPECT_EQ(refused->status, 422) << refused->body;
   EXPECT_NE(refused->body.find("not_registered"), std::string::npos) << refused->body;
   spec = testing_support::small_spec("refused", 1, 1, {"not_registered_backend"});
   refused = post(spec);
   ASSERT_TRUE(refused);
-  EXPECT_EQ(refused->status, 400) << refused->body;
+  EXPECT_EQ(refused->status, 422) << refused->body;
   EXPECT_NE(refused->body.find("not_registered_backend"), std::string::npos) << refused->body;
   spec = testing_support::small_spec("refused", 1, 1);
   spec["frontends"] = {"reference_backend"};  // a back-end is not a front-end
   refused = post(spec);
   ASSERT_TRUE(refused);
-  EXPECT_EQ(refused->status, 400) << refused->body;
+  EXPECT_EQ(refused->status, 422) << refused->body;
   spec = testing_support::small_spec("refused", 1, 1);
   spec["frontends"] = {"python3"};
   spec["frontend_params"] = {{"python3", {{"command", {"/bin/sh"}}}}};
   refused = post(spec);
   ASSERT_TRUE(refused);
-  EXPECT_EQ(refused->status, 400) << refused->body;
+  EXPECT_EQ(refused->status, 422) << refused->body;
 
   // The registered ones run in the server's task workers (which load the same file).
   spec = testing_support::small_spec("external", 1, 2, {"reference_backend", "gcopter"});
