@@ -91,7 +91,8 @@ target_include_directories(mpbench_lbfgspp SYSTEM INTERFACE ${LBFGSPP_INCLUDE_DI
 add_subdirectory(engine)
 add_subdirectory(db)
 add_subdirectory(server)
-add_subdirectory(examples/cpp_frontend)  # an external planner (docs/planners.md); CI runs it
+add_subdirectory(examples/cpp_frontend)  # external planners (docs/planners.md); CI runs them
+add_subdirectory(examples/cpp_backend)
 add_subdirectory(fuzz)
 
 if(MPBENCH_BUILD_TESTS)

@@ -7,6 +7,11 @@ time) and the median planner time (docs/benchmarks.md, "External planner protoco
         --out /tmp/overhead.jsonl && scripts/external_overhead.py /tmp/overhead.jsonl
     build/mpbench run docs/external/backend_overhead.json --planners examples/planners.json \
         --out /tmp/backend_overhead.jsonl && scripts/external_overhead.py /tmp/backend_overhead.jsonl
+    build/mpbench run docs/external/cpp_backend_overhead.json --planners examples/planners.json \
+        --out /tmp/backends.jsonl && scripts/external_overhead.py /tmp/backends.jsonl
+
+The planner's own time is the same work done in process (each example reports the time of its
+computation alone), so the overhead column is what the protocol adds to running it built in.
 
 With --json, the rows as JSON (docs/external/overhead.json keeps them beside the command).
 """
@@ -52,6 +57,7 @@ def summary(rows):
         if r["overhead"]:
             row["overhead_ms_median"] = percentile(r["overhead"], 0.5)
             row["overhead_ms_p99"] = percentile(r["overhead"], 0.99)
+            row["overhead_samples"] = len(r["overhead"])  # p99 is the maximum below 100
         out.append(row)
     return out
 
@@ -71,7 +77,7 @@ def main(argv):
             over = (f"{r['overhead_ms_median']:.2f} | {r['overhead_ms_p99']:.2f}"
                     if "overhead_ms_median" in r else "- | -")
             print(f"| {r['planner']} | {r['solved']}/{r['runs']} | "
-                  f"{r['planner_ms_median']:.1f} | {over} |")
+                  f"{r['planner_ms_median']:.2f} | {over} |")
         print()
 
 

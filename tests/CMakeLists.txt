@@ -29,11 +29,15 @@ mpbench_test_area(core DEPS mpbench_core)
 # octomap: tests write trees; PCL: the reference PCD writer
 mpbench_test_area(map RUNS_CLI DEPS mpbench_map mpbench_octomap mpbench_pcl)
 mpbench_test_area(frontend RUNS_CLI DEPS mpbench_frontend)
-# The external-planner examples run end to end in the front-end suite (docs/planners.md).
+# The external-planner examples run end to end in the front-end and back-end suites
+# (docs/planners.md).
 target_compile_definitions(mpbench_frontend_tests PRIVATE
   MPBENCH_EXAMPLE_CPP="$<TARGET_FILE:grid_astar_planner>")
 add_dependencies(mpbench_frontend_tests grid_astar_planner)
 mpbench_test_area(backend RUNS_CLI DEPS mpbench_backend mpbench_frontend mpbench_sim)
+target_compile_definitions(mpbench_backend_tests PRIVATE
+  MPBENCH_EXAMPLE_CPP_BACKEND="$<TARGET_FILE:min_jerk_backend>")
+add_dependencies(mpbench_backend_tests min_jerk_backend)
 mpbench_test_area(sim DEPS mpbench_sim)
 mpbench_test_area(experiment RUNS_CLI DEPS mpbench_experiment mpbench_fuzz_spec)
 mpbench_test_area(db RUNS_CLI DEPS mpbench_db)
