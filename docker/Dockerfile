@@ -11,7 +11,8 @@ RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends ca-cert
 WORKDIR /opt/mpbench
 COPY . .
 # The same two scripts as the README and CI: Debian packages + web/node_modules, then build/.
-# (setup.sh installs liboctomap-dev among the rest; the test scans are not needed in the image.)
+# (setup.sh installs liboctomap-dev and python3-sklearn, for the studies' fANOVA importances, among
+# the rest; the test scans are not needed in the image.)
 RUN MPBENCH_SKIP_SCANS=1 bash scripts/setup.sh && bash scripts/build.sh && rm -rf /var/lib/apt/lists/*
 
 VOLUME /data

@@ -15,7 +15,7 @@ PACKAGES=(
   libsqlite3-dev sqlite3 nlohmann-json3-dev libsimdjson-dev libcpp-httplib-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium wrk curl
-  python3-optuna
+  python3-optuna python3-sklearn
 )
 if [ "${1:-}" = --fuzz ]; then PACKAGES+=(clang-14 libclang-rt-14-dev llvm-14); fi  # libFuzzer
 

@@ -241,13 +241,53 @@ def typed(space, params):
             for k, v in params.items() if k in kinds}
 
 
-def importances(trials, space, bins=4):
+def importances(trials, space):
+    """Each parameter's share of the objective's variance, summing to 1: Optuna's fANOVA
+    (`fanova_importances`) when scikit-learn is installed (scripts/setup.sh installs Debian's
+    python3-sklearn), else the one-way ANOVA share (`anova_importances`). Pairs `(params, value)`
+    in; {} while fewer than 3 trials, all 0 when the objective never varied."""
+    return (fanova_importances if importance_method() == "fanova" else anova_importances)(
+        trials, space)
+
+
+def importance_method():
+    """'fanova' when Optuna's FanovaImportanceEvaluator can run (it needs scikit-learn)."""
+    try:
+        import sklearn.ensemble  # noqa: F401  (Debian: python3-sklearn)
+        return "fanova"
+    except ImportError:
+        return "anova"
+
+
+def fanova_importances(trials, space, seed=0):
+    """Optuna's FanovaImportanceEvaluator (a random forest fitted to the trials, its variance
+    decomposed into each parameter's main effect; seeded, so a study's importances are
+    reproducible) over the given trials."""
+    if len(trials) < 3:
+        return {}
+    import optuna
+    from optuna.importance import FanovaImportanceEvaluator, get_param_importances
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    dists = distributions_of(space)
+    study = optuna.create_study(direction="maximize")
+    for params, value in trials:
+        study.add_trial(optuna.trial.create_trial(params=typed(space, params), distributions=dists,
+                                                  value=value))
+    try:
+        shares = get_param_importances(study, evaluator=FanovaImportanceEvaluator(seed=seed))
+    except RuntimeError:  # "zero total variance in all trees": the objective never varied
+        return {p.name: 0.0 for p in space}
+    return {p.name: round(float(shares.get(p.name, 0.0)), 6) for p in space}
+
+
+def anova_importances(trials, space, bins=4):
     """Each parameter's share of the objective's variance: a one-way ANOVA (eta squared) of the
     objective over the parameter's choices, or over `bins` equal-count bins of its sorted values;
     the shares are normalised to sum to 1. This is the first-order term fANOVA estimates, taken
-    from the trials directly instead of a random-forest surrogate (Optuna's fANOVA needs
-    scikit-learn, which the server does not install). Pairs `(params, value)` in; {} while fewer
-    than 3 trials or no variance."""
+    from the trials directly instead of a random-forest surrogate: the fallback where
+    scikit-learn is missing. Pairs `(params, value)` in; {} while fewer than 3 trials or no
+    variance."""
     values = [v for _, v in trials]
     n = len(values)
     if n < 3:
@@ -340,7 +380,8 @@ def serve(inp, out):
     """Ask/tell over JSON lines (docs/tuning.md). In: {"setup": {space, seed, n_trials, start,
     done: [{number, params, value}], pending: [{number, params}]}}, then one {"tell": {number,
     trials, successes, cost, cost_ref}} per ask. Out: {"ask": {number, params}}, {"told":
-    {number, value, importances}}, and last {"best": {number, params, value}}; {"error": text}
+    {number, value, importances, importance_method}}, and last {"best": {number, params,
+    value}}; {"error": text}
     on failure. `done` and `pending` resume a study after a server restart."""
 
     def send(message):
@@ -373,6 +414,7 @@ def serve(inp, out):
         study.enqueue_trial(typed(space, setup["start"]))
     for t in setup.get("pending", []):
         study.enqueue_trial(typed(space, t["params"]))
+    method = importance_method()
     while len(study.trials) < n:
         trial = study.ask(dists)
         send({"ask": {"number": trial.number, "params": trial.params}})
@@ -385,7 +427,7 @@ def serve(inp, out):
         study.tell(trial, value)
         done = [(t.params, t.value) for t in study.trials if t.value is not None]
         send({"told": {"number": trial.number, "value": value,
-                       "importances": importances(done, space)}})
+                       "importances": importances(done, space), "importance_method": method}})
     best = study.best_trial
     send({"best": {"number": best.number, "params": best.params, "value": best.value}})
     return 0
@@ -448,7 +490,11 @@ def main(argv=None):
         "trials": [{"number": t.number, "params": t.params, "value": t.value, **t.user_attrs}
                    for t in study.trials],
     }
+    finished = [(t.params, t.value) for t in study.trials if t.value is not None]
+    report["importances"] = importances(finished, space)
+    report["importance_method"] = importance_method()
     print(f"best: {json.dumps(best.params)} ({best.user_attrs})")
+    print(f"importances ({report['importance_method']}): {json.dumps(report['importances'])}")
     if args.held_out:
         held = load_json(args.held_out)
         held.setdefault("frontend_params", {})[args.planner] = {

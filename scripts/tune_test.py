@@ -167,16 +167,43 @@ class Serve(unittest.TestCase):
         self.assertEqual(again[0], asks[3])  # the unfinished one, under its number
         self.assertEqual([a["number"] for a in again], list(range(3, 12)))
 
-    def test_importances_find_the_parameter_that_matters(self):
-        space = [tune.Param("a", 0, 1), tune.Param("b", 0, 1), tune.Param("c", choices=["x", "y"])]
-        trials = [({"a": i / 20, "b": (i * 7 % 20) / 20, "c": "xy"[i % 2]}, (i / 20) ** 2)
-                  for i in range(20)]
-        imp = tune.importances(trials, space)
+
+class Importances(unittest.TestCase):
+    """A hand-made study where one parameter dominates: the objective is a's square plus a small
+    ripple in b; c (a choice) does nothing."""
+
+    SPACE = [tune.Param("a", 0, 1), tune.Param("b", 0, 1), tune.Param("c", choices=["x", "y"])]
+    TRIALS = [({"a": i / 20, "b": (i * 7 % 20) / 20, "c": "xy"[i % 2]},
+               (i / 20) ** 2 + 0.01 * ((i * 7 % 20) / 20)) for i in range(20)]
+
+    def check(self, estimator, ratio):
+        imp = estimator(self.TRIALS, self.SPACE)
+        self.assertEqual(set(imp), {"a", "b", "c"})
         self.assertAlmostEqual(sum(imp.values()), 1.0, places=5)
         self.assertGreater(imp["a"], 0.8)
-        self.assertEqual(tune.importances(trials[:2], space), {})
-        flat = [(p, 1.0) for p, _ in trials]
-        self.assertEqual(tune.importances(flat, space), {"a": 0.0, "b": 0.0, "c": 0.0})
+        self.assertGreater(imp["a"], ratio * max(imp["b"], imp["c"]))
+        self.assertEqual(estimator(self.TRIALS[:2], self.SPACE), {})
+        flat = [(p, 1.0) for p, _ in self.TRIALS]
+        self.assertEqual(estimator(flat, self.SPACE), {"a": 0.0, "b": 0.0, "c": 0.0})
+        return imp
+
+    def test_fanova_is_the_estimator_where_setup_installed_sklearn(self):
+        self.assertEqual(tune.importance_method(), "fanova")  # scripts/setup.sh: python3-sklearn
+        self.assertEqual(tune.importances(self.TRIALS, self.SPACE),
+                         tune.fanova_importances(self.TRIALS, self.SPACE))
+
+    def test_fanova_finds_the_parameter_that_dominates_and_is_reproducible(self):
+        imp = self.check(tune.fanova_importances, 10)
+        self.assertEqual(imp, tune.fanova_importances(self.TRIALS, self.SPACE))
+
+    def test_the_anova_share_finds_it_too(self):
+        self.check(tune.anova_importances, 5)  # a blunter estimator on 20 trials
+
+    def test_fanova_swaps_with_the_parameters(self):
+        """The same study with the roles of a and b exchanged moves the importance with them."""
+        swapped = [({"a": p["b"], "b": p["a"], "c": p["c"]}, v) for p, v in self.TRIALS]
+        imp = tune.fanova_importances(swapped, self.SPACE)
+        self.assertGreater(imp["b"], 0.8)
 
 
 if __name__ == "__main__":
