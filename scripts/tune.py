@@ -9,9 +9,16 @@ success on a held-out spec beside the defaults'. Example (docs/frontends-samplin
         --param selection_radius=2:40:log --param pruning_radius=1:20:log --param goal_bias \
         --trials 40 --seed 1 --threads 2 --out /tmp/sst-study.json
 
+A study may tune a front-end and the back-end it is judged with in one joint space, the
+back-end's parameters prefixed by its name (docs/tuning.md, "Several planners"):
+
+    scripts/tune.py --spec SPEC --planner rrtstar --stage gcopter \
+        --param range=0.1:6:log --param gcopter.rho=1:10000:log --trials 30
+
 The core (everything above `main`) is meant to be reused by `mpbench tune` (issue 15):
   - `search_space(specs, requests)`: tunable parameters from the planner's ParamSpecs (the JSON of
     `mpbench frontend --params NAME` / `GET /api/planners`), ranges narrowed by the request;
+    `joint_space` over a front-end's and a back-end's, names prefixed by planner;
   - `suggest(trial, space)`: one parameter set from an Optuna trial;
   - `score_lines(lines, planner, stage)` and `objective(score, budget_ms)`: success rate first,
     then compute time, folded into one number that no time saving can lift above one more success;
@@ -103,6 +110,43 @@ def search_space(specs, requests):
     return space
 
 
+def split_name(name, frontend, backend):
+    """A tuned name -> (planner, its parameter, is the back-end's). 'range' is the front-end's;
+    'PLANNER.range' names one of the study's pair (the back-end only when it is judged)."""
+    planner, dot, param = name.partition(".")
+    if not dot:
+        return frontend, name, False
+    if planner == frontend:
+        return frontend, param, False
+    if backend and planner == backend:
+        return backend, param, True
+    pair = f"front-end '{frontend}'" + (f", back-end '{backend}'" if backend else "")
+    raise ValueError(f"'{name}': '{planner}' is not a planner of this study ({pair}); tuning a "
+                     "back-end's parameters needs it as --stage")
+
+
+def joint_space(specs_of, requests, frontend, backend=None):
+    """One search space over the parameters of a front-end and (optionally) the judged back-end:
+    `specs_of(planner)` gives a planner's ParamSpecs; a request 'gcopter.rho=1:1e4:log' tunes
+    the back-end's, 'range' (or 'rrtstar.range') the front-end's. Names stay as requested."""
+    space, seen = [], {}
+    for text in requests:
+        name = text.partition("=")[0].strip()
+        planner, param, _ = split_name(name, frontend, backend)
+        if (planner, param) in seen:
+            raise ValueError(f"'{name}': {planner}'s '{param}' is already tuned as "
+                             f"'{seen[(planner, param)]}'")
+        seen[(planner, param)] = name
+        rest = text[len(text.partition("=")[0]):]
+        try:
+            [p] = search_space(specs_of(planner), [param + rest])
+        except ValueError as e:
+            raise ValueError(f"'{name}' ({planner}): {e}") from None
+        p.name = name
+        space.append(p)
+    return space
+
+
 def suggest(trial, space):
     """One parameter set for an Optuna trial (integers as int, choices as strings)."""
     params = {}
@@ -176,15 +220,20 @@ def objective(score, budget_ms):
 
 
 def trial_spec(base, planner, params, stage):
-    """The base spec with only `planner` as front-end, its parameters set, and the back-end
-    judged (stage 'frontend': GCOPTER, the cheapest; the simulator off: it decides nothing)."""
+    """The base spec with only `planner` as front-end, the back-end judged (stage 'frontend':
+    GCOPTER, the cheapest; the simulator off: it decides nothing) and each tuned value given to
+    its planner (`split_name`: 'gcopter.rho' is the back-end's rho)."""
     spec = json.loads(json.dumps(base))
+    backend = None if stage == "frontend" else stage
     spec["frontends"] = [planner]
-    spec["backends"] = ["gcopter" if stage == "frontend" else stage]
-    fp = dict(spec.get("frontend_params", {}))
-    fp[planner] = {**fp.get(planner, {}), **params}
-    spec["frontend_params"] = fp
-    spec.pop("backend_params", None) if stage == "frontend" else None
+    spec["backends"] = [backend or "gcopter"]
+    if not backend:
+        spec.pop("backend_params", None)
+    for name, value in params.items():
+        owner, param, of_backend = split_name(name, planner, backend)
+        group = spec.setdefault("backend_params" if of_backend else "frontend_params", {})
+        group[owner] = {**group.get(owner, {}), param: value}
+    spec.setdefault("frontend_params", {}).setdefault(planner, {})
     spec["simulate"] = False
     return spec
 
@@ -452,7 +501,8 @@ def main(argv=None):
     ap.add_argument("--held-out", help="spec of held-out maps: tuned vs default success")
     ap.add_argument("--planner", required=True, help="front-end to tune")
     ap.add_argument("--param", action="append", required=True,
-                    help="name | name=lo:hi | name=lo:hi:log | name=a|b (repeatable)")
+                    help="name | name=lo:hi | name=lo:hi:log | name=a|b (repeatable); the "
+                    "back-end's of --stage prefixed by it: gcopter.rho=1:1e4:log")
     ap.add_argument("--stage", default="frontend",
                     help="'frontend' (front-end success) or a back-end name (total success)")
     ap.add_argument("--fixed", default="{}", help="JSON object of parameters held fixed")
@@ -466,7 +516,9 @@ def main(argv=None):
     if args.planners:
         MPBENCH_ARGS[:] = ["--planners", args.planners]
 
-    space = search_space(planner_specs(args.mpbench, args.planner), args.param)
+    backend = None if args.stage == "frontend" else args.stage
+    space = joint_space(lambda name: planner_specs(args.mpbench, name), args.param, args.planner,
+                        backend)
     fixed = json.loads(args.fixed)
     base = load_json(args.spec)
     base.setdefault("frontend_params", {})[args.planner] = {

@@ -82,6 +82,32 @@ class Objective(unittest.TestCase):
         self.assertFalse(spec["simulate"])
         self.assertEqual(base["frontends"], ["jps", "sst"])  # the base is not modified
 
+    def test_a_joint_space_tunes_a_front_end_and_its_back_end(self):
+        backend_specs = [{"name": "rho", "default": 1024.0, "min": 0.0, "max": 1e6,
+                          "integer": False, "help": ""}]
+        specs_of = {"sst": SPECS, "gcopter": backend_specs}.__getitem__
+        space = tune.joint_space(specs_of, ["range=1:6", "gcopter.rho=1:10000:log"], "sst",
+                                 "gcopter")
+        self.assertEqual([p.name for p in space], ["range", "gcopter.rho"])
+        self.assertEqual((space[1].low, space[1].high, space[1].log), (1, 10000, True))
+        self.assertEqual(tune.defaults_of(space), {"range": 1.5, "gcopter.rho": 1024.0})
+        for bad, words in [(["gcopter.rho"], "not a planner of this study"),  # no back-end
+                           (["altro.rho"], "not a planner"), (["gcopter.rhoo"], "unknown parameter"),
+                           (["gcopter.rho=-1:5"], "leaves"), (["range", "sst.range"], "already")]:
+            with self.assertRaises(ValueError) as e:
+                tune.joint_space(specs_of, bad, "sst", "gcopter" if bad != ["gcopter.rho"] else None)
+            self.assertIn(words, str(e.exception), bad)
+
+    def test_trial_spec_gives_each_planner_its_own_parameters(self):
+        base = {"maps": [], "frontend_params": {"sst": {"goal_bias": 0.2}},
+                "backend_params": {"gcopter": {"memory": 8}}}
+        spec = tune.trial_spec(base, "sst", {"range": 2.0, "gcopter.rho": 50.0}, "gcopter")
+        self.assertEqual(spec["frontend_params"], {"sst": {"goal_bias": 0.2, "range": 2.0}})
+        self.assertEqual(spec["backend_params"], {"gcopter": {"memory": 8, "rho": 50.0}})
+        self.assertEqual(spec["backends"], ["gcopter"])
+        # Judged on the front-end alone, the spec's back-end parameters are dropped.
+        self.assertNotIn("backend_params", tune.trial_spec(base, "sst", {"range": 2.0}, "frontend"))
+
     def test_wilson_interval(self):
         lo, hi = tune.wilson(297, 300)
         self.assertAlmostEqual(lo, 0.9710, places=3)

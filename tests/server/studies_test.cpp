@@ -43,6 +43,18 @@ json rrtstar_study(int n_trials) {
           {"seed", 3}};
 }
 
+// A front-end and a back-end of one pair in one joint search space: RRT*'s range and GCOPTER's
+// time weight rho ("gcopter.rho"), judged on total success with GCOPTER, then trajectory duration
+// (rho trades duration against control effort, so it moves the objective's tie-break).
+json pair_study(int n_trials) {
+  json s = rrtstar_study(n_trials);
+  s["name"] = "rrt-range-gcopter-rho";
+  s["backend"] = "gcopter";
+  s["params"]["gcopter.rho"] = {{"low", 1.0}, {"high", 10000.0}, {"log", true}};
+  s["start"]["gcopter.rho"] = 1.0;
+  return s;
+}
+
 int64_t submit(httplib::Client& c, const json& study) {
   auto r = c.Post("/api/studies", study.dump(), "application/json");
   if (!r || r->status != 202)
@@ -79,7 +91,7 @@ TEST(Studies, BadRequestsAreRefusedNamingTheKey) {
   many_maps["spec"]["maps"][0]["count"] = 30000;
   json bad_held_out = good;
   bad_held_out["held_out"] = {{"maps", json::array()}};
-  const std::vector<std::pair<json, std::string>> cases = {
+  std::vector<std::pair<json, std::string>> cases = {
       {json::array(), "must be a study"},
       {with("colour", 1), "unknown key 'colour'"},
       {with("frontend", "rrt"), "unknown front-end 'rrt'"},
@@ -98,6 +110,33 @@ TEST(Studies, BadRequestsAreRefusedNamingTheKey) {
       {many_maps, "trials per parameter set"},
       {bad_held_out, "held_out: "},
   };
+  // Several planners: a back-end's parameters are prefixed by it and need it as the study's
+  // back-end; each planner's parameters are checked against its own ParamSpecs.
+  const json pair = pair_study(4);
+  auto pair_with = [&](const std::string& key, const json& value) {
+    json j = pair;
+    j["params"][key] = value;
+    return j;
+  };
+  json no_backend = pair;
+  no_backend.erase("backend");
+  json pair_bad_start = pair;
+  pair_bad_start["start"]["gcopter.rho"] = 0.5;
+  json pair_unknown_start = pair;
+  pair_unknown_start["start"]["gcopter.memory"] = 4;
+  const std::vector<std::pair<json, std::string>> pair_cases = {
+      {no_backend, "params.gcopter.rho: 'gcopter' is not a planner of this study"},
+      {pair_with("altro.rho", json::object()), "params.altro.rho: 'altro' is not a planner"},
+      {pair_with("gcopter.rhoo", json::object()), "params.gcopter.rhoo: gcopter has no parameter"},
+      {pair_with("gcopter.rho", {{"low", -1}, {"high", 5}}),
+       "params.gcopter.rho: the range [-1.0, 5.0] leaves the declared range"},
+      {pair_with("rrtstar.range", json::object()),
+       "params.rrtstar.range: rrtstar's 'range' is already tuned as 'range'"},
+      {pair_with("gcopter.rho", {{"choices", {"a"}}}), "params.gcopter.rho: unknown key 'choices'"},
+      {pair_bad_start, "start.gcopter.rho: 0.5 lies outside the tuned range"},
+      {pair_unknown_start, "start: 'gcopter.memory' is not a tuned parameter"},
+  };
+  cases.insert(cases.end(), pair_cases.begin(), pair_cases.end());
   for (const auto& [body, words] : cases) {
     auto r = c.Post("/api/studies", body.dump(), "application/json");
     ASSERT_TRUE(r);
@@ -177,6 +216,50 @@ TEST(Studies, SeededStudyIsReproducibleAndImprovesABadStart) {
       c.Post(("/api/studies/" + std::to_string(b_id) + "/cancel").c_str(), "", "application/json")
           ->status,
       409);  // already done
+}
+
+TEST(Studies, ATwoPlannerStudyIsReproducibleAndSetsEachPlannersParameters) {
+  TempDir dir;
+  ServerProcess server(dir.file("s.db"), {}, 2);
+  auto c = server.client();
+  const int n = 6;
+  const int64_t a_id = submit(c, pair_study(n));
+  const int64_t b_id = submit(c, pair_study(n));
+  const json a = wait_study(c, a_id);
+  const json b = wait_study(c, b_id);
+  ASSERT_EQ(a["status"], "done") << a.dump();
+  ASSERT_EQ(b["status"], "done") << b.dump();
+  ASSERT_EQ(a["history"].size(), static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const json& x = a["history"][i];
+    EXPECT_EQ(x["params"], b["history"][i]["params"]) << i;
+    EXPECT_EQ(x["value"], b["history"][i]["value"]) << i;
+    EXPECT_EQ(x["successes"], b["history"][i]["successes"]) << i;
+    // One joint space: every trial sets both planners' parameters.
+    ASSERT_TRUE(x["params"].contains("range")) << x.dump();
+    ASSERT_TRUE(x["params"].contains("gcopter.rho")) << x.dump();
+    // The judged experiment gave each planner its own: RRT*'s range as a front-end parameter,
+    // rho as GCOPTER's back-end parameter, and judged the pair.
+    const json e = body_json(
+        c.Get(("/api/experiments/" + std::to_string(x["experiment_id"].get<int64_t>())).c_str()));
+    const json& spec = e["spec"];
+    EXPECT_EQ(spec["frontends"], json({"rrtstar"}));
+    EXPECT_EQ(spec["backends"], json({"gcopter"}));
+    EXPECT_EQ(spec["frontend_params"]["rrtstar"]["range"], x["params"]["range"]) << spec.dump();
+    EXPECT_EQ(spec["backend_params"]["gcopter"]["rho"], x["params"]["gcopter.rho"]) << spec.dump();
+    EXPECT_FALSE(spec["frontend_params"]["rrtstar"].contains("gcopter.rho"));
+  }
+  const json& first = a["history"][0];
+  EXPECT_EQ(first["params"], json({{"range", 0.1}, {"gcopter.rho", 1.0}}));
+  EXPECT_EQ(first["successes"], 0) << first.dump();  // the bad range solves neither map
+  EXPECT_GT(a["best"]["successes"].get<int>(), 0) << a["best"].dump();
+  // Importances over the joint space, one share per parameter.
+  EXPECT_TRUE(a["importances"].contains("range")) << a["importances"].dump();
+  EXPECT_TRUE(a["importances"].contains("gcopter.rho")) << a["importances"].dump();
+  // The held-out runs judge both planners' best values.
+  ASSERT_TRUE(a["held_out"].is_object()) << a.dump();
+  EXPECT_EQ(a["held_out"]["tuned"]["params"], a["best"]["params"]);
+  EXPECT_EQ(a["held_out"]["tuned"]["successes"], b["held_out"]["tuned"]["successes"]);
 }
 
 TEST(Studies, CancelStopsTheStudyAndItsRunningExperiment) {

@@ -158,31 +158,57 @@ StudyRequest parse_study_request(const json& body, const AdmissionLimits& limits
   if (std::find(frontends.begin(), frontends.end(), r.frontend) == frontends.end())
     refuse("'frontend': unknown front-end '" + r.frontend + "' (known: " + joined(frontends) + ")");
   r.backend = text(body, "backend", "");
-  const auto backends = backend_names();
+  const auto backends = known_backend_names();
   if (!r.backend.empty() &&
       std::find(backends.begin(), backends.end(), r.backend) == backends.end())
     refuse("'backend': unknown back-end '" + r.backend + "' (known: " + joined(backends) + ")");
 
-  const auto specs = frontend_params(r.frontend);
-  if (!specs) refuse("'frontend': " + specs.error().message);
+  const auto frontend_specs = frontend_params(r.frontend);
+  if (!frontend_specs) refuse("'frontend': " + frontend_specs.error().message);
+  ParamSpecs backend_specs;
+  if (!r.backend.empty()) {
+    auto specs = backend_params(r.backend);
+    if (!specs) refuse("'backend': " + specs.error().message);
+    backend_specs = std::move(*specs);
+  }
   if (!body.contains("params") || !body["params"].is_object() || body["params"].empty())
     refuse(
         "'params' is required: an object naming the parameters to tune, e.g. "
-        "{\"range\": {\"low\": 0.5, \"high\": 6, \"log\": true}}");
+        "{\"range\": {\"low\": 0.5, \"high\": 6, \"log\": true}} (a back-end's prefixed "
+        "by its name: \"gcopter.rho\")");
   if (body["params"].size() > static_cast<size_t>(study_limits.max_params))
     refuse("'params': " + std::to_string(body["params"].size()) +
            " parameters; a study tunes at most " + std::to_string(study_limits.max_params));
   std::vector<const ParamSpec*> declared;
   for (const auto& [name, value] : body["params"].items()) {
-    const auto it = std::find_if(specs->begin(), specs->end(),
-                                 [&](const ParamSpec& s) { return s.name == name; });
-    if (it == specs->end()) {
+    const std::string where = "params." + name;
+    // "range" is the front-end's; "PLANNER.range" names the planner, one of the study's pair.
+    const auto dot = name.find('.');
+    const std::string planner = dot == std::string::npos ? r.frontend : name.substr(0, dot);
+    const std::string param = dot == std::string::npos ? name : name.substr(dot + 1);
+    const bool of_backend = planner != r.frontend;
+    if (of_backend && (r.backend.empty() || planner != r.backend))
+      refuse(where + ": '" + planner + "' is not a planner of this study (frontend '" + r.frontend +
+             "'" + (r.backend.empty() ? "" : ", backend '" + r.backend + "'") +
+             "); tuning a back-end's parameters needs it as 'backend'");
+    const ParamSpecs& specs = of_backend ? backend_specs : *frontend_specs;
+    const auto it = std::find_if(specs.begin(), specs.end(),
+                                 [&](const ParamSpec& s) { return s.name == param; });
+    if (it == specs.end()) {
       std::vector<std::string> known;
-      for (const auto& s : *specs) known.push_back(s.name);
-      refuse("params: " + r.frontend + " has no parameter '" + name + "' (known: " + joined(known) +
-             ")");
+      for (const auto& s : specs) known.push_back(s.name);
+      refuse(where + ": " + planner + " has no parameter '" + param +
+             "' (known: " + (known.empty() ? std::string("none") : joined(known)) + ")");
     }
-    r.params.push_back(tuned_param(name, value, *it, "params." + name));
+    for (const auto& other : r.params)
+      if (other.planner == planner && other.param == param)
+        refuse(where + ": " + planner + "'s '" + param + "' is already tuned as '" + other.name +
+               "'");
+    TunedParam p = tuned_param(name, value, *it, where);
+    p.planner = planner;
+    p.param = param;
+    p.of_backend = of_backend;
+    r.params.push_back(std::move(p));
     declared.push_back(&*it);
   }
 
@@ -193,8 +219,13 @@ StudyRequest parse_study_request(const json& body, const AdmissionLimits& limits
   r.spec = body["spec"];
   const json given_start = body.value("start", json::object());
   if (!given_start.is_object()) refuse("'start' must be an object of tuned parameters' values");
-  const json spec_values =
-      r.spec.value("frontend_params", json::object()).value(r.frontend, json::object());
+  // The spec's own value of a tuned parameter (a malformed one is the spec parser's to name).
+  auto spec_value = [&](const TunedParam& p) {
+    const json group = r.spec.value(p.of_backend ? "backend_params" : "frontend_params", json());
+    if (!group.is_object()) return json();
+    const json mine = group.value(p.planner, json());
+    return mine.is_object() ? mine.value(p.param, json()) : json();
+  };
   for (const auto& [name, value] : given_start.items())
     if (std::none_of(r.params.begin(), r.params.end(),
                      [&](const TunedParam& p) { return p.name == name; }))
@@ -208,7 +239,7 @@ StudyRequest parse_study_request(const json& body, const AdmissionLimits& limits
                                   : "choices (" + joined(p.choices) + ")"));
       r.start[p.name] = given_start[p.name];
     } else {
-      r.start[p.name] = implicit_start(p, *declared[i], spec_values.value(p.name, json()));
+      r.start[p.name] = implicit_start(p, *declared[i], spec_value(p));
     }
   }
 
@@ -253,17 +284,29 @@ json StudyRequest::trial_spec(const json& values, bool held_out_set,
   s["name"] = label;
   s["frontends"] = {frontend};
   s["backends"] = {backend.empty() ? std::string("gcopter") : backend};
-  json fp = s.value("frontend_params", json::object());
-  if (!fp.is_object()) fp = json::object();  // the spec parser names the error
-  json mine = fp.value(frontend, json::object());
-  if (mine.is_object())
-    for (const auto& [k, v] : values.items()) mine[k] = v;
-  fp[frontend] = mine;
-  s["frontend_params"] = fp;
+  if (backend.empty()) s.erase("backend_params");
+  const json tuned = planner_params(values);
+  for (const auto& [group, planners] : tuned.items()) {
+    json& to = s[group];
+    if (!to.is_object()) to = json::object();  // the spec parser names a malformed one
+    for (const auto& [planner, values_of_planner] : planners.items()) {
+      json& mine = to[planner];
+      if (mine.is_null()) mine = json::object();
+      if (!mine.is_object()) continue;  // left for the spec parser to name
+      for (const auto& [k, v] : values_of_planner.items()) mine[k] = v;
+    }
+  }
   // Judged without flying: the simulator decides nothing about planning success.
   s["simulate"] = false;
-  if (backend.empty()) s.erase("backend_params");
   return s;
+}
+
+json StudyRequest::planner_params(const json& values) const {
+  json out = json::object();
+  for (const auto& p : params)
+    if (values.contains(p.name))
+      out[p.of_backend ? "backend_params" : "frontend_params"][p.planner][p.param] = values[p.name];
+  return out;
 }
 
 json StudyRequest::space_json() const {

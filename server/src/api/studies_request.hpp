@@ -1,8 +1,10 @@
 #pragma once
-// A tuning study as POST /api/studies gives it (docs/tuning.md, "Studies in the server"): which
-// front-end, which of its parameters over which ranges (inside their ParamSpecs), the map sets
-// it is judged on and the held-out ones, the objective, the trial budget and the seed. Parsing
-// checks all of it before anything is stored or run, and bounds the work a study may ask for.
+// A tuning study as POST /api/studies gives it (docs/tuning.md, "Studies in the server"): the
+// planner pair it judges (a front-end, optionally a back-end), which of their parameters over
+// which ranges (inside their ParamSpecs; one joint search space, a back-end's names prefixed by
+// it), the map sets it is judged on and the held-out ones, the objective, the trial budget and
+// the seed. Parsing checks all of it before anything is stored or run, and bounds the work a
+// study may ask for.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -22,7 +24,10 @@ struct StudyLimits {
 };
 
 struct TunedParam {
-  std::string name;
+  std::string name;     // in the search space: "range", or prefixed by its planner "gcopter.rho_t"
+  std::string planner;  // the study's front-end or back-end it belongs to
+  std::string param;    // the planner's own name for it
+  bool of_backend = false;
   double low = 0, high = 0;
   bool integer = false, log = false;
   std::vector<std::string> choices;  // non-empty: a choice parameter
@@ -34,10 +39,13 @@ struct StudyRequest {
   std::string backend;  // empty: judged on front-end success; else on total success with it
   std::vector<TunedParam> params;
   nlohmann::json start = nlohmann::json::object();  // the first trial's values (every tuned one)
-  nlohmann::json spec;                              // the experiment spec the sets are judged on
-  std::optional<nlohmann::json> held_out;           // the held-out experiment spec, if any
-  std::string cost = "compute_ms";                  // objective: success rate, then this cost
-  double cost_ref = 200;                            // the cost that ties (ms: the budget; s: 60)
+  // The tuned values per planner: {"frontend_params": {fe: {...}}, "backend_params": {be: {...}}}
+  // with only the planners that have tuned parameters ("use the best parameters" applies it).
+  nlohmann::json planner_params(const nlohmann::json& values) const;
+  nlohmann::json spec;                     // the experiment spec the sets are judged on
+  std::optional<nlohmann::json> held_out;  // the held-out experiment spec, if any
+  std::string cost = "compute_ms";         // objective: success rate, then this cost
+  double cost_ref = 200;                   // the cost that ties (ms: the budget; s: 60)
   int n_trials = 20;
   int64_t seed = 1;
 

@@ -1,5 +1,6 @@
 // `mpbench frontend`: run one front-end planner on a stored map (docs/frontends.md). Bad input
 // exits non-zero with a message on stderr; a planning failure is a result, printed with exit 0.
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -12,6 +13,7 @@
 #include "cli/command.hpp"
 #include "cli/planners_option.hpp"
 #include "cli/planning_args.hpp"
+#include "mpbench/backend/registry.hpp"
 #include "mpbench/frontend/registry.hpp"
 #include "mpbench/map/mpmap_io.hpp"
 
@@ -22,7 +24,7 @@ constexpr const char* kUsage =
     "usage: mpbench frontend --map FILE.mpmap --planner NAME --start x,y,z --goal x,y,z\n"
     "         [--seed S] [--budget-ms B] [--budget-iters N] [--inflate R (default 0.3)]\n"
     "         [--goal-threshold M (default 1)] [--param key=value ...] [--json]\n"
-    "       mpbench frontend --params NAME   (the planner's parameters as JSON)";
+    "       mpbench frontend --params NAME   (the planner's parameters as JSON; a back-end's too)";
 
 nlohmann::json to_json(const std::string& planner, const FrontEndResult& r) {
   nlohmann::json path = nlohmann::json::array();
@@ -69,7 +71,10 @@ MPB_COMMAND(frontend, "plan a path with one front-end on a stored map") {
   load_planners_option(args);
   if (auto name = args.option("params")) {
     args.finish();
-    auto specs = frontend_params(*name);
+    // A back-end's too, so that scripts/tune.py can tune both planners of a pair.
+    const auto backends = known_backend_names();
+    const bool backend = std::find(backends.begin(), backends.end(), *name) != backends.end();
+    auto specs = backend ? backend_params(*name) : frontend_params(*name);
     if (!specs) {
       std::cerr << "mpbench frontend: error: " << specs.error().message << "\n";
       return 1;
