@@ -1,17 +1,20 @@
 // Tuning studies in the dashboard (docs/tuning.md) against a real server whose real tuning child
-// (scripts/tune.py, Optuna) ran a small seeded study: the study page draws the optimisation
-// history, the importances and the held-out comparison with the API's numbers; "use the best
-// parameters" opens the experiment form filled with them and the experiment it submits carries
-// them; the studies page lists the study and shows the server's refusal of a bad range.
+// (scripts/tune.py, Optuna) ran a small seeded study of a pair (RRT*'s range and GCOPTER's rho in
+// one joint space): the study page draws the optimisation history, the importances and the
+// held-out comparison with the API's numbers; "use the best parameters" opens the experiment form
+// filled with both planners' values and the experiment it submits carries them; the studies page
+// lists the study, offers the chosen back-end's parameters and shows the server's refusal of a
+// bad range.
 import { join } from 'node:path';
 import { assert, assertEq } from '../lib/harness.mjs';
 import { openPage, shot } from '../lib/page.mjs';
 
 const study = {
-  name: 'e2e-range',
+  name: 'e2e-range-rho',
   frontend: 'rrtstar',
-  params: { range: { low: 0.1, high: 6, log: true } },
-  start: { range: 0.1 },
+  backend: 'gcopter',
+  params: { range: { low: 0.1, high: 6, log: true }, 'gcopter.rho': { low: 1, high: 10000, log: true } },
+  start: { range: 0.1, 'gcopter.rho': 1 },
   spec: {
     seed: 7,
     maps: [{ kind: 'maze', count: 2, params: { size_x: 10, size_y: 6, size_z: 3, p: 0.6 } }],
@@ -81,13 +84,18 @@ export async function studiesChecks({ suite, browser, artifacts, work, binary, a
       await page.click('[data-action=use-best]');
       const extra = page.locator('[data-testid=study-experiment-form] textarea[name=extra]');
       await extra.waitFor();
-      assertEq(JSON.parse(await extra.inputValue()), { frontend_params: { rrtstar: done.best.params } }, 'extra spec');
+      assertEq(JSON.parse(await extra.inputValue()), {
+        frontend_params: { rrtstar: { range: done.best.params.range } },
+        backend_params: { gcopter: { rho: done.best.params['gcopter.rho'] } },
+      }, 'extra spec: each planner its own values');
       assert(await page.isChecked('[data-testid=study-experiment-form] input[name=frontend][value=rrtstar]'), 'rrtstar ticked');
+      assert(await page.isChecked('[data-testid=study-experiment-form] input[name=backend][value=gcopter]'), 'gcopter ticked');
       await page.click('[data-testid=study-experiment-form] button[type=submit]');
       await page.waitForFunction(() => /^#\/experiments\/\d+/.test(location.hash), null, { timeout: 30_000 });
       const eid = Number((await page.evaluate(() => location.hash)).match(/experiments\/(\d+)/)[1]);
       const e = (await api(base, `/api/experiments/${eid}`)).body;
       assertEq(e.spec.frontend_params.rrtstar.range, done.best.params.range, 'the submitted experiment runs the best range');
+      assertEq(e.spec.backend_params.gcopter.rho, done.best.params['gcopter.rho'], 'and the best rho');
       await api(base, `/api/experiments/${eid}/cancel`, { method: 'POST' });
     });
   }
@@ -96,6 +104,9 @@ export async function studiesChecks({ suite, browser, artifacts, work, binary, a
     await openPage(page, base, '#/studies', 'studies');
     await page.waitForSelector(`[data-testid=study-list] tr[data-study-id="${id}"] td.status[data-status=${done.status}]`);
     await page.selectOption('[data-testid=study-form] select[name=frontend]', 'rrtstar');
+    assertEq(await page.locator('[data-testid=study-form] input[name="tune-gcopter.rho"]').count(), 0, 'no back-end parameters before one is chosen');
+    await page.selectOption('[data-testid=study-form] select[name=backend]', 'gcopter');
+    await page.waitForSelector('[data-testid=study-form] input[name="tune-gcopter.rho"]');
     await page.check('[data-testid=study-form] input[name=tune-range]');
     await page.fill('[data-testid=study-form] input[name=low-range]', '0.001');
     await page.click('[data-testid=study-form] button[type=submit]');

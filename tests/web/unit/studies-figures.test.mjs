@@ -3,7 +3,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  bestPreset, heldOutFigure, heldOutRows, historyFigure, historyRows, importanceFigure,
+  bestPreset, heldOutFigure, heldOutRows, historyFigure, historyRows, importanceFigure, tunedOwner,
 } from '../../../web/js/pages/studies-figures.js';
 import { formatHash, parseHash, studyLink } from '../../../web/js/state.js';
 
@@ -48,6 +48,20 @@ test('use the best parameters: the study\'s front-end with its best values as fr
   assert.deepEqual(preset.frontends, ['rrtstar']);
   assert.deepEqual(preset.backends, []);
   assert.deepEqual(JSON.parse(preset.extra), { frontend_params: { rrtstar: { range: 2 } } });
+});
+
+test('use the best parameters of a two-planner study fills each planner its own', () => {
+  const request = { frontend: 'rrtstar', backend: 'gcopter' };
+  const best = { params: { range: 2, 'gcopter.rho': 50, 'rrtstar.goal_bias': 0.2 } };
+  const preset = bestPreset({ id: 5, name: 'pair', request, best });
+  assert.deepEqual(preset.frontends, ['rrtstar']);
+  assert.deepEqual(preset.backends, ['gcopter']);
+  assert.deepEqual(JSON.parse(preset.extra), {
+    frontend_params: { rrtstar: { range: 2, goal_bias: 0.2 } },
+    backend_params: { gcopter: { rho: 50 } },
+  });
+  // A dot that names no planner of the pair stays the front-end's parameter name.
+  assert.deepEqual(tunedOwner('a.b', request), { group: 'frontend_params', planner: 'rrtstar', param: 'a.b' });
 });
 
 test('studies routes round-trip through the URL', () => {

@@ -88,15 +88,32 @@ export function heldOutRows(heldOut) {
   });
 }
 
+// A tuned name's planner (docs/tuning.md, "Several planners"): "range" is the front-end's,
+// "gcopter.rho" the back-end's rho (a "FRONTEND.param" name is the front-end's too).
+export function tunedOwner(name, request) {
+  const dot = name.indexOf('.');
+  const prefix = dot < 0 ? null : name.slice(0, dot);
+  if (prefix !== null && (prefix === request.backend || prefix === request.frontend)) {
+    const ofBackend = prefix === request.backend;
+    return { group: ofBackend ? 'backend_params' : 'frontend_params', planner: prefix, param: name.slice(dot + 1) };
+  }
+  return { group: 'frontend_params', planner: request.frontend, param: name };
+}
+
 // The experiment form's preset for "use the best parameters": the study's front-end (and
-// back-end) with its best values as frontend_params.
+// back-end) ticked, each planner's best values as its frontend_params / backend_params.
 export function bestPreset(study) {
   const req = study.request ?? {};
   const frontend = req.frontend;
+  const extra = { frontend_params: { [frontend]: {} } };
+  for (const [name, value] of Object.entries(study.best?.params ?? {})) {
+    const { group, planner, param } = tunedOwner(name, req);
+    ((extra[group] ??= {})[planner] ??= {})[param] = value;
+  }
   return {
     frontends: frontend ? [frontend] : [],
     backends: req.backend ? [req.backend] : [],
-    extra: JSON.stringify({ frontend_params: { [frontend]: study.best?.params ?? {} } }),
+    extra: JSON.stringify(extra),
     name: `${study.name} (best of study ${study.id})`,
   };
 }

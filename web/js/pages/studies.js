@@ -1,7 +1,8 @@
 // Studies page (docs/tuning.md): the tuning studies with live status (the event stream's
 // `study` events) and the form that submits one. The form is built from GET /api/planners: a
-// front-end, which of its parameters to tune over which range (inside the declared one; empty =
-// the declared bound), the objective, and the judged and held-out map sets in spec form. The
+// front-end and the back-end it is judged with, which of their parameters to tune over which
+// range (inside the declared one; empty = the declared bound; a back-end's named "BACKEND.param",
+// one joint search space), the objective, and the judged and held-out map sets in spec form. The
 // server checks everything and its refusal is shown verbatim.
 import { h, replaceChildren } from '../dom.js';
 import { ApiError, getPlanners, isUnauthorized, listStudies, submitStudy, subscribeEvents } from '../api.js';
@@ -55,7 +56,7 @@ function renderList(el, studies) {
   const row = (s) => h('tr', { 'data-study-id': s.id },
     h('td', {}, h('a', { href: studyLink(s.id) }, `#${s.id}`)),
     h('td', {}, s.name),
-    h('td', {}, displayName(s.request?.frontend ?? '')),
+    h('td', {}, displayName(s.request?.frontend ?? ''), s.request?.backend ? ` + ${displayName(s.request.backend)}` : ''),
     h('td', { class: 'status', 'data-status': s.status }, h('span', { class: `badge ${s.status}` }, s.status),
       s.error ? h('span', { class: 'error-text', title: s.error }, ' ⚠') : null),
     h('td', { class: 'progress' }, `${s.progress.done} / ${s.progress.total}`),
@@ -66,8 +67,9 @@ function renderList(el, studies) {
     h('tbody', {}, studies.map(row))));
 }
 
-// The study form. Tuned parameters: a checkbox per ParamSpec, with an optional narrower range
-// and a log scale for numbers; choice parameters are tuned over all their choices.
+// The study form. Tuned parameters: a checkbox per ParamSpec of the front-end and of the judged
+// back-end (if any), with an optional narrower range and a log scale for numbers; choice
+// parameters are tuned over all their choices.
 export function studyForm(planners, { onSubmitted }) {
   const frontends = (planners.frontends ?? []).filter((f) => f.params?.length);
   const state = { frontend: frontends[0]?.name ?? '', tuned: new Map() };
@@ -77,7 +79,7 @@ export function studyForm(planners, { onSubmitted }) {
   const nameEl = field('name', 'study', { type: 'text' });
   const trialsEl = field('n_trials', '20', { type: 'number', min: 1, step: 1 });
   const seedEl = field('seed', '1', { type: 'number', min: 0, step: 1 });
-  const backendEl = h('select', { name: 'backend' },
+  const backendEl = h('select', { name: 'backend', onchange: () => renderParams() },
     h('option', { value: '' }, 'front-end success alone'),
     (planners.backends ?? []).map((b) => h('option', { value: b.name }, `total success with ${displayName(b.name)}`)));
   const costEl = h('select', { name: 'cost' },
@@ -88,23 +90,31 @@ export function studyForm(planners, { onSubmitted }) {
   specEl.value = pretty(defaultSpec); // a textarea's text is its value property, not an attribute
   heldEl.value = pretty(defaultHeldOut);
 
+  // One row per ParamSpec; `name` is the tuned name ("range", or "gcopter.rho" for a back-end's).
+  const paramRow = (p, name) => {
+    const entry = { on: false, low: '', high: '', log: false };
+    state.tuned.set(name, entry);
+    const title = `${p.help ?? ''} (default ${p.default}${p.choices ? '' : `, range [${p.min}, ${p.max}]`})`;
+    const box = h('input', { type: 'checkbox', name: `tune-${name}`, onchange: (e) => { entry.on = e.target.checked; } });
+    if (p.choices?.length) return h('label', { class: 'param', title }, box, ' ', name, ` (${p.choices.join(' | ')})`);
+    const num = (which, placeholder) => h('input', {
+      type: 'number', name: `${which}-${name}`, placeholder: String(placeholder), step: 'any',
+      oninput: (e) => { entry[which] = e.target.value; },
+    });
+    return h('label', { class: 'param', title }, box, ' ', h('span', { class: 'param-name' }, name),
+      num('low', p.min), '–', num('high', p.max),
+      h('label', {}, h('input', { type: 'checkbox', name: `log-${name}`, onchange: (e) => { entry.log = e.target.checked; } }), ' log'));
+  };
   function renderParams() {
     state.tuned.clear();
     const specs = frontends.find((f) => f.name === state.frontend)?.params ?? [];
-    replaceChildren(paramsEl, specs.map((p) => {
-      const entry = { on: false, low: '', high: '', log: false };
-      state.tuned.set(p.name, entry);
-      const title = `${p.help ?? ''} (default ${p.default}${p.choices ? '' : `, range [${p.min}, ${p.max}]`})`;
-      const box = h('input', { type: 'checkbox', name: `tune-${p.name}`, onchange: (e) => { entry.on = e.target.checked; } });
-      if (p.choices?.length) return h('label', { class: 'param', title }, box, ' ', p.name, ` (${p.choices.join(' | ')})`);
-      const num = (which, placeholder) => h('input', {
-        type: 'number', name: `${which}-${p.name}`, placeholder: String(placeholder), step: 'any',
-        oninput: (e) => { entry[which] = e.target.value; },
-      });
-      return h('label', { class: 'param', title }, box, ' ', h('span', { class: 'param-name' }, p.name),
-        num('low', p.min), '–', num('high', p.max),
-        h('label', {}, h('input', { type: 'checkbox', name: `log-${p.name}`, onchange: (e) => { entry.log = e.target.checked; } }), ' log'));
-    }));
+    const backend = (planners.backends ?? []).find((b) => b.name === backendEl.value);
+    replaceChildren(paramsEl,
+      h('div', { 'data-planner': state.frontend }, specs.map((p) => paramRow(p, p.name))),
+      backend?.params?.length
+        ? h('div', { 'data-planner': backend.name }, h('h4', {}, `${displayName(backend.name)} (back-end)`),
+          backend.params.map((p) => paramRow(p, `${backend.name}.${p.name}`)))
+        : null);
   }
 
   function build() {
