@@ -223,6 +223,18 @@ CREATE TABLE study_trials (
 );
 CREATE INDEX study_trials_experiment ON study_trials(experiment_id);
 )sql"},
+    // 6: answers computed from an experiment's trials (summary, plot aggregates), kept with the
+    // results version they were computed at (result_cache.hpp), so a fresh server does not read
+    // a million trials again to show an experiment nobody added a trial to.
+    {R"sql(
+CREATE TABLE experiment_results_cache (
+  experiment_id INTEGER NOT NULL REFERENCES experiments(id) ON DELETE CASCADE,
+  key           TEXT NOT NULL,
+  version       TEXT NOT NULL,
+  body          TEXT NOT NULL,
+  UNIQUE (experiment_id, key)
+);
+)sql"},
 };
 
 bool has_table(Connection& c, const char* name) {

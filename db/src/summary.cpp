@@ -206,13 +206,47 @@ nlohmann::json experiment_summary(Connection& c, int64_t experiment_id, const Tr
         {{"frontend", fe}, {"frontend_ms", mean(fe_sum, fe_n)}, {"backends", per}});
   }
 
-  return {{"trials", trials},
-          {"map_kinds", kinds},
-          {"frontends", frontends},
-          {"backends", backends},
-          {"success", success},
-          {"performance", performance},
-          {"failures", failures(c, experiment_id, f)}};
+  // The counts each table is made of, per group in order of first appearance: what a trials
+  // page's total for a filter on these columns sums (count_from_summary).
+  std::vector<const Group*> by_first(gs.size());
+  for (size_t i = 0; i < gs.size(); ++i) by_first[i] = &gs[i];
+  std::sort(by_first.begin(), by_first.end(),
+            [](const Group* a, const Group* b) { return a->first_id < b->first_id; });
+  json group_rows = json::array();
+  for (const Group* g : by_first)
+    group_rows.push_back({{"map_kind", g->kind},
+                          {"frontend", g->frontend},
+                          {"backend", g->backend},
+                          {"trials", g->trials},
+                          {"successes", g->ok}});
+
+  return {{"trials", trials},           {"groups", std::move(group_rows)},
+          {"map_kinds", kinds},         {"frontends", frontends},
+          {"backends", backends},       {"success", success},
+          {"performance", performance}, {"failures", failures(c, experiment_id, f)}};
+}
+
+std::optional<int64_t> count_from_summary(const nlohmann::json& summary, const TrialFilter& of,
+                                          const TrialFilter& f) {
+  if (f.map_id || of.map_id) return std::nullopt;
+  // Each of the summary's own terms must be one of f's, so its groups hold every trial f keeps.
+  for (const auto& [mine, theirs] :
+       {std::pair{&of.map_kind, &f.map_kind}, std::pair{&of.frontend, &f.frontend},
+        std::pair{&of.backend, &f.backend}})
+    if (!mine->empty() && *mine != *theirs) return std::nullopt;
+  if (of.success && of.success != f.success) return std::nullopt;
+  const auto groups = summary.find("groups");
+  if (groups == summary.end() || !groups->is_array()) return std::nullopt;
+  int64_t n = 0;
+  for (const auto& g : *groups) {
+    if ((!f.map_kind.empty() && g.at("map_kind") != f.map_kind) ||
+        (!f.frontend.empty() && g.at("frontend") != f.frontend) ||
+        (!f.backend.empty() && g.at("backend") != f.backend))
+      continue;
+    const int64_t trials = g.at("trials").get<int64_t>(), ok = g.at("successes").get<int64_t>();
+    n += !f.success ? trials : *f.success ? ok : trials - ok;
+  }
+  return n;
 }
 
 nlohmann::json summarize_records(const std::vector<TrialRecord>& records) {

@@ -26,9 +26,19 @@ TEST(Migrations, FromEmptyReachLatestVersionWithEveryTable) {
   EXPECT_EQ(schema_version(c), 0);
   EXPECT_EQ(migrate(c), latest_schema_version());
   EXPECT_EQ(schema_version(c), latest_schema_version());
-  const std::vector<std::string> expected = {
-      "api_tokens",     "ecs",     "experiments",  "json_values",  "maps",        "problems",
-      "schema_version", "studies", "study_trials", "trajectories", "trial_tasks", "trials"};
+  const std::vector<std::string> expected = {"api_tokens",
+                                             "ecs",
+                                             "experiment_results_cache",
+                                             "experiments",
+                                             "json_values",
+                                             "maps",
+                                             "problems",
+                                             "schema_version",
+                                             "studies",
+                                             "study_trials",
+                                             "trajectories",
+                                             "trial_tasks",
+                                             "trials"};
   EXPECT_EQ(tables(c), expected);
 }
 

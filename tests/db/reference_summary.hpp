@@ -105,9 +105,29 @@ inline nlohmann::json reference_summary(const std::vector<TrialRecord>& records)
   std::stable_sort(failure_rows.begin(), failure_rows.end(),
                    [](const json& a, const json& b) { return a["count"] > b["count"]; });
 
+  // Trials and successes per (map kind, front-end, back-end), in order of first appearance.
+  json groups = json::array();
+  std::vector<std::tuple<std::string, std::string, std::string>> seen;
+  for (const auto& r : records) {
+    const auto key = std::make_tuple(r.map_kind, r.frontend, r.backend);
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
+    seen.push_back(key);
+    size_t n = 0, ok = 0;
+    for (const auto& o : records)
+      if (std::make_tuple(o.map_kind, o.frontend, o.backend) == key) {
+        ++n;
+        ok += o.success;
+      }
+    groups.push_back({{"map_kind", r.map_kind},
+                      {"frontend", r.frontend},
+                      {"backend", r.backend},
+                      {"trials", n},
+                      {"successes", ok}});
+  }
+
   return {{"trials", records.size()}, {"map_kinds", kinds}, {"frontends", frontends},
           {"backends", backends},     {"success", success}, {"performance", performance},
-          {"failures", failure_rows}};
+          {"failures", failure_rows}, {"groups", groups}};
 }
 
 }  // namespace mpb::testing_support

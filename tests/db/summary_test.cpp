@@ -184,6 +184,42 @@ TEST_F(SummaryTest, FiltersNarrowToTheSameTrialsAsTheReference) {
       same(sql(one_map), reference_summary(where([](auto& r) { return r.map_uid == "map-4"; }))));
 }
 
+// A trials page's total summed from a summary's groups equals COUNT(*) of the same filter, for
+// every filter on the summary's columns and success, from the whole experiment's summary and
+// from the summary of the filter's own columns; a filter the summary cannot tell is refused.
+TEST_F(SummaryTest, CountsFromTheSummaryEqualCountingTheTrials) {
+  int checked = 0;
+  for (const char* kind : {"", "maze", "obstacle", "none"})
+    for (const char* fe : {"", "jps", "mpl", "rrtstar"})
+      for (const char* be : {"", "gcopter", "altro"})
+        for (int success = -1; success <= 1; ++success) {
+          TrialFilter f;
+          f.map_kind = kind;
+          f.frontend = fe;
+          f.backend = be;
+          if (success >= 0) f.success = success == 1;
+          const int64_t expected =
+              db_->read([&](Connection& c) { return count_trials_matching(c, id_, f); });
+          TrialFilter columns;
+          columns.map_kind = kind;
+          columns.frontend = fe;
+          columns.backend = be;
+          for (const TrialFilter& of : {TrialFilter{}, columns, f}) {
+            EXPECT_EQ(count_from_summary(sql(of), of, f), expected)
+                << kind << "/" << fe << "/" << be << "/" << success;
+            ++checked;
+          }
+        }
+  EXPECT_EQ(checked, 4 * 4 * 3 * 3 * 3);
+  TrialFilter maze, jps, one_map;
+  maze.map_kind = "maze";
+  jps.frontend = "jps";
+  one_map.map_id = map_ids_.at("map-4");
+  EXPECT_EQ(count_from_summary(sql(maze), maze, jps), std::nullopt);  // obstacle's jps missing
+  EXPECT_EQ(count_from_summary(sql(), {}, one_map), std::nullopt);
+  EXPECT_GT(*count_from_summary(sql(), {}, maze), 0);
+}
+
 TEST_F(SummaryTest, ResultRecordsWithoutADatabaseGiveTheSameSummary) {
   EXPECT_TRUE(same(summarize_records(records_), reference_summary(records_)));
 }

@@ -2,6 +2,8 @@
 // each figure draws, cached per experiment and filter until the experiment gets a new trial.
 #include "handlers_plots.hpp"
 
+#include "experiment_cache.hpp"
+
 #include "mpbench/db/distributions.hpp"
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/paired_comparison.hpp"
@@ -52,13 +54,14 @@ db::PlannerPair pair_param(const httplib::Request& req, const char* name) {
   return {s.substr(0, slash), s.substr(slash + 1)};
 }
 
-// The aggregate `compute` makes over the experiment's trials, as the response body: cached under
-// `key` until the experiment gets a new trial, with the experiment's id added.
+// The aggregate `compute` makes over the experiment's trials, as the response body: cached (in
+// memory and in the database, experiment_cache.hpp) under `key` until the experiment gets a new
+// trial, with the experiment's id added.
 template <typename Compute>
 void send_aggregate(App& app, int64_t id, const std::string& key, httplib::Response& res,
                     Compute&& compute) {
   const std::string version = experiment_version(app, id);
-  const std::string body = app.cache.get(key, version, [&] {
+  const std::string body = experiment_answer(app, id, key, version, [&] {
     nlohmann::json out = app.db.read([&](db::Connection& c) { return compute(c); });
     out["experiment_id"] = id;
     return dump(out);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "app.hpp"
+#include "experiment_cache.hpp"
 #include "mpbench/db/ecs_scatter.hpp"
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/ompl_export.hpp"
@@ -73,6 +74,29 @@ std::string filter_key(const db::TrialFilter& f) {
          (f.map_id ? std::to_string(*f.map_id) : std::string());
 }
 
+std::string summary_key(int64_t id, const db::TrialFilter& f) {
+  return "summary:" + std::to_string(id) + ":" + filter_key(f);
+}
+
+// The count of `f` from a summary already computed (in memory or stored) that covers it: the
+// summary of f's own map kind / front-end / back-end, else the experiment's whole summary.
+std::optional<int64_t> count_from_stored_summary(App& app, int64_t id, const db::TrialFilter& f,
+                                                 const std::string& version) {
+  if (f.map_id) return std::nullopt;
+  db::TrialFilter same_columns;
+  same_columns.map_kind = f.map_kind;
+  same_columns.frontend = f.frontend;
+  same_columns.backend = f.backend;
+  for (const db::TrialFilter& of : {same_columns, db::TrialFilter{}}) {
+    const auto body = stored_experiment_answer(app, id, summary_key(id, of), version);
+    if (!body) continue;
+    const auto summary = nlohmann::json::parse(*body, nullptr, false);
+    if (summary.is_discarded()) continue;
+    if (auto n = db::count_from_summary(summary, of, f)) return n;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::string experiment_version(App& app, int64_t id) {
@@ -94,11 +118,13 @@ void list_trials(App& app, const httplib::Request& req, httplib::Response& res) 
   app.db.read([&](db::Connection& c) {
     for (const auto& t : db::list_trials(c, id, f)) trials.push_back(db::to_api_json(t));
   });
-  // The total of the filter is a count over the experiment's trials: kept until one is added.
+  // The total of the filter is a count over the experiment's trials: kept until one is added,
+  // and summed from a summary's groups when one that covers the filter is at hand.
   const std::string total =
       app.cache.get("count:" + std::to_string(id) + ":" + filter_key(f), version, [&] {
         db::TrialFilter all = f;
         all.after = 0;
+        if (auto n = count_from_stored_summary(app, id, all, version)) return std::to_string(*n);
         return std::to_string(
             app.db.read([&](db::Connection& c) { return db::count_trials_matching(c, id, all); }));
       });
@@ -110,13 +136,11 @@ void get_summary(App& app, const httplib::Request& req, httplib::Response& res) 
   // The warm path: one database read (existence and version), then the cache.
   const std::string version = experiment_version(app, id);
   auto f = filter_of(req);
-  std::string body =
-      app.cache.get("summary:" + std::to_string(id) + ":" + filter_key(f), version, [&] {
-        auto summary =
-            app.db.read([&](db::Connection& c) { return db::experiment_summary(c, id, f); });
-        summary["experiment_id"] = id;
-        return summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-      });
+  std::string body = experiment_answer(app, id, summary_key(id, f), version, [&] {
+    auto summary = app.db.read([&](db::Connection& c) { return db::experiment_summary(c, id, f); });
+    summary["experiment_id"] = id;
+    return summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  });
   send_versioned(req, res, version, std::move(body));
 }
 
@@ -127,7 +151,7 @@ void get_paper_comparison(App& app, const httplib::Request& req, httplib::Respon
   auto f = filter_of(req);
   f.after = 0;
   std::string body =
-      app.cache.get("paper:" + std::to_string(id) + ":" + filter_key(f), version, [&] {
+      experiment_answer(app, id, "paper:" + std::to_string(id) + ":" + filter_key(f), version, [&] {
         const auto summary =
             app.db.read([&](db::Connection& c) { return db::experiment_summary(c, id, f); });
         auto comparison = to_json(compare_with_paper(summary));

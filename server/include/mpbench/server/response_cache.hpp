@@ -22,6 +22,10 @@ class ResponseCache {
   // compute() reaches every request that waited for it; nothing is stored then.
   std::string get(const std::string& key, const std::string& version,
                   const std::function<std::string()>& compute);
+  // The cached body for key at version, or null; never computes.
+  std::shared_ptr<const std::string> peek(const std::string& key, const std::string& version) {
+    return find(key, version);
+  }
   void clear();
 
  private:
