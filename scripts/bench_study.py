@@ -7,6 +7,7 @@ every process it ran (task workers, the tuning child), which /usr/bin/time count
 reaped at shutdown:
 
     scripts/bench_study.py --mpbench build/mpbench --study docs/tuning/study-rrtstar.json --workers 2
+    scripts/bench_study.py --mpbench build/mpbench --study docs/tuning/study-pair.json --workers 2
 """
 
 import argparse
@@ -72,7 +73,7 @@ def main():
         "judged_experiments": judged, "wall_s": round(wall, 1),
         "study_wall_s": (finished - started).total_seconds(),
         "cpu_user_s": cpu.get("User"), "cpu_system_s": cpu.get("System"),
-        "best": s["best"], "held_out": {k: {"successes": v["successes"], "trials": v["trials"]}
+        "best": s["best"], "importances": s.get("importances"), "held_out": {k: {"successes": v["successes"], "trials": v["trials"]}
                                         for k, v in (s.get("held_out") or {}).items()},
     }, indent=1))
     return 0 if s["status"] == "done" else 1
