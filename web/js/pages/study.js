@@ -31,7 +31,7 @@ export function mount(root, view) {
     h('section', { class: 'panel' }, headEl, errorEl),
     h('section', { class: 'panel' }, h('h3', {}, 'Optimisation history'), history.el),
     h('section', { class: 'panel' }, h('h3', {}, 'Parameter importances'), importances.el,
-      h('p', { class: 'hint' }, 'Share of the objective\'s variance each parameter explains (fANOVA, Optuna\'s default estimator; docs/tuning.md).')),
+      h('p', { class: 'hint' }, 'Share of the objective\'s variance each parameter explains (fANOVA, Optuna\'s default estimator; a one-way ANOVA share where scikit-learn is not installed; docs/tuning.md).')),
     h('section', { class: 'panel' }, h('h3', {}, 'Held-out maps: start vs tuned'), heldOut.el),
     h('section', { class: 'panel' }, h('h3', {}, 'Best parameters'), bestEl, formHost),
     h('section', { class: 'panel' }, h('h3', {}, 'Trials'), tableEl),
