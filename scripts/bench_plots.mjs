@@ -2,9 +2,12 @@
 // (distributions, success against complexity, paired comparison) drawn in real headless
 // Chromium, timed from navigation start to the page's 'mpbench:drawn:experiment-plots' mark,
 // after the experiment's summary is cached (one GET /summary first, as a viewer's first visit
-// leaves it). Reported: the first load (the server computes the three plot aggregates) and the
-// median of later loads (aggregates cached), and each aggregate endpoint's wall time and the
-// server's CPU time for it, cold and warm. The CPU numbers are the fair ones on a loaded machine.
+// leaves it). Reported: the first load (the server's warmer and the page's requests compute the
+// three plot aggregates) and the median of later loads (aggregates cached), and each aggregate
+// endpoint's wall time and the server's CPU time for it, cold and warm. Then the lab case: a
+// fresh server on the same database (the answers stored by the first one), health polled until
+// its warmer has looked at the experiment, and the page's first visit in a fresh browser. The
+// CPU numbers are the fair ones on a loaded machine.
 //
 //   node scripts/bench_plots.mjs DB [EXPERIMENT_ID]   (MPBENCH_BINARY=build/mpbench)
 //
@@ -69,8 +72,9 @@ try {
   };
   // The first load also fills the browser's cache (Plotly, modules): later loads are warm in
   // both the browser and the server.
+  const serverBefore = cpuOf(serverPid);
   const first = await open(true);
-  console.log(`== experiment page, first load (plot aggregates computed): tables ${Math.round(first.tables)} ms, all plots ${Math.round(first.plots)} ms`);
+  console.log(`== experiment page, first load (plot aggregates computed): tables ${Math.round(first.tables)} ms, all plots ${Math.round(first.plots)} ms; server CPU ${(cpuOf(serverPid) - serverBefore).toFixed(2)} s, Chromium ${first.cpu.toFixed(2)} s; load ${load()}`);
   const later = [];
   for (let i = 0; i < 5; i++) later.push(await open(false));
   const ms = (xs) => xs.map((t) => Math.round(t)).join(', ');
@@ -98,4 +102,36 @@ try {
 } finally {
   await browser?.close();
   await server.stop();
+}
+
+// The lab case: the server restarted on a database whose answers are stored; a new browser.
+{
+  const again = await startServer({ binary, db, log: '/tmp/mpbench-bench-plots-server2.log' });
+  let fresh = null;
+  try {
+    const t0 = performance.now();
+    while ((await api(again.url, '/api/health')).body.warmed_experiments < 1) await new Promise((r) => setTimeout(r, 50));
+    console.log(`== fresh server on the same database: its warmer found experiment ${id}'s answers in ${Math.round(performance.now() - t0)} ms, server CPU ${cpuOf(again.pid).toFixed(2)} s since start`);
+    fresh = await launchBrowser();
+    const page = await fresh.context.newPage();
+    const cpuServer = cpuOf(again.pid);
+    const cpuBrowser = browserCpu(again.pid);
+    await page.goto(`${again.url}/#/experiments/${id}`, { waitUntil: 'commit' });
+    await page.waitForFunction(() => document.querySelector('[data-testid=experiment-plots]')?.dataset.drawn === '1', null, { timeout: 600_000 });
+    const marks = await page.evaluate(() => ({
+      tables: performance.getEntriesByName('mpbench:drawn:experiment')[0]?.startTime,
+      plots: performance.getEntriesByName('mpbench:drawn:experiment-plots')[0]?.startTime,
+    }));
+    console.log(`== first visit, fresh server and fresh browser: tables ${Math.round(marks.tables)} ms, all plots ${Math.round(marks.plots)} ms; server CPU ${(cpuOf(again.pid) - cpuServer).toFixed(2)} s, Chromium ${(browserCpu(again.pid) - cpuBrowser).toFixed(2)} s; load ${load()}`);
+    const reloads = [];
+    for (let i = 0; i < 3; i++) {
+      await page.reload({ waitUntil: 'commit' });
+      await page.waitForFunction(() => document.querySelector('[data-testid=experiment-plots]')?.dataset.drawn === '1', null, { timeout: 600_000 });
+      reloads.push(await page.evaluate(() => performance.getEntriesByName('mpbench:drawn:experiment-plots')[0]?.startTime));
+    }
+    console.log(`   then reloaded: all plots drawn at ${reloads.map((t) => Math.round(t)).join(', ')} ms; server RSS ${rssMb(again.pid) | 0} MB`);
+  } finally {
+    await fresh?.close();
+    await again.stop();
+  }
 }

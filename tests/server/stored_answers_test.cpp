@@ -3,7 +3,9 @@
 // that lands makes them stale, and trials totals summed from a summary equal the trials listed.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <thread>
 
 #include "db/temp_dir.hpp"
 #include "mpbench/db/database.hpp"
@@ -44,21 +46,15 @@ TEST(StoredAnswers, AFreshServerServesTheStoredAnswerUntilATrialOfThatExperiment
     ASSERT_EQ(computed["trials"], 600);
     get(first, distributions);
   }
-  // What the first server stored, at the experiment's version. Its summary is replaced by a
-  // marker: a server that answers with the marker read the database, not the trials.
+  // What the first server stored, at the experiment's version (its warmer may have stored the
+  // page's other answers too). Its summary is replaced by a marker: a server that answers with
+  // the marker read the database, not the trials.
   db::Database db(file);
   const std::string version =
       db.read([](db::Connection& c) { return db::experiment_results_version(c, 1); });
   db.write([&](db::Connection& c) {
-    db::Statement keys(c,
-                       "SELECT key FROM experiment_results_cache WHERE experiment_id = 1 AND "
-                       "version = ? ORDER BY key");
-    keys.bind(1, version);
-    std::vector<std::string> stored;
-    while (keys.step()) stored.push_back(keys.text(0));
-    ASSERT_EQ(stored.size(), 2u);
-    EXPECT_EQ(stored[0].rfind("distributions:1:", 0), 0u) << stored[0];
-    EXPECT_EQ(stored[1].rfind("summary:1:", 0), 0u) << stored[1];
+    EXPECT_TRUE(db::find_cached_result(c, 1, "summary:1:||||", version));
+    EXPECT_TRUE(db::find_cached_result(c, 1, "distributions:1:\n\n:duration_s", version));
     db::Statement mark(c,
                        "UPDATE experiment_results_cache SET body = '{\"marker\":true}' WHERE "
                        "key LIKE 'summary:%'");
@@ -90,8 +86,8 @@ TEST(StoredAnswers, AFreshServerServesTheStoredAnswerUntilATrialOfThatExperiment
                      "experiment_id = 1");
     st.bind(1, now);
     ASSERT_TRUE(st.step());
-    EXPECT_EQ(st.int64(0), 1);  // the stale distributions went with the new store
-    EXPECT_EQ(st.int64(1), 1);
+    EXPECT_GE(st.int64(0), 1);
+    EXPECT_EQ(st.int64(1), st.int64(0));  // the stale answers went with the new store
   });
 }
 
@@ -122,6 +118,55 @@ TEST(StoredAnswers, TrialsTotalsAfterTheSummaryEqualTheTrialsListed) {
           nonempty += !page["trials"].empty();
         }
   EXPECT_GT(nonempty, 20);
+}
+
+// The warmer: a server on a database with a finished experiment makes the page's first answers
+// by itself (health counts it), stores them at the experiment's version, and serves them: the
+// page's own requests get exactly the bodies stored.
+TEST(StoredAnswers, AServerWarmsAFinishedExperimentsPageAnswersByItself) {
+  TempDir dir;
+  const std::string file = make_fixture(dir);
+  ServerProcess server(file, {}, 1);
+  auto c = server.client();
+  // Wait for the state, not a time: health says the experiment was warmed.
+  for (int polls = 0; body_json(c.Get("/api/health"))["warmed_experiments"] < 1; ++polls) {
+    ASSERT_LT(polls, 600000) << "never warmed";
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const json spec = get(server, "/api/experiments/1")["spec"];
+  const std::string a =
+      spec["frontends"][0].get<std::string>() + "/" + spec["backends"][0].get<std::string>();
+  const std::string b =
+      spec["frontends"][0].get<std::string>() + "/" + spec["backends"][1].get<std::string>();
+  db::Database db(file);
+  const std::string version =
+      db.read([](db::Connection& c) { return db::experiment_results_version(c, 1); });
+  const std::pair<std::string, std::string> page[] = {
+      {"summary:1:||||", "/api/experiments/1/summary"},
+      {"distributions:1:\n\n:total_ms", "/api/experiments/1/distributions"},
+      {"success-by-ecs:1:\n\n:8", "/api/experiments/1/success-by-ecs"},
+  };
+  for (const auto& [key, path] : page) {
+    const auto stored =
+        db.read([&](db::Connection& k) { return db::find_cached_result(k, 1, key, version); });
+    ASSERT_TRUE(stored) << key;
+    auto r = c.Get(path.c_str());
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->body, *stored) << path;
+  }
+  // The paired comparison of the page's first two pairs, under whatever key its handler uses.
+  const std::string paired = db.read([&](db::Connection& k) {
+    db::Statement st(k,
+                     "SELECT body FROM experiment_results_cache WHERE experiment_id = 1 AND key "
+                     "LIKE 'paired:%' AND version = ?");
+    st.bind(1, version);
+    return st.step() ? st.text(0) : std::string();
+  });
+  ASSERT_FALSE(paired.empty());
+  auto r = c.Get(("/api/experiments/1/paired?a=" + a + "&b=" + b).c_str());
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->body, paired);
+  EXPECT_EQ(json::parse(paired)["a"]["frontend"], spec["frontends"][0]);
 }
 
 }  // namespace

@@ -32,6 +32,8 @@ struct App {
   const HttpServer& http;
   ResponseCache cache;
   std::atomic<bool> stopping{false};
+  // Finished experiments whose page answers the background warmer has made (answer_warmer.hpp).
+  std::atomic<int64_t> experiments_warmed{0};
 };
 
 using Handler = void (*)(App&, const httplib::Request&, httplib::Response&);

@@ -26,7 +26,8 @@ std::string health_body(App& app) {
                         {"queue", {{"queued", n.queued}, {"running", n.running}}},
                         {"connections", app.http.connections()},
                         {"requests", app.http.requests_in_flight()},
-                        {"event_streams", app.events.streams()}}
+                        {"event_streams", app.events.streams()},
+                        {"warmed_experiments", app.experiments_warmed.load()}}
       .dump();
 }
 

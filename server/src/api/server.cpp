@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "answer_warmer.hpp"
 #include "app.hpp"
 #include "http_server.hpp"
 #include "mpbench/core/limit_fields.hpp"
@@ -82,6 +83,7 @@ struct Server::Impl {
   StudyRunner studies;
   HttpServer http;
   App app;
+  AnswerWarmer warmer{app};  // last: stopped and gone before what it uses
   std::mutex stop_mutex;
   bool stopped = false;
 };
@@ -108,6 +110,7 @@ int Server::bind() {
                              " (address in use or not available)");
   impl_->queue.start();
   impl_->studies.start();
+  impl_->warmer.start();
   return port;
 }
 
@@ -120,6 +123,7 @@ void Server::stop() {
   if (impl_->stopped) return;
   impl_->stopped = true;
   impl_->app.stopping = true;
+  impl_->warmer.stop();
   impl_->events.close();
   impl_->http.stop();
   impl_->studies.stop();  // before the queue: the runner waits on the queue's experiments
