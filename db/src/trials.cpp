@@ -175,6 +175,20 @@ std::optional<StoredTrial> get_trial(Connection& c, int64_t trial_id) {
 std::vector<StoredTrial> list_trials(Connection& c, int64_t experiment_id, const TrialFilter& f) {
   // The page's ids first, from an index alone (an OFFSET skips index entries, not joined rows),
   // then those rows.
+  // One map's trials (the viewer's list) are found through trials_experiment_map_pairs and
+  // sorted (a map has tens of them): the filter's present terms only, so the index serves the
+  // map id, and `+id` keeps the planner from walking the experiment's ids instead, which reads
+  // every trial of the experiment until the page is full (0.15 s CPU at 1,000,000 trials).
+  // Without a map, walking the ids in order is what fills a page soonest.
+  if (f.map_id) {
+    Statement st(c, select_sql() + " WHERE t.id IN (SELECT id FROM trials" + trial_filter_where(f) +
+                        " AND +id > ?7 ORDER BY +id LIMIT ?8 OFFSET ?9) ORDER BY t.id");
+    bind_trial_filter(st, experiment_id, f);
+    st.bind(7, f.after).bind(8, f.limit).bind(9, f.offset);
+    std::vector<StoredTrial> out;
+    while (st.step()) out.push_back(read_trial(st));
+    return out;
+  }
   Statement st(c, select_sql() + " WHERE t.id IN (SELECT t.id FROM trials t" + kWhere +
                       " ORDER BY t.id LIMIT ?8 OFFSET ?9) ORDER BY t.id");
   bind_filter(st, experiment_id, f);

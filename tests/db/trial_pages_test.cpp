@@ -78,7 +78,8 @@ TEST(TrialPages, KeysetPagesCoverEveryTrialOnceWhileTrialsAreInserted) {
 }
 
 // The filtered totals (built from the filter's present terms only) equal a count of the trials
-// themselves for every combination of filters, including a map, success and after.
+// themselves, and the pages list exactly those trials in id order, for every combination of
+// filters, including a map, success and after.
 TEST(TrialPages, FilteredTotalsCountTheFiltersTrials) {
   TempDir dir;
   Database db(dir.file("totals.db"));
@@ -125,15 +126,27 @@ TEST(TrialPages, FilteredTotalsCountTheFiltersTrials) {
               if (success >= 0) f.success = success == 1;
               if (*map) f.map_id = maps[map];
               f.after = after;
-              int64_t expected = 0;
+              std::vector<int64_t> ids;  // the filter's trials, in id order
               for (const auto& [tid, r] : stored)
-                expected += (f.map_kind.empty() || r.map_kind == f.map_kind) &&
-                            (f.frontend.empty() || r.frontend == f.frontend) &&
-                            (f.backend.empty() || r.backend == f.backend) &&
-                            (!f.success || r.success == *f.success) &&
-                            (!*map || r.map_uid == map) && tid > after;
+                if ((f.map_kind.empty() || r.map_kind == f.map_kind) &&
+                    (f.frontend.empty() || r.frontend == f.frontend) &&
+                    (f.backend.empty() || r.backend == f.backend) &&
+                    (!f.success || r.success == *f.success) && (!*map || r.map_uid == map) &&
+                    tid > after)
+                  ids.push_back(tid);
+              const auto expected = static_cast<int64_t>(ids.size());
               EXPECT_EQ(db.read([&](Connection& c) { return count_trials_matching(c, id, f); }),
                         expected)
+                  << kind << "/" << fe << "/" << be << "/" << success << "/" << map << "/" << after;
+              // The pages list the same trials in id order (with a map: through its index).
+              f.limit = 7;
+              std::vector<int64_t> listed;
+              for (f.offset = 0;; f.offset += f.limit) {
+                const auto page = db.read([&](Connection& c) { return list_trials(c, id, f); });
+                for (const auto& t : page) listed.push_back(t.id);
+                if (page.size() < static_cast<size_t>(f.limit)) break;
+              }
+              EXPECT_EQ(listed, ids)
                   << kind << "/" << fe << "/" << be << "/" << success << "/" << map << "/" << after;
               ++combinations;
             }
