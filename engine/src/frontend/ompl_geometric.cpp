@@ -9,15 +9,23 @@
 #include <ompl/geometric/planners/est/BiEST.h>
 #include <ompl/geometric/planners/est/EST.h>
 #include <ompl/geometric/planners/est/ProjEST.h>
+#include <ompl/geometric/planners/fmt/BFMT.h>
+#include <ompl/geometric/planners/fmt/FMT.h>
+#include <ompl/geometric/planners/informedtrees/ABITstar.h>
+#include <ompl/geometric/planners/informedtrees/AITstar.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/kpiece/BKPIECE1.h>
 #include <ompl/geometric/planners/kpiece/KPIECE1.h>
 #include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
 #include <ompl/geometric/planners/pdst/PDST.h>
+#include <ompl/geometric/planners/prm/LazyPRM.h>
+#include <ompl/geometric/planners/prm/LazyPRMstar.h>
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/prm/PRMstar.h>
 #include <ompl/geometric/planners/rlrt/BiRLRT.h>
 #include <ompl/geometric/planners/rlrt/RLRT.h>
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
 #include <ompl/geometric/planners/rrt/LBTRRT.h>
 #include <ompl/geometric/planners/rrt/LazyRRT.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
@@ -25,12 +33,15 @@
 #include <ompl/geometric/planners/rrt/RRTXstatic.h>
 #include <ompl/geometric/planners/rrt/RRTsharp.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/geometric/planners/rrt/SORRTstar.h>
 #include <ompl/geometric/planners/rrt/TRRT.h>
 #include <ompl/geometric/planners/sbl/SBL.h>
-#include <ompl/geometric/planners/stride/STRIDE.h>
+#include <ompl/geometric/planners/sst/SST.h>
 
 #include "mpbench/core/rng.hpp"
 #include "mpbench/core/stopwatch.hpp"
+#include "ompl_geometric_kpiece.hpp"
+#include "ompl_geometric_prm.hpp"
 #include "ompl_geometric_space.hpp"
 #include "ompl_support.hpp"
 
@@ -40,10 +51,23 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-using Allocator = ob::PlannerPtr (*)(const ob::SpaceInformationPtr&);
+// A planner with its own RNG (if it has one) seeded per plan; `work` counts the plan's units.
+using Allocator = ob::PlannerPtr (*)(const ob::SpaceInformationPtr&, std::uint_fast32_t seed,
+                                     const std::atomic<int64_t>& work);
 template <typename P>
-ob::PlannerPtr allocate(const ob::SpaceInformationPtr& si) {
-  return std::make_shared<P>(si);
+ob::PlannerPtr allocate(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed,
+                        const std::atomic<int64_t>&) {
+  return std::make_shared<ompl_support::Seeded<P>>(si, seed);
+}
+template <typename P>
+ob::PlannerPtr allocate_as(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed,
+                           const std::atomic<int64_t>&) {
+  return std::make_shared<P>(si, seed);
+}
+template <typename P>
+ob::PlannerPtr allocate_prm(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed,
+                            const std::atomic<int64_t>& work) {
+  return std::make_shared<ompl_geometric::SingleThreadPrm<P>>(si, seed, work);
 }
 
 struct PlannerType {
@@ -52,40 +76,59 @@ struct PlannerType {
 };
 
 // Every planner in ompl/geometric/planners of OMPL 1.5 that solves a plain single-query problem
-// on one thread. Left out: pRRT, pSBL and CForest (several threads inside one trial, where every
-// trial is single-threaded by design), TSRRT (needs a task-space projection), VFRRT (a vector
-// field), XXL (a workspace decomposition), QRRT (a sequence of quotient spaces), and the
-// experience planners LightningRetrieveRepair/ThunderRetrieveRepair (an experience database), and
-// LazyLBTRRT, whose OMPL 1.5 solution on the default obstacle map (seed 9) crossed an obstacle,
-// and InformedRRTstar, SORRTstar, LazyPRM, LazyPRMstar, SPARStwo, BITstar, ABITstar and AITstar,
-// which under an iteration budget (30000 checks and informed draws) did not finish within 40 s
-// on that map (their work outside those units is not yet bounded here), and BFMT and SST, which
-// found no path on it within that budget, and FMT and SPARS, which crashed inside OMPL (FMT in
-// FMT::expandTreeFromNode) on it (docs/planners.md).
+// on one thread, bounded by the iteration budget and seeded per plan (docs/planners.md). Left
+// out: pRRT, pSBL and CForest (several threads inside one trial, where every trial is
+// single-threaded by design), TSRRT (needs a task-space projection), VFRRT (a vector field), XXL
+// (a workspace decomposition), QRRT (a sequence of quotient spaces), the experience planners
+// LightningRetrieveRepair/ThunderRetrieveRepair (an experience database), LazyLBTRRT, whose
+// OMPL 1.5 solution on the default obstacle map (seed 9) crossed an obstacle, and SPARS,
+// SPARStwo and STRIDE, which OMPL 1.5 does not let a plan reproduce: the SPARS planners look for
+// a solution in a second thread on a wall-clock schedule, and STRIDE picks the motion to expand
+// through its GNAT's pivots, drawn from an RNG that cannot be seeded.
 const PlannerType kPlanners[] = {
     {"RRT", &allocate<og::RRT>},
     {"RRTConnect", &allocate<og::RRTConnect>},
     {"RRTstar", &allocate<og::RRTstar>},
+    {"InformedRRTstar", &allocate<og::InformedRRTstar>},
+    {"SORRTstar", &allocate<og::SORRTstar>},
+    {"BITstar", &allocate<og::BITstar>},
+    {"ABITstar", &allocate<og::ABITstar>},
+    {"AITstar", &allocate<og::AITstar>},
+    {"FMT", &allocate<og::FMT>},
+    {"BFMT", &allocate<og::BFMT>},
+    {"LazyPRM", &allocate<og::LazyPRM>},
+    {"LazyPRMstar", &allocate<og::LazyPRMstar>},
+    {"SST", &allocate<og::SST>},
     {"RRTsharp", &allocate<og::RRTsharp>},
     {"RRTXstatic", &allocate<og::RRTXstatic>},
     {"LazyRRT", &allocate<og::LazyRRT>},
     {"TRRT", &allocate<og::TRRT>},
     {"BiTRRT", &allocate<og::BiTRRT>},
     {"LBTRRT", &allocate<og::LBTRRT>},
-    {"PRM", &allocate<og::PRM>},
-    {"PRMstar", &allocate<og::PRMstar>},
+    {"PRM", &allocate_prm<og::PRM>},
+    {"PRMstar", &allocate_prm<og::PRMstar>},
     {"EST", &allocate<og::EST>},
     {"BiEST", &allocate<og::BiEST>},
     {"ProjEST", &allocate<og::ProjEST>},
-    {"KPIECE1", &allocate<og::KPIECE1>},
-    {"BKPIECE1", &allocate<og::BKPIECE1>},
-    {"LBKPIECE1", &allocate<og::LBKPIECE1>},
+    {"KPIECE1", &allocate_as<ompl_geometric::SeededKpiece1>},
+    {"BKPIECE1",
+     &allocate_as<
+         ompl_geometric::SeededBidirectionalKpiece<og::BKPIECE1, ompl_geometric::Bkpiece1Rng>>},
+    {"LBKPIECE1",
+     &allocate_as<
+         ompl_geometric::SeededBidirectionalKpiece<og::LBKPIECE1, ompl_geometric::Lbkpiece1Rng>>},
     {"SBL", &allocate<og::SBL>},
     {"PDST", &allocate<og::PDST>},
-    {"STRIDE", &allocate<og::STRIDE>},
     {"RLRT", &allocate<og::RLRT>},
     {"BiRLRT", &allocate<og::BiRLRT>},
 };
+
+// Goal states a planner may draw from the goal ball through OMPL's PlannerInputStates (PRM's
+// goal milestones, BIT*'s and AIT*'s goal vertices, FMT's goal nodes). OMPL's planners keep
+// every goal state they are offered, and the ball has infinitely many, so the count must be
+// finite (GoalBall::set_max_sample_count); RRT-style goal bias draws from the ball directly and
+// is not limited by it.
+constexpr unsigned kGoalStates = 10;
 
 const PlannerType* find_type(std::string_view name) {
   if (name.substr(0, kOmplPrefix.size()) != kOmplPrefix) return nullptr;
@@ -190,7 +233,8 @@ const std::map<std::string, ParamSpecs>& declared_params() {
     auto si = ompl_support::geometric_space_information(
         ompl_support::position_space(empty, ompl_support::local_seed(1, 1)), empty);
     for (const auto& t : kPlanners) {
-      ob::PlannerPtr planner = t.make(si);
+      const std::atomic<int64_t> no_work{0};
+      ob::PlannerPtr planner = t.make(si, 1, no_work);
       ParamSpecs specs;
       for (const auto& [name, param] : planner->params().getParams())
         if (auto s = spec_of(name, *param)) specs.push_back(std::move(*s));
@@ -223,11 +267,19 @@ class OmplGeometricFrontEnd : public FrontEnd {
     std::atomic<int64_t> checks{0};
     try {
       auto si = ompl_support::geometric_space_information(
-          ompl_support::position_space(*request.map, ompl_support::local_seed(request.seed, 1)),
+          ompl_support::position_space(*request.map, ompl_support::local_seed(request.seed, 1),
+                                       nullptr, 0, &checks, /*stream_per_sampler=*/true),
           *request.map, &checks);
-      auto pdef = ompl_support::make_problem(si, request, derive_seed(request.seed, 2),
-                                             ompl_geometric::counting_path_length(si, checks));
-      ob::PlannerPtr planner = type_.make(si);
+      auto pdef =
+          ompl_support::make_problem(si, request, derive_seed(request.seed, 2),
+                                     ompl_geometric::counting_path_length(
+                                         si, checks, ompl_support::local_seed(request.seed, 4)));
+      auto* goal = pdef->getGoal()->as<ompl_support::GoalBall>();
+      goal->set_max_sample_count(kGoalStates);
+      goal->set_free_samples_only(true);
+      si->getStateSpace()->registerDefaultProjection(ompl_geometric::seeded_default_projection(
+          si->getStateSpace(), ompl_support::local_seed(request.seed, 5)));
+      ob::PlannerPtr planner = type_.make(si, ompl_support::local_seed(request.seed, 3), checks);
       for (const auto& spec : specs_) {
         const double v = values_.get(spec.name);
         if (v == spec.default_value) continue;  // OMPL's own default stays untouched

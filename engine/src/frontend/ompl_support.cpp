@@ -57,7 +57,20 @@ std::shared_ptr<const GeodesicInformedSet> informed_set(const FrontEndRequest& r
                                                      GeodesicInformedSet::kCell, factor);
 }
 
+void InformedRealVectorSampler::sampleUniformNear(ob::State* state, const ob::State* near,
+                                                  double distance) {
+  count();
+  SeededRealVectorSampler::sampleUniformNear(state, near, distance);
+}
+
+void InformedRealVectorSampler::sampleGaussian(ob::State* state, const ob::State* mean,
+                                               double stdDev) {
+  count();
+  SeededRealVectorSampler::sampleGaussian(state, mean, stdDev);
+}
+
 void InformedRealVectorSampler::sampleUniform(ob::State* state) {
+  count();
   SeededRealVectorSampler::sampleUniform(state);
   if (!set_ || rng_.uniform01() >= share_) return;
   if (auto p = set_->sample([this] { return rng_.uniform01(); })) {
@@ -68,14 +81,18 @@ void InformedRealVectorSampler::sampleUniform(ob::State* state) {
 
 std::shared_ptr<ob::RealVectorStateSpace> position_space(
     const VoxelMap& map, std::uint_fast32_t sampler_seed,
-    std::shared_ptr<const GeodesicInformedSet> informed, double informed_share) {
+    std::shared_ptr<const GeodesicInformedSet> informed, double informed_share,
+    std::atomic<int64_t>* draws, bool stream_per_sampler) {
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
   set_map_bounds(bounds, map);
   space->setBounds(bounds);
-  space->setStateSamplerAllocator([sampler_seed, informed = std::move(informed),
-                                   informed_share](const ob::StateSpace* s) {
-    return std::make_shared<InformedRealVectorSampler>(s, sampler_seed, informed, informed_share);
+  auto allocated = std::make_shared<std::atomic<uint64_t>>(0);
+  space->setStateSamplerAllocator([sampler_seed, informed = std::move(informed), informed_share,
+                                   draws, allocated, stream_per_sampler](const ob::StateSpace* s) {
+    const uint64_t n = stream_per_sampler ? allocated->fetch_add(1) : 0;
+    const auto seed = n == 0 ? sampler_seed : local_seed(sampler_seed, n);
+    return std::make_shared<InformedRealVectorSampler>(s, seed, informed, informed_share, draws);
   });
   return space;
 }
@@ -134,20 +151,23 @@ double GoalBall::distanceGoal(const ob::State* s) const {
 }
 
 void GoalBall::sampleGoal(ob::State* s) const {
-  Eigen::Vector3d d;
-  {
-    std::lock_guard lock(mutex_);
-    do d = rng_.uniform_in_box(-Eigen::Vector3d::Ones(), Eigen::Vector3d::Ones());
-    while (d.squaredNorm() > 1.0);
-  }
-  const Eigen::Vector3d p = goal_ + getThreshold() * d;
   double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
-  for (int k = 0; k < 3; ++k) v[k] = p[k];
-  if (complete_) complete_(s);
+  for (int t = 0;; ++t) {
+    Eigen::Vector3d d;
+    {
+      std::lock_guard lock(mutex_);
+      do d = rng_.uniform_in_box(-Eigen::Vector3d::Ones(), Eigen::Vector3d::Ones());
+      while (d.squaredNorm() > 1.0);
+    }
+    const Eigen::Vector3d p = free_only_ && t == kFreeTries ? goal_ : goal_ + getThreshold() * d;
+    for (int k = 0; k < 3; ++k) v[k] = p[k];
+    if (complete_) complete_(s);
+    if (!free_only_ || t == kFreeTries || si_->isValid(s)) return;
+  }
 }
 
 unsigned int GoalBall::maxSampleCount() const {
-  return std::numeric_limits<unsigned>::max();
+  return max_samples_;
 }
 
 ob::ProblemDefinitionPtr make_problem(const ob::SpaceInformationPtr& si,

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -81,24 +82,40 @@ std::shared_ptr<const GeodesicInformedSet> informed_set(const FrontEndRequest& r
 // Uniform samples, except that with probability `share` the first three coordinates (the
 // position) are redrawn from the geodesic informed set (docs/frontends-sampling.md). A set that
 // yields no point in its tries leaves the uniform sample. Without a set it draws exactly what
-// SeededRealVectorSampler draws.
+// SeededRealVectorSampler draws. Counts every draw (uniform, near, Gaussian) into `draws` when
+// given: the lazy and batch planners sample many states before or without any check, so the
+// "ompl:" planners count draws as work.
 class InformedRealVectorSampler : public SeededRealVectorSampler {
  public:
   InformedRealVectorSampler(const ompl::base::StateSpace* space, std::uint_fast32_t seed,
-                            std::shared_ptr<const GeodesicInformedSet> set, double share)
-      : SeededRealVectorSampler(space, seed), set_(std::move(set)), share_(share) {}
+                            std::shared_ptr<const GeodesicInformedSet> set, double share,
+                            std::atomic<int64_t>* draws = nullptr)
+      : SeededRealVectorSampler(space, seed), set_(std::move(set)), share_(share), draws_(draws) {}
   void sampleUniform(ompl::base::State* state) override;
+  void sampleUniformNear(ompl::base::State* state, const ompl::base::State* near,
+                         double distance) override;
+  void sampleGaussian(ompl::base::State* state, const ompl::base::State* mean,
+                      double stdDev) override;
 
  private:
+  void count() const {
+    if (draws_) draws_->fetch_add(1, std::memory_order_relaxed);
+  }
   std::shared_ptr<const GeodesicInformedSet> set_;
   double share_;
+  std::atomic<int64_t>* draws_;
 };
 
-// R^3 bounded by the map's box, sampled by an InformedRealVectorSampler seeded with
-// `sampler_seed` (no set: uniform).
+// R^3 bounded by the map's box, sampled by InformedRealVectorSamplers (no set: uniform) seeded
+// with `sampler_seed`. With `stream_per_sampler`, only the first sampler allocated gets that seed
+// and the n-th a stream derived from it, so a planner that allocates several samplers (PRM,
+// BIT*, a valid-state sampler beside a plain one) gets independent, reproducible sequences
+// (RRT* and SST keep one seed for all, which their tuned results were measured with). Draws
+// count into `draws` when given.
 std::shared_ptr<ompl::base::RealVectorStateSpace> position_space(
     const VoxelMap& map, std::uint_fast32_t sampler_seed,
-    std::shared_ptr<const GeodesicInformedSet> informed = nullptr, double informed_share = 0);
+    std::shared_ptr<const GeodesicInformedSet> informed = nullptr, double informed_share = 0,
+    std::atomic<int64_t>* draws = nullptr, bool stream_per_sampler = false);
 
 // A state is valid when its position's voxel is free on the inflated map. Counts each check
 // into `checks` when given (the iteration unit of the "ompl:" planners).
@@ -152,9 +169,23 @@ class GoalBall : public ompl::base::GoalSampleableRegion {
   double distanceGoal(const ompl::base::State* s) const override;
   void sampleGoal(ompl::base::State* s) const override;
   unsigned int maxSampleCount() const override;
+  // How many goal states a planner may draw through OMPL's PlannerInputStates (default: no
+  // limit). Planners that keep every goal state they are offered (BIT*, AIT*, FMT, the PRMs, and
+  // OMPL's path-length informed sampler, which allocates one per sample) loop until this count,
+  // so they need a finite one.
+  void set_max_sample_count(unsigned count) { max_samples_ = count; }
+  // Draw goal states from the free part of the ball: up to kFreeTries draws, then the centre
+  // (the problem's goal, free by check_request). OMPL's PlannerInputStates stops handing out goal
+  // states at the first invalid draw, and FMT then dereferences a goal it never got (SIGSEGV in
+  // FMT::expandTreeFromNode), so the "ompl:" planners get only valid goal states.
+  void set_free_samples_only(bool on) { free_only_ = on; }
+  static constexpr int kFreeTries = 100;
+  const Eigen::Vector3d& centre() const { return goal_; }
 
  private:
   Eigen::Vector3d goal_;
+  unsigned max_samples_ = std::numeric_limits<unsigned>::max();
+  bool free_only_ = false;
   Complete complete_;
   mutable std::mutex mutex_;
   mutable Rng rng_;
@@ -168,13 +199,16 @@ ompl::base::ProblemDefinitionPtr make_problem(const ompl::base::SpaceInformation
                                               ompl::base::OptimizationObjectivePtr objective,
                                               GoalBall::Complete complete_goal = nullptr);
 
-// An OMPL planner whose own RNG (goal-bias draws, SST's control durations) is seeded per plan.
+// An OMPL planner whose own RNG (goal-bias draws, SST's control durations, KPIECE's cell
+// choice, ...) is seeded per plan. Planners without an rng_ member (RRTConnect, PRM, FMT, ...)
+// draw only from their samplers, which the state space seeds.
 template <typename Planner>
 class Seeded : public Planner {
  public:
   template <typename SpaceInformationPtr>
   Seeded(const SpaceInformationPtr& si, std::uint_fast32_t seed) : Planner(si) {
-    this->rng_.setLocalSeed(seed);
+    if constexpr (requires(Seeded & p) { p.rng_.setLocalSeed(seed); })
+      this->rng_.setLocalSeed(seed);
   }
 };
 
