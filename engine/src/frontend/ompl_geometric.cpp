@@ -73,6 +73,14 @@ ob::PlannerPtr allocate_prm(const ob::SpaceInformationPtr& si, std::uint_fast32_
 struct PlannerType {
   const char* name;  // OMPL's class name, as its benchmark tools name planners
   Allocator make;
+  // Goal states it may draw from the goal ball through OMPL's PlannerInputStates (PRM's goal
+  // milestones, BIT*'s and AIT*'s goal vertices, FMT's goal nodes). OMPL's planners keep every
+  // goal state they are offered, and the ball has infinitely many, so the count must be finite
+  // (GoalBall::set_max_sample_count); RRT-style goal bias draws from the ball directly and is not
+  // limited by it. BIT* and ABIT* get one: OMPL 1.5's BIT* pruning, with several goals, can
+  // prune the goal or start of the current solution and then dereferences it in
+  // bestPathFromGoalToStart (SIGSEGV; ompl/ompl issue 949, fixed after 1.5 by pull request 1070).
+  unsigned goal_states = 10;
 };
 
 // Every planner in ompl/geometric/planners of OMPL 1.5 that solves a plain single-query problem
@@ -91,8 +99,8 @@ const PlannerType kPlanners[] = {
     {"RRTstar", &allocate<og::RRTstar>},
     {"InformedRRTstar", &allocate<og::InformedRRTstar>},
     {"SORRTstar", &allocate<og::SORRTstar>},
-    {"BITstar", &allocate<og::BITstar>},
-    {"ABITstar", &allocate<og::ABITstar>},
+    {"BITstar", &allocate<og::BITstar>, 1},
+    {"ABITstar", &allocate<og::ABITstar>, 1},
     {"AITstar", &allocate<og::AITstar>},
     {"FMT", &allocate<og::FMT>},
     {"BFMT", &allocate<og::BFMT>},
@@ -122,13 +130,6 @@ const PlannerType kPlanners[] = {
     {"RLRT", &allocate<og::RLRT>},
     {"BiRLRT", &allocate<og::BiRLRT>},
 };
-
-// Goal states a planner may draw from the goal ball through OMPL's PlannerInputStates (PRM's
-// goal milestones, BIT*'s and AIT*'s goal vertices, FMT's goal nodes). OMPL's planners keep
-// every goal state they are offered, and the ball has infinitely many, so the count must be
-// finite (GoalBall::set_max_sample_count); RRT-style goal bias draws from the ball directly and
-// is not limited by it.
-constexpr unsigned kGoalStates = 10;
 
 const PlannerType* find_type(std::string_view name) {
   if (name.substr(0, kOmplPrefix.size()) != kOmplPrefix) return nullptr;
@@ -275,7 +276,7 @@ class OmplGeometricFrontEnd : public FrontEnd {
                                      ompl_geometric::counting_path_length(
                                          si, checks, ompl_support::local_seed(request.seed, 4)));
       auto* goal = pdef->getGoal()->as<ompl_support::GoalBall>();
-      goal->set_max_sample_count(kGoalStates);
+      goal->set_max_sample_count(type_.goal_states);
       goal->set_free_samples_only(true);
       si->getStateSpace()->registerDefaultProjection(ompl_geometric::seeded_default_projection(
           si->getStateSpace(), ompl_support::local_seed(request.seed, 5)));
