@@ -251,8 +251,9 @@ Result<TrialLine> TrialLineReader::parse(std::string_view text) {
     auto it = impl_->field_index.find(key);
     if (it == impl_->field_index.end() || value.is_null()) continue;
     const TrialField& f = fields[it->second];
-    const bool ok =
-        std::visit([&](auto p) { return impl_->decode(value, line.record.*p); }, f.member);
+    // value captured by copy: clang before 16 cannot capture a structured binding by reference
+    const bool ok = std::visit(
+        [&, element = value](auto p) { return impl_->decode(element, line.record.*p); }, f.member);
     if (!ok) {
       std::string message = "'";  // built step by step: GCC 12 warns (-Wrestrict) on a + chain
       message.append(f.name).append("' must be ").append(type_name(f.member));
