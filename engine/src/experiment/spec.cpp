@@ -113,11 +113,12 @@ std::optional<std::string> check_generator_params(const json& params, const Para
       for (const auto& s : specs) known += (known.empty() ? "" : ", ") + s.name;
       return where + "params: unknown parameter '" + key + "' (known: " + known + ")";
     }
-    auto in_range = [&](const json& x) -> std::optional<std::string> {
-      if (!x.is_number()) return where + "params: '" + key + "' must be a number or [lo, hi]";
+    // key named by an init-capture: clang before 16 cannot capture a structured binding
+    auto in_range = [&, &name = key](const json& x) -> std::optional<std::string> {
+      if (!x.is_number()) return where + "params: '" + name + "' must be a number or [lo, hi]";
       const double v = x.get<double>();
       if (!std::isfinite(v) || v < spec->min || v > spec->max)
-        return where + "params: '" + key + "' must be in [" + num(spec->min) + ", " +
+        return where + "params: '" + name + "' must be in [" + num(spec->min) + ", " +
                num(spec->max) + "], got " + x.dump();
       return std::nullopt;
     };
