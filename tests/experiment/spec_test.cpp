@@ -281,5 +281,13 @@ TEST(SpecText, MalformedJsonIsAnErrorNotAnException) {
   EXPECT_EQ(r.error().code, "invalid_json");
 }
 
+// Found by the spec fuzzer: a number beyond double is nlohmann's out_of_range, not parse_error.
+TEST(SpecText, ANumberBeyondDoubleIsAnErrorNotAnException) {
+  auto r = parse_experiment_spec_text("{\"name\": \"x\", \"maps\": 1e999}");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, "invalid_json");
+  EXPECT_NE(r.error().message.find("number overflow"), std::string::npos) << r.error().message;
+}
+
 }  // namespace
 }  // namespace mpb

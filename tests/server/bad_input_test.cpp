@@ -54,6 +54,7 @@ TEST(BadInput, EachIsA4xxWithAMessageAndChangesNothing) {
   };
 
   expect_error(post("/api/experiments", "{\"name\": \"x\", "), 400, "malformed JSON");
+  expect_error(post("/api/experiments", "{\"maps\": 1e999}"), 400, "malformed JSON");
   expect_error(post("/api/experiments", "[1,2,3]"), 400, "not an object");
   expect_error(post("/api/experiments", with("colour", "red")), 422, "unknown key");
   expect_error(post("/api/experiments", with("problems_per_map", "two")), 422, "wrong type");

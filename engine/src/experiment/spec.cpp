@@ -376,7 +376,7 @@ Result<ExperimentSpec> parse_experiment_spec_text(const std::string& text,
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e999
     return Error{"invalid_json", std::string("the experiment spec is not valid JSON: ") + e.what()};
   }
   return parse_experiment_spec(j, limits);

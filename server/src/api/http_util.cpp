@@ -17,7 +17,7 @@ nlohmann::json parse_body(const httplib::Request& req) {
   if (req.body.empty()) throw ApiError(ErrorCode::bad_request, "the request needs a JSON body");
   try {
     return nlohmann::json::parse(req.body);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // out_of_range too: a number like 1e999
     throw ApiError(ErrorCode::bad_request, std::string("malformed JSON: ") + e.what());
   }
 }
