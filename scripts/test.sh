@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # The README's test command (and CI's): set up, build, and run every test (GoogleTest suites and
-# the browser end-to-end tests) through ctest, then the sanitizer pass (scripts/sanitize.sh):
-#   MPBENCH_SANITIZERS=parsers (the default): the core suite and the fuzz corpus replay again,
-#     built with ASan + UBSan in build-asan/ (the map area only: minutes, not a second build);
-#   MPBENCH_SANITIZERS=full: every suite under ASan + UBSan, the concurrency tests under TSan;
-#   MPBENCH_SANITIZERS=0, or --no-sanitizers as the first argument: none.
-# Other arguments go to ctest (e.g. -R '^map\.'). Costs: docs/benchmarks.md, "Sanitizers".
+# the browser end-to-end tests) through ctest, then the sanitizer pass (scripts/sanitize.sh) of
+# the scopes in MPBENCH_SANITIZERS (space-separated; docs/benchmarks.md "Sanitizers in CI" says
+# what each costs and why this default):
+#   parsers (the default): the core suite and the fuzz corpus replay again, built with ASan +
+#     UBSan in build-asan/ (the map area only: minutes, not a second build);
+#   asan: every suite under ASan + UBSan; tsan: the concurrency tests under TSan; full: both;
+#   0, or --no-sanitizers as the first argument: none.
+# Other arguments go to ctest (e.g. -R '^map\.').
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sanitizers=${MPBENCH_SANITIZERS:-parsers}
@@ -13,11 +15,14 @@ if [ "${1:-}" = --no-sanitizers ]; then
   sanitizers=0
   shift
 fi
-case "$sanitizers" in
-  0 | parsers | full) ;;
-  *) echo "MPBENCH_SANITIZERS must be parsers, full or 0" >&2; exit 2 ;;
-esac
+for scope in $sanitizers; do
+  case "$scope" in
+    0 | parsers | asan | tsan | full) ;;
+    *) echo "MPBENCH_SANITIZERS: '$scope' is not parsers, asan, tsan, full or 0" >&2; exit 2 ;;
+  esac
+done
 bash scripts/setup.sh
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j2 "$@"
-[ "$sanitizers" = 0 ] || bash scripts/sanitize.sh "$sanitizers"
+# shellcheck disable=SC2086 # the scopes are words
+[ "$sanitizers" = 0 ] || bash scripts/sanitize.sh $sanitizers
