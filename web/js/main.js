@@ -59,7 +59,8 @@ async function route({ force = false } = {}) {
   readRefused = false;
   const token = ++routing;
   prefetch(() => { for (const p of firstRequests[view.page](view)) p.catch(() => {}); });
-  if (plotFirst.has(view.page)) loadPlotly().catch(() => {});
+  // The ECS page's 3-D view needs the full bundle (scatter3d); every other plot the cartesian one.
+  if (plotFirst.has(view.page)) loadPlotly(view.params?.view === '3d' ? 'full' : 'cartesian').catch(() => {});
   const module = await pages[view.page]();
   if (token !== routing) return;
   current?.instance.unmount?.();

@@ -3,7 +3,7 @@
 // so they carry the page's filters. `data-state` (loading, ready, empty, error) and the plot's
 // own `data` (Plotly keeps it on the element) are what the browser tests read.
 import { h, replaceChildren } from '../dom.js';
-import { purge, react } from '../plotly.js';
+import { plotlyOf, purge, react } from '../plotly.js';
 import { toCsv } from '../plots/export.js';
 
 // The latest answer of one aggregate request: the same query takes the promise already asked
@@ -49,7 +49,7 @@ export function plotPanel({ testid, className = '' }) {
       saveText(name, toCsv(exportInfo.rows()));
       return;
     }
-    const Plotly = globalThis.Plotly;
+    const Plotly = plotlyOf(plotEl);
     // Plotly adds the extension itself.
     await Plotly.downloadImage(plotEl, {
       format, filename: name.replace(/\.[a-z]+$/, ''), width: plotEl.clientWidth || 900, height: plotEl.clientHeight || 450,
