@@ -2,6 +2,7 @@
 // inflated by 0.3 m) through the registry; its parameters are OMPL's own declarations.
 #include <algorithm>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -220,6 +221,25 @@ TEST_P(OmplGeometricPlans, SameSeedSamePathOtherSeedOtherPath) {
   EXPECT_EQ(a.expansions, b.expansions);
   EXPECT_EQ(a.path, b.path);  // bit for bit
   EXPECT_NE(a.path, c.path);
+}
+
+TEST(OmplGeometric, TwoThreadsAtOncePlanWhatOneThreadPlans) {
+  // Plans share nothing mutable: each builds its own space, samplers, goal and planner, so two
+  // plans running at once give the paths they give one after the other.
+  const auto& s = default_obstacle_map();
+  for (const char* name : {"ompl:PRM", "ompl:KPIECE1", "ompl:InformedRRTstar", "ompl:FMT"}) {
+    auto planner = make_frontend(name);
+    ASSERT_TRUE(planner.ok()) << name;
+    const FrontEndResult alone = (*planner)->plan(request_on(s, 20000, 31));
+    ASSERT_TRUE(alone.success()) << name << ": " << alone.reason;
+    FrontEndResult a, b;
+    std::thread ta([&] { a = (*planner)->plan(request_on(s, 20000, 31)); });
+    std::thread tb([&] { b = (*planner)->plan(request_on(s, 20000, 31)); });
+    ta.join();
+    tb.join();
+    EXPECT_EQ(a.path, alone.path) << name;
+    EXPECT_EQ(b.path, alone.path) << name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(All, OmplGeometricPlans, testing::ValuesIn(ompl_geometric_names()),
