@@ -11,7 +11,7 @@
 // point, the plain visits' totals are the cost). The browser's own CPU (all its processes) is reported as in
 // bench_plots.mjs. The page is ready when its `mpbench:drawn:<mark>` performance mark exists.
 //
-//   node scripts/profile_first_visit.mjs DB [HASH_PATH] [MARK]
+//   [VISITS=3] [PLAIN_ONLY=1] node scripts/profile_first_visit.mjs DB [HASH_PATH] [MARK]
 //     HASH_PATH defaults to experiments/1, MARK to experiment-plots (MPBENCH_BINARY=build/mpbench)
 import { resolve } from 'node:path';
 import { launchBrowser } from '../tests/web/lib/browser.mjs';
@@ -23,6 +23,8 @@ if (!db) {
   console.error('usage: node scripts/profile_first_visit.mjs DB [HASH_PATH] [MARK]');
   process.exit(2);
 }
+const visits = Number(process.env.VISITS || 3);
+const plainOnly = process.env.PLAIN_ONLY === '1'; // skip the instrumented visits
 const binary = resolve(process.env.MPBENCH_BINARY || 'build/mpbench');
 const drawn = (name) => performance.getEntriesByName(`mpbench:drawn:${name}`).length > 0;
 
@@ -167,29 +169,31 @@ try {
   while ((await api(server.url, '/api/health')).body.warmed_experiments < 1) await new Promise((r) => setTimeout(r, 50));
   const list = (xs) => xs.map((x) => x.toFixed(2)).join(', ');
   for (const path of ['/node_modules/plotly.js-dist-min/plotly.min.js', '/node_modules/plotly.js-cartesian-dist-min/plotly-cartesian.min.js']) {
-    const runs = await bundleCost(server, path, 5);
-    console.log(`== ${path} alone, fresh browser (x5): loaded in ${list(runs.map((r) => r.wall / 1000))} s, Chromium CPU ${list(runs.map((r) => r.cpu))} s (median ${median(runs.map((r) => r.cpu)).toFixed(2)}); load ${load()}`);
+    const runs = await bundleCost(server, path, visits);
+    console.log(`== ${path} alone, fresh browser (x${visits}): loaded in ${list(runs.map((r) => r.wall / 1000))} s, Chromium CPU ${list(runs.map((r) => r.cpu))} s (median ${median(runs.map((r) => r.cpu)).toFixed(2)}); load ${load()}`);
   }
   const plain = [];
-  for (let i = 0; i < 3; i++) plain.push(await visit(server, 'plain'));
-  console.log(`== first visit of #/${hashPath}, fresh browser, not instrumented (x3): ${mark} drawn at ${list(plain.map((v) => v.at / 1000))} s (median ${(median(plain.map((v) => v.at)) / 1000).toFixed(2)}); Chromium CPU ${list(plain.map((v) => v.cpu))} s (median ${median(plain.map((v) => v.cpu)).toFixed(2)}); load ${load()}`);
-  const traced = await visit(server, 'trace');
-  console.log(`== traced first visit of #/${hashPath}: ${mark} drawn at ${Math.round(traced.at)} ms, Chromium CPU ${traced.cpu.toFixed(2)} s; load ${load()}`);
-  const threads = traceSummary(traced.events);
-  for (const t of threads.slice(0, 6)) {
-    console.log(`   thread ${t.thread}: ${ms(t.total)} in trace events`);
-    const kinds = new Map();
-    for (const [name, us] of t.self) kinds.set(kindOf(name), (kinds.get(kindOf(name)) ?? 0) + us);
-    console.log(`     by kind: ${top(kinds, 9).map(([k, us]) => `${k} ${(us / 1000).toFixed(0)}`).join(', ')} (ms)`);
-    console.log(`     top events: ${top(t.self, 8).map(([k, us]) => `${k} ${(us / 1000).toFixed(0)}`).join(', ')} (ms)`);
+  for (let i = 0; i < visits; i++) plain.push(await visit(server, 'plain'));
+  console.log(`== first visit of #/${hashPath}, fresh browser, not instrumented (x${visits}): ${mark} drawn at ${list(plain.map((v) => v.at / 1000))} s (median ${(median(plain.map((v) => v.at)) / 1000).toFixed(2)}); Chromium CPU ${list(plain.map((v) => v.cpu))} s (median ${median(plain.map((v) => v.cpu)).toFixed(2)}); load ${load()}`);
+  if (!plainOnly) {
+    const traced = await visit(server, 'trace');
+    console.log(`== traced first visit of #/${hashPath}: ${mark} drawn at ${Math.round(traced.at)} ms, Chromium CPU ${traced.cpu.toFixed(2)} s; load ${load()}`);
+    const threads = traceSummary(traced.events);
+    for (const t of threads.slice(0, 6)) {
+      console.log(`   thread ${t.thread}: ${ms(t.total)} in trace events`);
+      const kinds = new Map();
+      for (const [name, us] of t.self) kinds.set(kindOf(name), (kinds.get(kindOf(name)) ?? 0) + us);
+      console.log(`     by kind: ${top(kinds, 9).map(([k, us]) => `${k} ${(us / 1000).toFixed(0)}`).join(', ')} (ms)`);
+      console.log(`     top events: ${top(t.self, 8).map(([k, us]) => `${k} ${(us / 1000).toFixed(0)}`).join(', ')} (ms)`);
+    }
+    const profiled = await visit(server, 'profile');
+    console.log(`== profiled first visit: ${mark} drawn at ${Math.round(profiled.at)} ms, Chromium CPU ${profiled.cpu.toFixed(2)} s; load ${load()}`);
+    const { byScript, byFunction } = profileSummary(profiled.profile);
+    console.log('   renderer JS self time by script (V8 sampling profiler; "(program)" = the engine outside JS, incl. compile, style, layout, paint):');
+    for (const [s, us] of top(byScript, 10)) console.log(`   ${ms(us)}  ${s}`);
+    console.log('   top functions by self time:');
+    for (const [f, us] of top(byFunction, 12)) console.log(`   ${ms(us)}  ${f}`);
   }
-  const profiled = await visit(server, 'profile');
-  console.log(`== profiled first visit: ${mark} drawn at ${Math.round(profiled.at)} ms, Chromium CPU ${profiled.cpu.toFixed(2)} s; load ${load()}`);
-  const { byScript, byFunction } = profileSummary(profiled.profile);
-  console.log('   renderer JS self time by script (V8 sampling profiler; "(program)" = the engine outside JS, incl. compile, style, layout, paint):');
-  for (const [s, us] of top(byScript, 10)) console.log(`   ${ms(us)}  ${s}`);
-  console.log('   top functions by self time:');
-  for (const [f, us] of top(byFunction, 12)) console.log(`   ${ms(us)}  ${f}`);
 } finally {
   await server.stop();
 }
