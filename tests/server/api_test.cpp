@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fstream>
+#include <future>
 #include <map>
 #include <set>
+#include <thread>
 
 #include "db/temp_dir.hpp"
 #include "mpbench/db/sqlite.hpp"
@@ -323,21 +326,30 @@ TEST_F(ApiTest, PlannersHealthOpenApiAndStaticFiles) {
 }
 
 TEST_F(ApiTest, EventStreamDeliversExperimentEvents) {
-  // Subscribe, then submit: the stream must carry that experiment's events.
+  // Subscribe, then submit: the stream must carry that experiment's events. The hub queues its
+  // ": connected" hello when it registers the stream, so the submit waits for that state (not for
+  // a fixed time, which under load could pass before the subscription exists).
   std::string received;
   std::atomic<bool> got{false};
+  std::promise<void> subscribed;
   std::thread reader([&] {
     auto c = server_->client();
+    bool hello = false;
     c.Get("/api/events", [&](const char* data, size_t n) {
       received.append(data, n);
+      if (!hello && received.find(": connected") != std::string::npos) {
+        hello = true;
+        subscribed.set_value();
+      }
       if (received.find("event: experiment") != std::string::npos) {
         got = true;
         return false;  // stop reading
       }
       return true;
     });
+    if (!hello) subscribed.set_value();  // the stream failed: let the test report it
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  subscribed.get_future().wait();
   auto c = server_->client();
   auto r = c.Post("/api/experiments", testing_support::small_spec("events", 1, 1).dump(),
                   "application/json");
