@@ -375,8 +375,14 @@ TEST(Queue, CancelStopsRemainingTasksAndDeleteRemovesEverything) {
   ASSERT_TRUE(cancelled);
   ASSERT_EQ(cancelled->status, 200) << cancelled->body;
   EXPECT_EQ(json::parse(cancelled->body)["status"], "cancelled");
-  // Whatever was in flight is dropped; nothing new starts.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Whatever was in flight is dropped; nothing new starts. Wait for the state that shows it (no
+  // worker busy), not for a fixed time: a worker that ignored the cancel would stay busy until
+  // every task was done, and the progress check below would see done == total.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(600);
+  while (std::chrono::steady_clock::now() < deadline &&
+         testing_support::body_json(c.Get("/api/health"))["busy_workers"].get<int>() > 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(testing_support::body_json(c.Get("/api/health"))["busy_workers"], 0);
   auto e = testing_support::body_json(c.Get(path.c_str()));
   EXPECT_EQ(e["status"], "cancelled");
   EXPECT_LT(e["progress"]["done"].get<int>(), e["progress"]["total"].get<int>());
