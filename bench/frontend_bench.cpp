@@ -71,6 +71,7 @@ void BM_Plan(benchmark::State& state, std::string planner, std::string kind) {
         req.problem = p;
         req.seed = static_cast<uint64_t>(total) + 1;
         req.budget.time_ms = budget_ms;
+        frontend->prepare(req);  // untimed, as the runner does it
         const FrontEndResult r = frontend->plan(req);
         times.push_back(r.time_ms);
         solved += r.success() ? 1 : 0;

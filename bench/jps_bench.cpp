@@ -15,12 +15,18 @@
 // times; `within_200ms` still counts the plans a 0.2 s wall-clock budget would have kept);
 // MPB_BENCH_PARAMS_JPS sets the planner's parameters (bench_support.hpp). MPB_BENCH_DUMP=FILE
 // appends one line per problem: map index, CPU ms, wall ms, expansions, solved.
+// BM_JpsFirstPlan/<prepared|unprepared> plans each of the first MPB_BENCH_MAPS obstacle maps
+// (default 20) on a thread of its own, twice, and reports the thread CPU time of the first plan
+// on the thread and of the repeat (median and max), with or without FrontEnd::prepare() before
+// each plan (the runner prepares, outside the front-end's time; without it, plan() sizes and
+// first-touches the per-cell arrays and copies the map itself, as every plan did before).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -109,6 +115,7 @@ void plan_cases(benchmark::State& state, const std::vector<int>& indices, int re
         req.map = &c->inflated;
         req.problem = c->problem;
         req.budget.time_ms = budget_ms;
+        (*made)->prepare(req);  // untimed, as the runner does it
         const double c0 = thread_cpu_ms();
         const FrontEndResult result = (*made)->plan(req);
         best_cpu = std::min(best_cpu, thread_cpu_ms() - c0);
@@ -155,10 +162,51 @@ void BM_JpsSlow(benchmark::State& state) {
   plan_cases(state, kSlow, env_int("MPB_BENCH_REPEAT", 5));
 }
 
+void BM_JpsFirstPlan(benchmark::State& state, bool prepare) {
+  std::vector<const Case*> cases;
+  for (int k = 0; k < env_int("MPB_BENCH_MAPS", 20); ++k)
+    if (const Case& c = prepared(600 + k); c.inflated.cell_count() > 0) cases.push_back(&c);
+  std::vector<double> first, repeat, setup;
+  bool same_work = true;
+  for (auto _ : state) {
+    for (const Case* c : cases) {
+      std::thread([&] {  // a new thread: its thread-local search arrays are new
+        auto made = make_frontend("jps", bench::planner_params("jps"));
+        if (!made) return;
+        FrontEndRequest req;
+        req.map = &c->inflated;
+        req.problem = c->problem;
+        req.budget.time_ms = 5000;
+        int64_t expansions[2] = {0, 0};
+        for (int k = 0; k < 2; ++k) {
+          const double s0 = thread_cpu_ms();
+          if (prepare) (*made)->prepare(req);
+          const double c0 = thread_cpu_ms();
+          expansions[k] = (*made)->plan(req).expansions;
+          (k == 0 ? first : repeat).push_back(thread_cpu_ms() - c0);
+          if (k == 0) setup.push_back(c0 - s0);
+        }
+        same_work = same_work && expansions[0] == expansions[1];
+      })
+          .join();
+    }
+    state.SetIterationTime(percentile(first, 0.5) / 1000.0);
+  }
+  state.counters["first_cpu_median_ms"] = percentile(first, 0.5);
+  state.counters["first_cpu_max_ms"] = percentile(first, 1.0);
+  state.counters["repeat_cpu_median_ms"] = percentile(repeat, 0.5);
+  state.counters["repeat_cpu_max_ms"] = percentile(repeat, 1.0);
+  state.counters["prepare_cpu_median_ms"] = percentile(setup, 0.5);
+  state.counters["same_expansions"] = same_work ? 1 : 0;
+  state.counters["plans"] = static_cast<double>(first.size() + repeat.size());
+}
+
 const bool kRegistered = [] {
   bench::register_problem_set("BM_JpsSweep/maze", BM_JpsSweep, 0);
   bench::register_problem_set("BM_JpsSweep/obstacle", BM_JpsSweep, 600);
   bench::register_problem_set("BM_JpsSlow/obstacle", BM_JpsSlow);
+  bench::register_problem_set("BM_JpsFirstPlan/unprepared", BM_JpsFirstPlan, false);
+  bench::register_problem_set("BM_JpsFirstPlan/prepared", BM_JpsFirstPlan, true);
   return true;
 }();
 

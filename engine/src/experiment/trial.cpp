@@ -137,6 +137,9 @@ FrontEndResult run_frontend(const ExperimentSpec& spec, const MapInstance& map,
     request.goal_threshold = spec.goal_threshold;
     request.budget = spec.budget;
     request.seed = seed;
+    // Map-level set-up and working memory first touched on this thread are not planning time.
+    (*planner)->prepare(request);
+    clock.restart();
     result = (*planner)->plan(request);
   } catch (const std::exception& e) {
     result = FrontEndResult{};

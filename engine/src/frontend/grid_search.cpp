@@ -105,14 +105,37 @@ Eigen::Vector3i sign(const Eigen::Vector3i& v) {
 
 }  // namespace
 
-void GridSearch::prepare(const VoxelMap& map, bool project_columns) {
+void GridSearch::reserve(const VoxelMap& map) {
+  const Eigen::Vector3i p = map.dims() + Eigen::Vector3i::Constant(2);
+  const size_t n = static_cast<size_t>(p.x()) * p.y() * p.z();
+  const size_t columns = static_cast<size_t>(p.x()) * p.y();
+  if (nodes_.size() != n) {  // assign() writes every record: the pages are touched here
+    nodes_.assign(n, Node{});
+    parent_.assign(n, -1);
+    run_ = 0;
+  }
+  if (blocked_.size() != n + 3) blocked_.assign(n + 3, 1);  // + 3: blocked_around reads a word
+  if (col_free_.size() != columns) {
+    col_free_.assign(columns, 0);
+    col_dist_.assign(columns, 0);
+    col_done_.assign(columns, 0);
+  }
+}
+
+void GridSearch::prepare_map(const VoxelMap& map, GridHeuristic heuristic) {
+  copy_map(map, heuristic == GridHeuristic::column);
+  prepared_map_ = &map;
+  prepared_columns_ = heuristic == GridHeuristic::column;
+}
+
+void GridSearch::copy_map(const VoxelMap& map, bool project_columns) {
+  reserve(map);
   const Eigen::Vector3i dims = map.dims();
   pdims_ = dims + Eigen::Vector3i::Constant(2);
   resolution_ = map.resolution();
-  const size_t n = static_cast<size_t>(pdims_.x()) * pdims_.y() * pdims_.z();
-  blocked_.assign(n + 3, 1);  // + 3: blocked_around reads a word at the last cell
+  std::fill(blocked_.begin(), blocked_.end(), uint8_t{1});
   const size_t columns = static_cast<size_t>(pdims_.x()) * pdims_.y();
-  col_free_.assign(project_columns ? columns : 0, 0);
+  if (project_columns) std::fill(col_free_.begin(), col_free_.end(), uint8_t{0});
   const auto& occ = map.occupancy();
   for (int z = 0; z < dims.z(); ++z)
     for (int y = 0; y < dims.y(); ++y) {
@@ -125,15 +148,6 @@ void GridSearch::prepare(const VoxelMap& map, bool project_columns) {
       uint8_t* free_column = col_free_.data() + col;
       for (int x = 0; x < dims.x(); ++x) free_column[x] |= out[x] ^ 1;
     }
-  if (nodes_.size() != n) {
-    nodes_.assign(n, Node{});
-    parent_.assign(n, -1);
-    run_ = 0;
-  }
-  if (++run_ >= std::numeric_limits<uint32_t>::max() / 2 - 1) {  // stamps would wrap
-    for (Node& node : nodes_) node.stamp = 0;
-    run_ = 1;
-  }
   const auto& t = tables();
   auto lin = [&](const Eigen::Vector3i& v) {
     return static_cast<int32_t>(v.x() + pdims_.x() * (v.y() + pdims_.y() * v.z()));
@@ -305,11 +319,19 @@ void GridSearch::push(int32_t cell, const Eigen::Vector3i& xyz, double g) {
 
 GridSearchResult GridSearch::search(const VoxelMap& map, const Eigen::Vector3i& start,
                                     const Eigen::Vector3i& goal, GridExpansion mode, double time_ms,
-                                    int64_t max_expansions, GridHeuristic heuristic, int max_jump) {
+                                    int64_t max_expansions, GridHeuristic heuristic, int max_jump,
+                                    const Stopwatch* started) {
+  const Stopwatch entered;
+  const Stopwatch& clock = started ? *started : entered;
   GridSearchResult result;
   max_jump_ = std::max(1, max_jump);
   use_columns_ = heuristic == GridHeuristic::column;
-  prepare(map, use_columns_);
+  if (prepared_map_ != &map || (use_columns_ && !prepared_columns_)) copy_map(map, use_columns_);
+  prepared_map_ = nullptr;  // one search per prepare_map(): the map may change after this one
+  if (++run_ >= std::numeric_limits<uint32_t>::max() / 2 - 1) {  // stamps would wrap
+    for (Node& node : nodes_) node.stamp = 0;
+    run_ = 1;
+  }
   const auto& t = tables();
   auto pad = [&](const Eigen::Vector3i& c) {
     return static_cast<int32_t>((c.x() + 1) +
@@ -320,8 +342,12 @@ GridSearchResult GridSearch::search(const VoxelMap& map, const Eigen::Vector3i& 
   goal_xyz_ = goal + Eigen::Vector3i::Ones();
   if (blocked_[s] || blocked_[goal_]) return result;  // callers check first; keep the core safe
   if (use_columns_) column_distances();
+  // A budget the set-up has spent (or a zero one) ends the plan before its first expansion.
+  if (max_expansions >= 0 ? max_expansions == 0 : clock.elapsed_ms() > time_ms) {
+    result.status = FrontEndStatus::timeout;
+    return result;
+  }
 
-  const Stopwatch clock;
   const uint32_t open = 2 * run_, closed = 2 * run_ + 1;
   const Eigen::Vector3i start_xyz = start + Eigen::Vector3i::Ones();
   // f rises by at most twice a successor's cost: its g by the cost, and h falls by at most it.
@@ -427,17 +453,35 @@ GridHeuristic grid_heuristic_from(const ParamValues& values) {
   return values.get_choice("heuristic") == "column" ? GridHeuristic::column : GridHeuristic::octile;
 }
 
+namespace {
+
+// One per thread, shared by every grid planner the thread makes (the runner makes one per trial).
+GridSearch& thread_grid_search() {
+  thread_local GridSearch search;
+  return search;
+}
+
+}  // namespace
+
+void prepare_grid_search(const FrontEndRequest& request, GridHeuristic heuristic) {
+  if (request.map && request.map->cell_count() > 0)
+    thread_grid_search().prepare_map(*request.map, heuristic);
+}
+
 FrontEndResult plan_on_grid(GridExpansion mode, GridHeuristic heuristic, int max_jump,
                             const FrontEndRequest& request) {
-  thread_local GridSearch search;
+  GridSearch& search = thread_grid_search();
   const Stopwatch clock;
-  if (auto failed = check_request(request)) return *failed;
+  if (auto failed = check_request(request)) {
+    search.drop_prepared_map();  // the preparation was for this plan only
+    return *failed;
+  }
   const VoxelMap& map = *request.map;
   const Problem& problem = request.problem;
   const int64_t cap = request.budget.iterations ? *request.budget.iterations : -1;
   GridSearchResult grid =
       search.search(map, map.to_index(problem.start), map.to_index(problem.goal), mode,
-                    request.budget.time_ms, cap, heuristic, max_jump);
+                    request.budget.time_ms, cap, heuristic, max_jump, &clock);
   FrontEndResult result;
   result.status = grid.status;
   result.expansions = grid.expansions;
@@ -451,8 +495,9 @@ FrontEndResult plan_on_grid(GridExpansion mode, GridHeuristic heuristic, int max
     result.length_m = path_length(result.path);
   } else if (grid.status == FrontEndStatus::timeout) {
     result.reason =
-        cap >= 0 ? "expansion budget of " + std::to_string(cap) + " exhausted"
-                 : "time budget of " + std::to_string(request.budget.time_ms) + " ms exhausted";
+        (cap >= 0 ? "expansion budget of " + std::to_string(cap) + " exhausted"
+                  : "time budget of " + std::to_string(request.budget.time_ms) + " ms exhausted") +
+        (grid.expansions == 0 ? " before the search started" : "");
   } else {
     result.reason = "the goal is not reachable from the start on the inflated grid";
   }

@@ -105,6 +105,7 @@ MPB_COMMAND(frontend, "plan a path with one front-end on a stored map") {
   }
   const VoxelMap inflated = map->inflated(inflate);
   req.map = &inflated;
+  (*made)->prepare(req);  // sizing working memory is not planning time
   const FrontEndResult result = (*made)->plan(req);
   if (json)
     std::cout << to_json(planner, result).dump() << "\n";

@@ -7,6 +7,7 @@ namespace mpb {
 class Stopwatch {
  public:
   Stopwatch() : start_(std::chrono::steady_clock::now()) {}
+  explicit Stopwatch(std::chrono::steady_clock::time_point start) : start_(start) {}
   double elapsed_ms() const {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_)
         .count();

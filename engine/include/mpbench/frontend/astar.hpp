@@ -12,6 +12,9 @@ class AstarFrontEnd : public FrontEnd {
   static ParamSpecs param_specs() { return {grid_heuristic_param(GridHeuristic::octile)}; }
   explicit AstarFrontEnd(const ParamValues& params) : heuristic_(grid_heuristic_from(params)) {}
   FrontEndResult plan(const FrontEndRequest& request) override;
+  void prepare(const FrontEndRequest& request) override {
+    prepare_grid_search(request, heuristic_);
+  }
 
  private:
   GridHeuristic heuristic_;

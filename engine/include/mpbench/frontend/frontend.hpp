@@ -22,8 +22,8 @@ enum class FrontEndStatus {
   expansion_limit,     // a search hit its documented expansion cap
   start_in_collision,  // start outside the map or in an (inflated) obstacle
   goal_in_collision,
-  invalid_input,  // NaN, bad parameters
-  crash,          // the planner threw (or an external planner's process died); see `reason`
+  invalid_input,   // NaN, bad parameters
+  crash,           // the planner threw (or an external planner's process died); see `reason`
   protocol_error,  // an external planner answered something that is not the protocol
   invalid_path,    // the returned path misses the start or goal region or crosses an obstacle
 };
@@ -60,8 +60,8 @@ struct FrontEndResult {
   std::vector<Eigen::Vector3d> path;  // waypoints, start first
   std::vector<TimedState> states;     // kinodynamic planners only: the time-parametrised plan
   double length_m = 0;
-  double duration_s = 0;  // kinodynamic planners only; 0 for geometric ones
-  double time_ms = 0;  // the planner's own time (an external planner's report)
+  double duration_s = 0;   // kinodynamic planners only; 0 for geometric ones
+  double time_ms = 0;      // the planner's own time (an external planner's report)
   int64_t expansions = 0;  // nodes expanded or samples drawn
   // External planners: wall time from writing the request to reading the answer.
   std::optional<double> roundtrip_ms;
@@ -73,6 +73,12 @@ class FrontEnd {
  public:
   virtual ~FrontEnd() = default;
   virtual FrontEndResult plan(const FrontEndRequest& request) = 0;
+  // Set-up for plan(request) that is not planning, on the calling thread: working memory sized to
+  // the request's map and copies of the map in the planner's own layout (the grid planners'
+  // per-cell arrays and padded grid). The runner calls it just before plan(request), outside the
+  // front-end's time, so the first plan on a thread is timed as a repeat would be; plan() works
+  // without it, paying that set-up inside its own time.
+  virtual void prepare(const FrontEndRequest& request) { (void)request; }
 };
 
 // Checks shared by every planner before it starts: map present, finite inputs, start and goal

@@ -39,6 +39,7 @@
 #include <Eigen/Core>
 
 #include "mpbench/core/params.hpp"
+#include "mpbench/core/stopwatch.hpp"
 #include "mpbench/frontend/bucket_queue.hpp"
 #include "mpbench/frontend/frontend.hpp"
 #include "mpbench/map/voxel_map.hpp"
@@ -63,12 +64,27 @@ struct GridSearchResult {
 // Holds the per-cell arrays between searches, so planning on maps of one size allocates once.
 class GridSearch {
  public:
-  // `time_ms` is used only when `max_expansions` is negative: a wall-clock budget. Otherwise the
-  // search stops after that many expansions, so the outcome does not depend on the machine.
+  // `time_ms` is used only when `max_expansions` is negative: a wall-clock budget, measured from
+  // `started` (the plan's start) or else from this call, so the set-up (copying the map, the
+  // column distances) counts against it. Otherwise the search stops after that many expansions,
+  // so the outcome does not depend on the machine. The budget is checked once the set-up is done
+  // and then during the search: a budget spent by the set-up (or zero) is `timeout` with no
+  // expansion.
   GridSearchResult search(const VoxelMap& map, const Eigen::Vector3i& start,
                           const Eigen::Vector3i& goal, GridExpansion mode, double time_ms,
                           int64_t max_expansions, GridHeuristic heuristic = GridHeuristic::octile,
-                          int max_jump = 1);
+                          int max_jump = 1, const Stopwatch* started = nullptr);
+
+  // Map-level set-up, done before the plan and outside its time: sizes the per-cell arrays for
+  // `map`'s dimensions (reserve), copies the map into the padded grid and, for the column
+  // heuristic, projects its free columns (as jps3d's updateMap() copies the map once, outside
+  // plan()). The next search on this same map object skips that copy; any later one copies again.
+  void prepare_map(const VoxelMap& map, GridHeuristic heuristic);
+  void drop_prepared_map() { prepared_map_ = nullptr; }  // a plan that ended before searching
+  // Sizes the per-cell arrays for maps of `map`'s dimensions and writes every element, so their
+  // pages are touched here: a search on such a map then allocates and first-touches none of them
+  // (21 MB on a 20 x 10 x 5 m map at 0.1 m: 20-30 ms of page faults on a thread's first plan).
+  void reserve(const VoxelMap& map);
 
   // The open list's bucket width in cells (bucket_queue.hpp). The cost found does not depend on
   // it, the work does: 1/16 expanded 18 % fewer cells than 1/4 and half as many as 1 on 200
@@ -76,7 +92,7 @@ class GridSearch {
   void set_bucket_width(double cells) { bucket_width_ = cells; }
 
  private:
-  void prepare(const VoxelMap& map, bool project_columns);  // columns: the column heuristic
+  void copy_map(const VoxelMap& map, bool project_columns);  // reserve(), then the map's cells
   void column_distances();  // fills col_dist_ from the goal's column (Dijkstra in 2-D)
   uint32_t blocked_around(int32_t n) const;  // bit k: the neighbour in direction k is blocked
   uint32_t jps_successors(uint32_t around, uint32_t arrival_mask) const;
@@ -97,6 +113,8 @@ class GridSearch {
   std::vector<uint8_t> col_done_;  // settled by column_distances()
   std::array<std::vector<int32_t>, 3> col_buckets_;
   bool use_columns_ = false;
+  const VoxelMap* prepared_map_ = nullptr;  // copied by prepare_map() for the next search
+  bool prepared_columns_ = false;
   int max_jump_ = 1;
   double bucket_width_ = 1.0 / 16;
   // Per cell, what a relaxation reads, in one 16-byte record (four to a cache line); the parent
@@ -119,9 +137,14 @@ class GridSearch {
 // waypoints (start, the centres of the interior turning cells, goal). It searches with this
 // thread's GridSearch, so the ~20 bytes per cell of search arrays are allocated once per thread
 // and map size, not once per planner: the runner makes a planner per trial, and first-touching
-// 20 MB cost more than the search itself on a default map.
+// 20 MB cost more than the search itself on a default map. Its time and its wall-clock budget
+// run from its entry, so they cover the set-up as well as the search.
 FrontEndResult plan_on_grid(GridExpansion mode, GridHeuristic heuristic, int max_jump,
                             const FrontEndRequest& request);
+
+// The grid planners' prepare(): this thread's GridSearch::prepare_map for the request's map,
+// outside the plan's time.
+void prepare_grid_search(const FrontEndRequest& request, GridHeuristic heuristic);
 
 // The `heuristic` parameter both grid planners declare (choices "column", "octile").
 ParamSpec grid_heuristic_param(GridHeuristic default_value);

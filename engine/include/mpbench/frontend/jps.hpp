@@ -26,6 +26,9 @@ class JpsFrontEnd : public FrontEnd {
   explicit JpsFrontEnd(const ParamValues& params)
       : heuristic_(grid_heuristic_from(params)), max_jump_(params.get_int("max_jump")) {}
   FrontEndResult plan(const FrontEndRequest& request) override;
+  void prepare(const FrontEndRequest& request) override {
+    prepare_grid_search(request, heuristic_);
+  }
 
  private:
   GridHeuristic heuristic_;
