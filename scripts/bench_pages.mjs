@@ -8,6 +8,9 @@
 //
 //   node scripts/bench_pages.mjs DB [EXPERIMENT_ID]   (MPBENCH_BINARY=build/mpbench)
 //
+// BENCH_PAGES=ecs (or experiment) times one page only. Each first load also lists the requests
+// the page made before its mark (the browser's resource timing: start, duration, body size).
+//
 // Make the database with `mpbench fixture --db DB --maps 20000 --trials 1000000`.
 import { resolve } from 'node:path';
 import { launchBrowser } from '../tests/web/lib/browser.mjs';
@@ -22,10 +25,11 @@ if (!db) {
 const id = Number(idArg);
 const binary = resolve(process.env.MPBENCH_BINARY || 'build/mpbench');
 
+const only = process.env.BENCH_PAGES?.split(',');
 const pages = [
   ['experiment', `#/experiments/${id}`],
   ['ecs', `#/ecs?experiment=${id}`],
-];
+].filter(([name]) => !only || only.includes(name));
 
 const browser = await launchBrowser();
 try {
@@ -39,11 +43,17 @@ try {
         if (first) await page.goto(`${server.url}/${hash}`, { waitUntil: 'commit' });
         else await page.reload({ waitUntil: 'commit' });
         await page.waitForFunction((mark) => performance.getEntriesByName(mark).length > 0, `mpbench:drawn:${name}`, { timeout: 600_000 });
-        const drawn = await page.evaluate((mark) => performance.getEntriesByName(mark)[0].startTime, `mpbench:drawn:${name}`);
-        return { drawn, cpu: browserCpu(server.pid) - cpuBefore, server: cpuOf(server.pid) - serverBefore };
+        const { drawn, requests } = await page.evaluate((mark) => {
+          const at = performance.getEntriesByName(mark)[0].startTime;
+          const requests = performance.getEntriesByType('resource').filter((r) => r.startTime < at && /\/api\//.test(r.name))
+            .map((r) => `${new URL(r.name).pathname}${new URL(r.name).search} at ${Math.round(r.startTime)} ms for ${Math.round(r.duration)} ms, ${Math.round(r.encodedBodySize / 1024)} KB`);
+          return { drawn: at, requests };
+        }, `mpbench:drawn:${name}`);
+        return { drawn, requests, cpu: browserCpu(server.pid) - cpuBefore, server: cpuOf(server.pid) - serverBefore };
       };
       const first = await open(true);
       console.log(`== ${name} page, first load on a fresh server: drawn at ${Math.round(first.drawn)} ms; Chromium CPU ${Math.round(1000 * first.cpu)} ms; server CPU ${Math.round(1000 * first.server)} ms; load ${load()}`);
+      for (const r of first.requests) console.log(`   ${r}`);
       const later = [];
       for (let i = 0; i < 5; i++) later.push(await open(false));
       const ms = (key, scale = 1) => later.map((t) => Math.round(scale * t[key]));

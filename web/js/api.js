@@ -207,8 +207,10 @@ export const createMap = (body) => request('POST', '/api/maps', { body });
 // stored Map (201); 422 with the reader's message for a bad cloud, 413 when too large.
 export const uploadMap = (bytes, query) => request('POST', '/api/maps/upload', { query, raw: bytes });
 export const getVoxels = (id) => request('GET', `/api/maps/${id}/voxels`);
-export const getEcs = ({ experimentId } = {}) =>
-  request('GET', '/api/ecs', { query: { experiment_id: experimentId } });
+// The ECS scatter: points, or cells of the `axes` grid above the server's threshold (or always
+// with view: 'bins'); docs/api.md, "ECS scatter".
+export const getEcs = ({ experimentId, axes, view } = {}) =>
+  request('GET', '/api/ecs', { query: { experiment_id: experimentId, axes, view } });
 
 // "Which pair to fly here?": the pairs that did best on the k maps nearest in ECS space, either
 // to a stored map ({mapId}) or to a point ({density, clutter, structure}); experimentId narrows

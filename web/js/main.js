@@ -8,6 +8,7 @@ import {
 } from './api.js';
 import { mapsListQuery } from './maps.js';
 import { loadPlotly } from './plotly.js';
+import { ecsQuery } from './plots/ecs-scatter.js';
 import { mountTokenControl, onTokenChange } from './token-control.js';
 
 // Pages load on demand: the ECS page never downloads three.js, the experiments list never
@@ -30,7 +31,7 @@ const plotFirst = new Set(['ecs']);
 const firstRequests = {
   experiments: () => [listExperiments(), getPlanners()],
   experiment: (v) => [getExperiment(v.id), getSummary(v.id, v.params)],
-  ecs: (v) => [getEcs({ experimentId: v.params.experiment ?? undefined })],
+  ecs: (v) => [getEcs(ecsQuery(v.params))],
   map: (v) => [getMap(v.id), getVoxels(v.id)],
   maps: (v) => [listMaps(mapsListQuery(v.params)), getPlanners()],
   studies: () => [listStudies(), getPlanners()],

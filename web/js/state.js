@@ -6,7 +6,7 @@
 //   #/experiments?map=7,8            (the submission form opens with these stored maps)
 //   #/experiments/3?kind=maze&frontend=jps&backend=gcopter
 //   #/experiments/3?metric=backend_ms&dist=violin&component=density&a=jps/gcopter&b=mpl/altro
-//   #/ecs?experiment=3&colour=pairs&view=3d&component=structure
+//   #/ecs?experiment=3&colour=pairs&view=3d&component=structure&binned=1
 //   #/studies                          (tuning studies: the list and the form)
 //   #/studies/4                        (a study: history, importances, held-out, use best)
 //   #/maps?kind=real&offset=25         (upload, generate, and the stored maps a page at a time)
@@ -40,6 +40,7 @@ const pageParams = {
     view: ['str', '2d'],
     component: ['str', 'clutter'], // success against complexity, shown for a chosen experiment
     by: ['str', 'pair'],
+    binned: ['bool', false], // draw cells even below the server's 5,000-map threshold
   },
   studies: {},
   study: {},

@@ -53,6 +53,12 @@ double query_number(const httplib::Request& req, const std::string& name, double
 // aggregates, in one database read; 404 when there is no such experiment.
 std::string experiment_version(App& app, int64_t id);
 
+// A cached JSON answer with its version as ETag: a client that has it (If-None-Match) gets a
+// 304 without a body, so a dashboard polling a finished experiment moves no bytes, and a
+// running one's numbers come only when they changed. no-cache: always ask, never guess.
+void send_versioned(const httplib::Request& req, httplib::Response& res, const std::string& version,
+                    std::string body);
+
 // GET /api/health's body: counters only, cheap enough for the poller thread.
 std::string health_body(App& app);
 

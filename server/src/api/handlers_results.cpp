@@ -1,5 +1,5 @@
 // Results: trials (paged, filtered), summary (Tables I and II), CSV, OMPL export, one trial
-// with its trajectories, and the ECS scatter.
+// with its trajectories (the ECS scatter: handlers_ecs.cpp).
 #include <unistd.h>
 
 #include <filesystem>
@@ -8,7 +8,6 @@
 
 #include "app.hpp"
 #include "experiment_cache.hpp"
-#include "mpbench/db/ecs_scatter.hpp"
 #include "mpbench/db/experiments.hpp"
 #include "mpbench/db/ompl_export.hpp"
 #include "mpbench/db/summary.hpp"
@@ -53,21 +52,6 @@ db::TrialFilter filter_of(const httplib::Request& req) {
   return f;
 }
 
-// A cached JSON answer with its version as ETag: a client that has it (If-None-Match) gets a
-// 304 without a body, so a dashboard polling a finished experiment moves no bytes, and a
-// running one's numbers come only when they changed. no-cache: always ask, never guess.
-void send_versioned(const httplib::Request& req, httplib::Response& res, const std::string& version,
-                    std::string body) {
-  const std::string etag = "\"" + version + "\"";
-  res.set_header("ETag", etag);
-  res.set_header("Cache-Control", "no-cache");
-  if (req.get_header_value("If-None-Match") == etag) {
-    res.status = 304;
-    return;
-  }
-  res.set_content(std::move(body), "application/json");
-}
-
 std::string filter_key(const db::TrialFilter& f) {
   return f.map_kind + "|" + f.frontend + "|" + f.backend + "|" +
          (f.success ? (*f.success ? "1" : "0") : "") + "|" +
@@ -98,6 +82,18 @@ std::optional<int64_t> count_from_stored_summary(App& app, int64_t id, const db:
 }
 
 }  // namespace
+
+void send_versioned(const httplib::Request& req, httplib::Response& res, const std::string& version,
+                    std::string body) {
+  const std::string etag = "\"" + version + "\"";
+  res.set_header("ETag", etag);
+  res.set_header("Cache-Control", "no-cache");
+  if (req.get_header_value("If-None-Match") == etag) {
+    res.status = 304;
+    return;
+  }
+  res.set_content(std::move(body), "application/json");
+}
 
 std::string experiment_version(App& app, int64_t id) {
   std::string version;
@@ -218,20 +214,6 @@ void get_trial(App& app, const httplib::Request& req, httplib::Response& res) {
   nlohmann::json body = db::to_api_json(*trial);
   body["artifacts"] = artifacts ? *artifacts : nlohmann::json(nullptr);
   send_json(res, body);
-}
-
-void get_ecs(App& app, const httplib::Request& req, httplib::Response& res) {
-  const int64_t id = query_int(req, "experiment_id", 0, 0, INT64_MAX);
-  if (id != 0) require_experiment(app, id);
-  // One experiment's scatter changes with its own trials and the maps, not with other jobs.
-  const std::string version = app.db.read([&](db::Connection& c) {
-    return id == 0 ? db::results_and_maps_version(c)
-                   : db::experiment_results_version(c, id) + "/" + db::maps_version(c);
-  });
-  std::string body = app.cache.get("ecs:" + std::to_string(id), version, [&] {
-    return app.db.read([&](db::Connection& c) { return db::ecs_scatter(c, id); }).dump();
-  });
-  send_versioned(req, res, version, std::move(body));
 }
 
 }  // namespace mpb::server

@@ -61,6 +61,15 @@ nlohmann::json query_params(const std::string& method, const std::string& path) 
     out.push_back(q("points", "integer", "scatter points at most, 0-20000 (2000)"));
   } else if (path == "/api/ecs") {
     out.push_back(q("experiment_id", "integer", "count successes over this experiment only"));
+    out.push_back(
+        q("view", "string", "auto (points up to bin_above maps, else cells), points, bins"));
+    out.push_back(
+        q("bin_above", "integer", "view=auto: cells above this many maps, 0-20000 (5000)"));
+    out.push_back(
+        q("axes", "string", "cells: 2 or 3 of density,clutter,structure (density,clutter)"));
+    out.push_back(q("bins", "string", "cells: bins per axis, each 1-64 (24,12; 3 axes: 12,8,8)"));
+    out.push_back(q("after", "integer", "view=points: maps with a larger id (0)"));
+    out.push_back(q("limit", "integer", "view=points: page size, 1-20000 (20000)"));
   } else if (path == "/api/recommend") {
     out.push_back(q("map_id", "integer", "rank pairs for this map's ECS"));
     out.push_back(q("density", "number", "or give the ECS: density"));

@@ -911,6 +911,32 @@ async function ecsChecks({ suite, page, base, api, artifacts, experimentId }) {
     await shot(page, artifacts, 'ecs-3d');
   });
 
+  await suite.check('ECS page: binned (binned=1, as above 5,000 maps) draws the server\'s cells', async () => {
+    await openPage(page, base, '#/ecs?binned=1', 'ecs');
+    const answer = (await api(base, '/api/ecs?view=bins')).body;
+    assertEq(answer.binned, true, 'view=bins answers cells');
+    assertEq(await page.$eval('[data-testid=ecs-plot]', (el) => el.dataset.binned), '1', 'the page drew cells');
+    // Per kind, one marker per cell at the cell's means, carrying its smallest id and its count.
+    const drawn = await page.$eval('[data-testid=ecs-plot]', (gd) => gd.data.map((t) => ({ name: t.name, x: t.x, y: t.y, rows: t.customdata.map((r) => [r[0], r[7]]) })));
+    const kinds = Object.keys(answer.kinds).sort();
+    assertEq(drawn.map((t) => t.name), kinds, 'one trace per kind');
+    for (const t of drawn) {
+      const cells = answer.cells.filter((c) => c.kind === t.name);
+      assertEq(t.x, cells.map((c) => c.density), `${t.name}: x = the cells' mean density`);
+      assertEq(t.y, cells.map((c) => c.clutter), `${t.name}: y = the cells' mean clutter`);
+      assertEq(t.rows, cells.map((c) => [c.id, c.count]), `${t.name}: ids and counts`);
+    }
+    const total = drawn.reduce((n, t) => n + t.rows.reduce((k, r) => k + r[1], 0), 0);
+    assertEq(total, answer.maps_total - answer.unplaced, 'every placed map counted once');
+    assert((await page.locator('[data-testid=map-count]').textContent()).includes('cells of the density × clutter grid'), 'the count names the grid');
+    await page.locator('input[name=view][value="3d"]').check();
+    await page.waitForFunction(() => document.querySelector('[data-testid=ecs-plot]').data?.[0]?.type === 'scatter3d', null, { timeout: 20_000 });
+    const three = (await api(base, '/api/ecs?view=bins&axes=density,clutter,structure')).body;
+    const z = await page.$eval('[data-testid=ecs-plot]', (gd) => gd.data.flatMap((t) => t.z));
+    assertEq(z, Object.keys(three.kinds).sort().flatMap((k) => three.cells.filter((c) => c.kind === k).map((c) => c.structure)), '3-D: z = the 3-D cells\' mean structure');
+    await shot(page, artifacts, 'ecs-binned');
+  });
+
   await suite.check('ECS page: hovering shows a map\'s id; a click opens that map', async () => {
     await openPage(page, base, '#/ecs', 'ecs');
     // Screen position of the first point, from the plot's own axes.

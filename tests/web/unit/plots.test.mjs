@@ -1,8 +1,8 @@
 // Figure builders: data -> {data, layout}, no DOM.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { clickedMapId, ecsScatterFigure, mapCount, pointCount } from '../../../web/js/plots/ecs-scatter.js';
-import { binMaps, ecsGrid } from '../../../web/js/plots/ecs-bins.js';
+import { clickedMapId, ecsQuery, ecsScatterFigure, mapCount, pointCount } from '../../../web/js/plots/ecs-scatter.js';
+import { cellKinds, mergeKinds, placedMaps } from '../../../web/js/plots/ecs-bins.js';
 import { speedSeries, speedThrustFigure } from '../../../web/js/plots/speed-thrust.js';
 import { failuresFigure } from '../../../web/js/plots/failures.js';
 import { viridisRgb } from '../../../web/js/plots/palette.js';
@@ -36,48 +36,61 @@ test('ECS by pairs and in 3-D', () => {
   assert.equal(clickedMapId({}), null);
 });
 
-test('ECS bins: each map in exactly one cell, cells at their maps\' means, the smallest id kept', () => {
-  // A 2 x 2 grid over density [0, 1] and clutter [0, 1]: hand-placed maps.
-  const ms = [
-    { id: 9, kind: 'maze', density: 0, clutter: 0, structure: 0.2, pairs_total: 2, pairs_succeeded: 2 },
-    { id: 4, kind: 'maze', density: 0.4, clutter: 0.2, structure: 0.4, pairs_total: 2, pairs_succeeded: 0 },
-    { id: 7, kind: 'obstacle', density: 0.1, clutter: 0.3, structure: 0.6, pairs_total: 2, pairs_succeeded: 1 },
-    { id: 5, kind: 'obstacle', density: 1, clutter: 1, structure: 0.9, pairs_total: 2, pairs_succeeded: 1 },
-    { id: 6, kind: 'maze', density: 0.6, clutter: 0.1, structure: 0.5, pairs_total: 2, pairs_succeeded: 2 },
-    { id: 8, kind: 'maze', density: Number.NaN, clutter: 0.1, structure: 0.5 }, // no place: left out
-  ];
-  const grid = ecsGrid(ms, { nx: 2, ny: 2 });
-  assert.deepEqual([grid.x, grid.y], [[0, 1], [0, 1]]);
-  const cells = binMaps(ms, grid);
-  assert.deepEqual(cells.map((c) => [c.id, c.count, c.kind]), [[4, 3, 'maze'], [6, 1, 'maze'], [5, 1, 'obstacle']]);
-  const low = cells[0];
-  assert.ok(Math.abs(low.density - 0.5 / 3) < 1e-12 && Math.abs(low.clutter - 0.5 / 3) < 1e-12);
-  assert.ok(Math.abs(low.pairs_succeeded - 1) < 1e-12 && Math.abs(low.structure - 0.4) < 1e-12);
-  assert.deepEqual(low.kinds, { maze: 2, obstacle: 1 });
-  assert.equal(cells.reduce((n, c) => n + c.count, 0), 5);
+// A binned answer as GET /api/ecs gives it (db/ecs_bins.hpp): two kinds on a 2 x 2 grid.
+const binnedAnswer = {
+  binned: true,
+  maps_total: 7,
+  unplaced: 1,
+  kinds: { obstacle: 2, maze: 4 },
+  grid: { axes: ['density', 'clutter'], bins: [2, 2], ranges: [[0, 1], [0, 1]] },
+  cells: [
+    { kind: 'maze', index: [0, 0], count: 3, id: 4, density: 0.2, clutter: 0.1, structure: 0.4, pairs_total: 2, pairs_succeeded: 1 },
+    { kind: 'maze', index: [1, 0], count: 1, id: 6, density: 0.6, clutter: 0.1, structure: 0.5, pairs_total: 2, pairs_succeeded: 2 },
+    { kind: 'obstacle', index: [0, 0], count: 1, id: 2, density: 0.1, clutter: 0.3, structure: 0.8, pairs_total: 2, pairs_succeeded: 0 },
+    { kind: 'obstacle', index: [1, 1], count: 1, id: 5, density: 1, clutter: 1, structure: 0.9, pairs_total: 2, pairs_succeeded: 1 },
+  ],
+};
+
+test('ECS bins: kinds merged per cell, means weighted by count, smallest id, majority kind', () => {
+  assert.deepEqual(cellKinds(binnedAnswer), ['maze', 'obstacle']);
+  assert.equal(placedMaps(binnedAnswer), 6);
+  const merged = mergeKinds(binnedAnswer.cells);
+  assert.deepEqual(merged.map((c) => [c.index, c.id, c.count, c.kind]), [[[0, 0], 2, 4, 'maze'], [[1, 0], 6, 1, 'maze'], [[1, 1], 5, 1, 'obstacle']]);
+  const low = merged[0];
+  assert.ok(Math.abs(low.density - (3 * 0.2 + 0.1) / 4) < 1e-12);
+  assert.ok(Math.abs(low.structure - (3 * 0.4 + 0.8) / 4) < 1e-12);
+  assert.ok(Math.abs(low.pairs_succeeded - 3 / 4) < 1e-12);
+  assert.deepEqual(low.kinds, { maze: 3, obstacle: 1 });
+  // A tie goes to the first kind by name.
+  const tie = mergeKinds([{ ...binnedAnswer.cells[2], kind: 'real' }, { ...binnedAnswer.cells[2], kind: 'obstacle' }]);
+  assert.equal(tie[0].kind, 'obstacle');
 });
 
-test('ECS above the limit: binned SVG markers that account for every map', () => {
-  const many = [];
-  for (let i = 0; i < 3000; i++) {
-    const u = (i * 7919) % 3000 / 3000, v = (i * 104729) % 3001 / 3001;
-    many.push({ id: i + 1, kind: i % 3 ? 'maze' : 'obstacle', density: 0.02 + 0.3 * u, clutter: 0.5 * v, structure: v, pairs_total: 10, pairs_succeeded: i % 11 });
-  }
-  const f = ecsScatterFigure(many, { binAbove: 1000 });
+test('ECS binned answer: one SVG marker per cell and kind, sized by its maps, every placed map counted', () => {
+  const f = ecsScatterFigure(binnedAnswer);
   assert.equal(f.binned, true);
-  assert.ok(f.data.every((t) => t.type === 'scatter'));
-  assert.equal(mapCount(f), 3000);
-  assert.ok(pointCount(f) <= 2 * 24 * 12 && pointCount(f) < 3000);
-  const sizes = f.data.flatMap((t) => t.marker.size);
-  assert.ok(Math.max(...sizes) <= 14 && Math.min(...sizes) >= 4);
-  // A click on a cell opens a map of that cell and kind.
-  const cell = f.data[0].customdata[0];
-  const map = many.find((m) => m.id === clickedMapId({ points: [{ customdata: cell }] }));
-  assert.equal(map.kind, f.data[0].name);
-  const byPairs = ecsScatterFigure(many, { binAbove: 1000, colourBy: 'pairs' });
+  assert.deepEqual(f.data.map((t) => [t.type, t.name, t.x.length]), [['scatter', 'maze', 2], ['scatter', 'obstacle', 2]]);
+  assert.deepEqual(f.data[0].x, [0.2, 0.6]);
+  assert.equal(mapCount(f), 6);
+  assert.equal(pointCount(f), 4);
+  assert.deepEqual(f.data[0].marker.size, [14, 4 + 10 * Math.sqrt(1 / 3)]);
+  assert.equal(clickedMapId({ points: [{ customdata: f.data[0].customdata[0] }] }), 4);
+  assert.ok(f.data[0].hovertemplate.includes('maps'));
+  const byPairs = ecsScatterFigure(binnedAnswer, { colourBy: 'pairs' });
   assert.equal(byPairs.data.length, 1);
-  assert.equal(mapCount(byPairs), 3000);
-  assert.equal(ecsScatterFigure(many, { binAbove: 1000, view: '3d' }).binned, false); // 3-D: every map
+  assert.equal(pointCount(byPairs), 3);
+  assert.equal(mapCount(byPairs), 6);
+  assert.deepEqual(byPairs.data[0].marker.color, [0.75, 2, 1]);
+  assert.equal(byPairs.data[0].marker.cmax, 2);
+  const threeD = ecsScatterFigure({ ...binnedAnswer, grid: { ...binnedAnswer.grid, axes: ['density', 'clutter', 'structure'] } }, { view: '3d' });
+  assert.equal(threeD.data[0].type, 'scatter3d');
+  assert.deepEqual(threeD.data[0].z, [0.4, 0.5]);
+  assert.equal(mapCount(threeD), 6);
+});
+
+test('ECS query: the grid follows the view, binned=1 asks for cells', () => {
+  assert.deepEqual(ecsQuery({ experiment: null, view: '2d', binned: false }), { experimentId: undefined, axes: undefined, view: undefined });
+  assert.deepEqual(ecsQuery({ experiment: 3, view: '3d', binned: true }), { experimentId: 3, axes: 'density,clutter,structure', view: 'bins' });
 });
 
 test('speed and thrust against time', () => {

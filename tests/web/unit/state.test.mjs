@@ -15,7 +15,7 @@ test('parses each route with its defaults', () => {
     },
   });
   assert.deepEqual(parseHash('#/ecs'), {
-    page: 'ecs', id: null, params: { experiment: null, colour: 'kind', view: '2d', component: 'clutter', by: 'pair' },
+    page: 'ecs', id: null, params: { experiment: null, colour: 'kind', view: '2d', component: 'clutter', by: 'pair', binned: false },
   });
   const map = parseHash('#/maps/7?trials=12,15&corridors=1');
   assert.equal(map.page, 'map');
@@ -44,6 +44,7 @@ test('formatHash inverts parseHash and omits defaults', () => {
     '#/experiments/3?metric=backend_ms&dist=violin&scale=log&component=density&by=frontend&a=jps/gcopter&b=mpl/altro&pmetric=duration_s',
     '#/ecs?experiment=2&component=structure&by=frontend',
     '#/ecs?experiment=2&colour=pairs&view=3d',
+    '#/ecs?experiment=2&colour=pairs&view=3d&binned=1',
     '#/maps/7?experiment=3&trials=12,15&selected=12&corridors=1&speed=1&paths=0',
     '#/maps/7?k=50',
     '#/maps',

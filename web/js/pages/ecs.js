@@ -1,6 +1,7 @@
 // ECS page: every map's Environment Complexity Signature as a scatter (density vs clutter; or
 // 3-D with structure), coloured by map kind, by pairs succeeded or by structure; hover names
-// the map, a click opens it in the viewer. One request (GET /api/ecs) draws the page; the
+// the map, a click opens it in the viewer. Above 5,000 maps the server answers cells of a grid
+// instead of maps (plots/ecs-bins.js). One request (GET /api/ecs) draws the page; the
 // experiment choices load after the plot is up. With an experiment chosen, its success against
 // complexity is drawn below (pages/success-ecs-section.js). A read refused with 401 (a --private server)
 // shows the token notice; the router mounts the page again once a token is saved.
@@ -8,7 +9,7 @@ import { h, replaceChildren } from '../dom.js';
 import { getEcs, isUnauthorized, listExperiments } from '../api.js';
 import { unauthorizedNotice } from '../token-control.js';
 import { formatHash, mapLink, withParams } from '../state.js';
-import { clickedMapId, colourOptions, ecsScatterFigure, mapCount, pointCount } from '../plots/ecs-scatter.js';
+import { clickedMapId, colourOptions, ecsQuery, ecsScatterFigure, mapCount, pointCount } from '../plots/ecs-scatter.js';
 import { purge, react } from '../plotly.js';
 import { markDrawn } from '../perf.js';
 import { successEcsSection } from './success-ecs-section.js';
@@ -17,8 +18,8 @@ const colourLabels = { kind: 'map kind', pairs: 'pairs succeeded', structure: 's
 
 export function mount(root, initialView) {
   let view = initialView;
-  let maps = null;
-  let loadedFor; // experiment id the maps were fetched for
+  let answer = null; // GET /api/ecs's body
+  let loadedFor = null; // the query it answered (JSON)
   let drawnOnce = false;
 
   const plotEl = h('div', { class: 'plot ecs-plot', 'data-testid': 'ecs-plot' });
@@ -67,13 +68,17 @@ export function mount(root, initialView) {
 
   async function draw() {
     try {
-      if (loadedFor !== view.params.experiment || !maps) {
-        loadedFor = view.params.experiment;
-        maps = (await getEcs({ experimentId: view.params.experiment ?? undefined })).maps;
+      const query = ecsQuery(view.params);
+      // One point per map serves both views; cells are of one view's grid.
+      const reusable = answer && !answer.binned && !query.view && JSON.parse(loadedFor).experimentId === query.experimentId;
+      if (!reusable && loadedFor !== JSON.stringify(query)) {
+        loadedFor = JSON.stringify(query);
+        answer = await getEcs(query);
       }
-      const figure = ecsScatterFigure(maps, { colourBy: view.params.colour, view: view.params.view });
+      const figure = ecsScatterFigure(answer, { colourBy: view.params.colour, view: view.params.view });
       const points = pointCount(figure);
-      countEl.textContent = `— ${maps.length} maps${figure.binned ? ` (in ${points} cells of the density × clutter grid)` : ''}`;
+      const grid = answer.binned ? answer.grid.axes.join(' × ') : '';
+      countEl.textContent = `— ${answer.binned ? answer.maps_total : answer.maps.length} maps${answer.binned ? ` (in ${points} cells of the ${grid} grid)` : ''}`;
       plotEl.dataset.points = String(points);
       plotEl.dataset.maps = String(mapCount(figure));
       plotEl.dataset.binned = figure.binned ? '1' : '0';

@@ -1,18 +1,23 @@
 // The ECS scatter (the paper's Fig. 3): every map's density vs clutter, coloured by map kind,
 // by how many planner pairs succeeded on it, or by structure; or a 3-D scatter with structure
-// as the third axis. Pure: maps (GET /api/ecs) -> {data, layout}.
+// as the third axis. Pure: an answer of GET /api/ecs -> {data, layout}.
 //
-// Always SVG in 2-D: up to `binAbove` maps one marker per map; above, the maps are binned on a
-// grid (plots/ecs-bins.js, where the reason is measured), one marker per occupied cell sized by
-// its number of maps. The 3-D view is WebGL (scatter3d) by nature, one point per map.
+// Small databases come as one point per map ({binned: false, maps}); above 5,000 maps the server
+// bins them ({binned: true, cells}: plots/ecs-bins.js, docs/api.md), and each marker is a cell
+// at the mean of its maps, sized by its number of maps: SVG in 2-D, WebGL (scatter3d) in 3-D.
 import { kindColour } from './palette.js';
-import { binMaps, ecsGrid } from './ecs-bins.js';
+import { cellKinds, mergeKinds } from './ecs-bins.js';
 
 export const colourOptions = ['kind', 'pairs', 'structure'];
 export const viewOptions = ['2d', '3d'];
-// SVG draws 5,000 markers in about 0.5 s of renderer CPU on this machine: one marker per map up
-// to that, cells above.
-export const binAbove = 5000;
+
+// What the ECS page asks GET /api/ecs for (api.js getEcs): the experiment, the grid of its view
+// (density x clutter, or with structure in 3-D) and, with `binned`, cells whatever the count.
+export const ecsQuery = (params) => ({
+  experimentId: params.experiment ?? undefined,
+  axes: params.view === '3d' ? 'density,clutter,structure' : undefined,
+  view: params.binned ? 'bins' : undefined,
+});
 
 const hover =
   'map %{customdata[0]} (%{customdata[1]})<br>density %{customdata[2]:.4f}<br>clutter %{customdata[3]:.4f}' +
@@ -22,7 +27,7 @@ const binnedHover =
   '<br>mean structure %{customdata[4]:.4f}<br>mean pairs succeeded %{customdata[5]:.2f} / %{customdata[6]:.2f}' +
   '<br>click: map %{customdata[0]}<extra></extra>';
 
-// Marker columns of maps, or of cells (binMaps: the same fields plus `count`).
+// Marker columns of maps, or of cells (the same fields plus `count`).
 function columns(points, is3d) {
   const c = { x: [], y: [], customdata: [] };
   if (is3d) c.z = [];
@@ -37,25 +42,21 @@ function columns(points, is3d) {
   return c;
 }
 
-export function ecsScatterFigure(maps, { colourBy = 'kind', view = '2d', binAbove: limit = binAbove } = {}) {
+// answer: GET /api/ecs's body (a bare array of maps is taken as the points answer).
+export function ecsScatterFigure(answer, { colourBy = 'kind', view = '2d' } = {}) {
+  const { binned = false, maps = [], cells = [] } = Array.isArray(answer) ? { maps: answer } : answer;
   const is3d = view === '3d';
-  const binned = !is3d && maps.length > limit;
-  const grid = binned ? ecsGrid(maps) : null;
-  const points = (subset) => (binned ? binMaps(subset, grid) : subset);
-  let maxCount = 1;
-  const sized = (cells) => {
-    for (const c of cells) maxCount = Math.max(maxCount, c.count ?? 1);
-    return cells;
-  };
-  const base = { type: is3d ? 'scatter3d' : 'scatter', mode: 'markers', hovertemplate: binned ? binnedHover : hover };
   let groups;
   if (colourBy === 'kind') {
-    const kinds = [...new Set(maps.map((m) => m.kind))];
-    groups = kinds.map((kind, i) => ({ kind, i, points: sized(points(maps.filter((m) => m.kind === kind))) }));
+    const kinds = binned ? cellKinds(answer) : [...new Set(maps.map((m) => m.kind))];
+    groups = kinds.map((kind, i) => ({ kind, i, points: (binned ? cells : maps).filter((m) => m.kind === kind) }));
   } else {
-    groups = [{ points: sized(points(maps)) }];
+    groups = [{ points: binned ? mergeKinds(cells) : maps }];
   }
-  const size = (cells) => (binned ? cells.map((c) => 4 + 10 * Math.sqrt(c.count / maxCount)) : is3d ? 3 : 7);
+  let maxCount = 1;
+  for (const g of groups) for (const c of g.points) maxCount = Math.max(maxCount, c.count ?? 1);
+  const size = (points) => (binned ? points.map((c) => 4 + 10 * Math.sqrt(c.count / maxCount)) : is3d ? 3 : 7);
+  const base = { type: is3d ? 'scatter3d' : 'scatter', mode: 'markers', hovertemplate: binned ? binnedHover : hover };
   let data;
   if (colourBy === 'kind') {
     data = groups.map(({ kind, i, points: p }) => ({
@@ -67,7 +68,7 @@ export function ecsScatterFigure(maps, { colourBy = 'kind', view = '2d', binAbov
   } else {
     const byPairs = colourBy === 'pairs';
     const p = groups[0].points;
-    const maxPairs = Math.max(1, ...maps.map((m) => m.pairs_total ?? 0));
+    const maxPairs = Math.max(1, ...p.map((m) => m.pairs_total ?? 0));
     data = [
       {
         ...base,
