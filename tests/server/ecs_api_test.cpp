@@ -10,6 +10,7 @@
 #include <set>
 
 #include "db/temp_dir.hpp"
+#include "mpbench/db/database.hpp"
 #include "server/server_process.hpp"
 
 namespace mpb {
@@ -153,6 +154,43 @@ TEST_F(EcsApiTest, BadQueriesAreRefusedNamingTheParameter) {
     EXPECT_NE(message.find(name), std::string::npos) << q << ": " << message;
   }
   EXPECT_EQ(status("/api/ecs?experiment_id=99"), 404);
+}
+
+// The page's answers of an experiment are kept in the database (experiment_cache.hpp): a second
+// server serves the stored one; pages of points are not stored.
+TEST(EcsStoredAnswers, AFreshServerServesTheStoredScatterOfAnExperiment) {
+  TempDir dir;
+  const std::string file = dir.file("stored.db");
+  const std::string cmd = std::string(MPBENCH_BINARY) + " fixture --db " + file +
+                          " --maps 12 --trials 240 --seed 2 > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string scatter = "/api/ecs?experiment_id=1";
+  json computed;
+  {
+    ServerProcess first(file, {}, 1);
+    auto c = first.client();
+    computed = body_json(c.Get(scatter.c_str()));
+    ASSERT_EQ(computed["maps"].size(), 12u);
+    body_json(c.Get("/api/ecs?experiment_id=1&view=points&limit=5"));
+    body_json(c.Get("/api/ecs"));  // all maps: not one experiment's, kept in memory only
+  }
+  db::Database db(file);
+  db.write([&](db::Connection& c) {
+    db::Statement keys(c, "SELECT key FROM experiment_results_cache WHERE key LIKE 'ecs:%'");
+    std::vector<std::string> stored;
+    while (keys.step()) stored.push_back(keys.text(0));
+    ASSERT_EQ(stored.size(), 1u);
+    EXPECT_EQ(stored[0].rfind("ecs:1:auto:", 0), 0u) << stored[0];
+    db::Statement mark(c,
+                       "UPDATE experiment_results_cache SET body = '{\"marker\":true}' WHERE "
+                       "key LIKE 'ecs:%'");
+    mark.run();
+  });
+  ServerProcess second(file, {}, 1);
+  auto c = second.client();
+  EXPECT_EQ(body_json(c.Get(scatter.c_str())), json({{"marker", true}}));
+  EXPECT_EQ(body_json(c.Get("/api/ecs?experiment_id=1&view=points&limit=12"))["maps"],
+            computed["maps"]);
 }
 
 }  // namespace

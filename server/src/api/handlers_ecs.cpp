@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "app.hpp"
+#include "experiment_cache.hpp"
 #include "mpbench/db/ecs_bins.hpp"
 #include "mpbench/db/ecs_scatter.hpp"
 
@@ -89,10 +90,10 @@ nlohmann::json points_json(const db::EcsPointPage& page) {
 void get_ecs(App& app, const httplib::Request& req, httplib::Response& res) {
   const int64_t id = query_int(req, "experiment_id", 0, 0, INT64_MAX);
   // One experiment's scatter changes with its own trials and the maps, not with other jobs.
-  const std::string version =
-      id == 0 ? app.db.read([](db::Connection& c) { return db::results_and_maps_version(c); })
-              : experiment_version(app, id) + "/" +
-                    app.db.read([](db::Connection& c) { return db::maps_version(c); });
+  const std::string maps = app.db.read([](db::Connection& c) { return db::maps_version(c); });
+  const std::string results =
+      id == 0 ? app.db.read([](db::Connection& c) { return db::results_version(c); })
+              : experiment_version(app, id);
   const std::string view = req.has_param("view") ? req.get_param_value("view") : "auto";
   if (view != "auto" && view != "points" && view != "bins")
     refuse("view: auto, points or bins, got '" + view + "'");
@@ -118,10 +119,18 @@ void get_ecs(App& app, const httplib::Request& req, httplib::Response& res) {
       return db::bin_ecs_points(all.maps, grid);
     };
   }
-  std::string body = app.cache.get(key, version, [&] {
+  key += ":maps=" + maps;
+  const auto body_of = [&] {
     return dump(app.db.read([&](db::Connection& c) { return compute(c); }));
-  });
-  send_versioned(req, res, version, std::move(body));
+  };
+  // The dashboard's own answers of an experiment (the default grids of both views) are kept in
+  // the database too (experiment_cache.hpp), so a fresh server does not read its trials again;
+  // pages of points and other grids only in memory, so they cannot crowd the stored summaries.
+  const bool dashboards =
+      id != 0 && view != "points" && !req.has_param("bins") && !req.has_param("bin_above");
+  std::string body = dashboards ? experiment_answer(app, id, key, results, body_of)
+                                : app.cache.get(key, results, body_of);
+  send_versioned(req, res, results + "/" + maps, std::move(body));
 }
 
 }  // namespace mpb::server
