@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <map>
 #include <set>
+#include <thread>
 
 #include "db/temp_dir.hpp"
 #include "mpbench/db/database.hpp"
@@ -191,6 +192,32 @@ TEST(EcsStoredAnswers, AFreshServerServesTheStoredScatterOfAnExperiment) {
   EXPECT_EQ(body_json(c.Get(scatter.c_str())), json({{"marker", true}}));
   EXPECT_EQ(body_json(c.Get("/api/ecs?experiment_id=1&view=points&limit=12"))["maps"],
             computed["maps"]);
+}
+
+// The answer warmer makes a finished experiment's scatter too: stored, and the page's request
+// gets exactly that body.
+TEST(EcsStoredAnswers, TheWarmerStoresAFinishedExperimentsScatter) {
+  TempDir dir;
+  const std::string file = dir.file("warm.db");
+  const std::string cmd = std::string(MPBENCH_BINARY) + " fixture --db " + file +
+                          " --maps 12 --trials 240 --seed 4 > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  ServerProcess server(file, {}, 1);
+  auto c = server.client();
+  // Wait for the state, not a time: health says the experiment was warmed.
+  for (int polls = 0; body_json(c.Get("/api/health"))["warmed_experiments"] < 1; ++polls) {
+    ASSERT_LT(polls, 600000) << "never warmed";
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  db::Database db(file);
+  const std::string stored = db.read([](db::Connection& k) {
+    db::Statement st(k, "SELECT body FROM experiment_results_cache WHERE key LIKE 'ecs:1:auto:%'");
+    return st.step() ? st.text(0) : std::string();
+  });
+  ASSERT_FALSE(stored.empty());
+  auto r = c.Get("/api/ecs?experiment_id=1");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->body, stored);
 }
 
 }  // namespace

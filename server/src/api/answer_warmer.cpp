@@ -94,6 +94,8 @@ void AnswerWarmer::warm(int64_t id, const nlohmann::json& spec) {
   ask(app_, get_summary, base + "/summary", none);
   ask(app_, get_distributions, base + "/distributions", {{"metric", "total_ms"}});
   ask(app_, get_success_by_ecs, base + "/success-by-ecs", none);
+  // The ECS page's scatter of this experiment (pages/ecs.js: its default 2-D grid).
+  ask(app_, get_ecs, "/api/ecs", {{"experiment_id", std::to_string(id)}});
   // The page's default pairs (pages/paired-section.js): the first two of front-ends x back-ends,
   // front-end major.
   std::vector<std::string> pairs;

@@ -1,7 +1,7 @@
 #pragma once
 // Computes, in the background, what the experiment page asks first (the summary, the plots'
 // default aggregates: distributions of total_ms, success against ECS, the first two pairs
-// compared) for every finished experiment whose answers are not yet at its current results
+// compared; and the ECS page's scatter of it) for every finished experiment whose answers are not yet at its current results
 // version, and leaves them in the memory and database caches (experiment_cache.hpp). So the first
 // visit to an experiment that ended, or was imported, while the server ran finds its million
 // trials already reduced; a server started on a lab database does it once per experiment
