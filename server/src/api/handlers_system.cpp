@@ -21,7 +21,7 @@ std::string health_body(App& app) {
   return nlohmann::json{{"status", "ok"},
                         {"version", "0.1.0"},
                         {"workers", app.queue.workers()},
-                        {"busy_workers", app.queue.busy()},
+                        {"busy_workers", n.busy},
                         {"planning_workers", app.queue.planning()},
                         {"queue", {{"queued", n.queued}, {"running", n.running}}},
                         {"connections", app.http.connections()},

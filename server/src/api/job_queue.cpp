@@ -28,6 +28,7 @@ struct JobQueue::Worker {
   TaskProcess process;
   std::mutex mutex;
   int64_t experiment = 0;  // of the task in flight; 0: idle
+  bool leased = false;     // holds a task that is `running` in the database (transition_mutex_)
 };
 
 // An experiment's spec as stored (sent to workers) and parsed (for its limits).
@@ -39,6 +40,7 @@ struct JobQueue::Job {
 struct JobQueue::Lease {
   db::TaskRow task;
   std::string owner;
+  Worker* worker = nullptr;  // whose lease it is
 };
 
 namespace {
@@ -87,8 +89,11 @@ JobQueue::~JobQueue() {
 void JobQueue::start() {
   // A worker process that died makes a write to its pipe fail with EPIPE, not kill the server.
   ::signal(SIGPIPE, SIG_IGN);
-  db_.write([](db::Connection& c) { return db::requeue_running(c); });
-  recount(true);
+  {
+    std::lock_guard<std::mutex> transition(transition_mutex_);
+    db_.write([](db::Connection& c) { return db::requeue_running(c); });
+    recount_locked();
+  }
   stop_ = false;
   for (int i = 0; i < options_.workers; ++i)
     workers_.push_back(std::make_unique<Worker>(options_.worker_command));
@@ -106,13 +111,9 @@ void JobQueue::stop() {
   workers_.clear();
 }
 
-int JobQueue::busy() const {
-  int n = 0;
-  for (const auto& w : workers_) {
-    std::lock_guard<std::mutex> lock(w->mutex);
-    n += w->experiment != 0;
-  }
-  return n;
+JobQueue::Counts JobQueue::counts() const {
+  std::lock_guard<std::mutex> lock(tally_mutex_);
+  return tally_;
 }
 
 int JobQueue::planning() const {
@@ -128,9 +129,30 @@ void JobQueue::recount(bool now) {
   int64_t last = counted_at_ms_.load();
   if (!now && ms - last < 1000) return;
   if (!counted_at_ms_.compare_exchange_strong(last, ms) && !now) return;  // another thread does
+  std::lock_guard<std::mutex> transition(transition_mutex_);
+  recount_locked();
+}
+
+void JobQueue::recount_locked() {
   const auto n = db_.read([](db::Connection& c) { return db::count_all_tasks(c); });
-  queued_ = n.queued;
-  running_ = n.running;
+  std::lock_guard<std::mutex> lock(tally_mutex_);
+  tally_.queued = n.queued;
+  tally_.running = n.running;
+}
+
+void JobQueue::release_locked(Worker& worker, bool changed, bool requeued) {
+  if (!worker.leased) return;
+  worker.leased = false;
+  std::lock_guard<std::mutex> lock(tally_mutex_);
+  --tally_.busy;
+  if (!changed) return;  // a cancel or delete took the task, and recounted
+  --tally_.running;
+  if (requeued) ++tally_.queued;
+}
+
+void JobQueue::release(Worker& worker, bool changed, bool requeued) {
+  std::lock_guard<std::mutex> transition(transition_mutex_);
+  release_locked(worker, changed, requeued);
 }
 
 void JobQueue::kill_running(int64_t experiment_id) {
@@ -163,18 +185,23 @@ int64_t JobQueue::submit(const nlohmann::json& body, const std::string& owner) {
   row.owner = owner;
   row.total_trials = spec.trial_count();
   if (tasks.empty()) row.status = "done";
-  const int64_t id = db_.write([&](db::Connection& c) {
-    const int64_t new_id = db::insert_experiment(c, row);
-    db::insert_tasks(c, new_id, tasks);
-    return new_id;
-  });
-  recount(true);
+  int64_t id = 0;
+  {
+    std::lock_guard<std::mutex> transition(transition_mutex_);
+    id = db_.write([&](db::Connection& c) {
+      const int64_t new_id = db::insert_experiment(c, row);
+      db::insert_tasks(c, new_id, tasks);
+      return new_id;
+    });
+    recount_locked();
+  }
   publish_experiment(id);
   wake_.notify_all();
   return id;
 }
 
 void JobQueue::cancel(int64_t experiment_id) {
+  std::unique_lock<std::mutex> transition(transition_mutex_);
   db_.write([&](db::Connection& c) {
     auto e = db::get_experiment(c, experiment_id);
     if (!e) throw ApiError(ErrorCode::not_found, "no experiment " + std::to_string(experiment_id));
@@ -184,20 +211,25 @@ void JobQueue::cancel(int64_t experiment_id) {
     db::cancel_tasks(c, experiment_id);
     db::set_experiment_status(c, experiment_id, "cancelled");
   });
+  recount_locked();
+  transition.unlock();
   // After the tasks are marked: a worker that leased one earlier either sees it cancelled when
   // it checks, or is listed here and killed (run_one).
   kill_running(experiment_id);
-  recount(true);
   publish_experiment(experiment_id);
   forget(experiment_id);
 }
 
 void JobQueue::remove(int64_t experiment_id) {
-  const bool gone =
-      db_.write([&](db::Connection& c) { return db::delete_experiment(c, experiment_id); });
-  if (!gone) throw ApiError(ErrorCode::not_found, "no experiment " + std::to_string(experiment_id));
+  {
+    std::lock_guard<std::mutex> transition(transition_mutex_);
+    const bool gone =
+        db_.write([&](db::Connection& c) { return db::delete_experiment(c, experiment_id); });
+    if (!gone)
+      throw ApiError(ErrorCode::not_found, "no experiment " + std::to_string(experiment_id));
+    recount_locked();
+  }
   kill_running(experiment_id);
-  recount(true);
   forget(experiment_id);
 }
 
@@ -229,19 +261,37 @@ double JobQueue::cpu_limit_s(const ExperimentSpec& spec) const {
 
 bool JobQueue::run_one(Worker& worker, const std::string& owner) {
   bool became_running = false;
-  auto task = db_.write([&](db::Connection& c) {
-    auto t = db::lease_task(c, owner, options_.lease_seconds);
-    if (t) {
-      auto e = db::get_experiment(c, t->experiment_id);
-      if (e && e->status == "queued") {
-        db::set_experiment_status(c, t->experiment_id, "running");
-        became_running = true;
+  std::optional<db::TaskRow> task;
+  {
+    std::lock_guard<std::mutex> transition(transition_mutex_);
+    task = db_.write([&](db::Connection& c) {
+      auto t = db::lease_task(c, owner, options_.lease_seconds);
+      if (t) {
+        auto e = db::get_experiment(c, t->experiment_id);
+        if (e && e->status == "queued") {
+          db::set_experiment_status(c, t->experiment_id, "running");
+          became_running = true;
+        }
       }
+      return t;
+    });
+    if (task) {
+      worker.leased = true;
+      std::lock_guard<std::mutex> lock(tally_mutex_);
+      --tally_.queued;
+      ++tally_.running;
+      ++tally_.busy;
     }
-    return t;
-  });
+  }
   if (!task) return false;
-  const Lease lease{*task, owner};
+  // Whatever way this returns, the worker holds no lease after it (a task the database no longer
+  // shows as ours was taken by a cancel or delete, which recounted).
+  struct Released {
+    JobQueue& queue;
+    Worker& w;
+    ~Released() { queue.release(w, false, false); }
+  } released{*this, worker};
+  const Lease lease{*task, owner, &worker};
   const int64_t exp = task->experiment_id;
   if (became_running) publish_experiment(exp);
   auto job = job_for(exp);
@@ -263,8 +313,7 @@ bool JobQueue::run_one(Worker& worker, const std::string& owner) {
   // for workers, so checking after arm() leaves no gap.
   const auto now = db_.read([&](db::Connection& c) { return db::get_task(c, task->id); });
   if (stop_ || !now || now->state != "running" || now->lease_owner != owner) {
-    if (stop_)
-      db_.write([&](db::Connection& c) { db::requeue_task(c, task->id, owner, "", false); });
+    if (stop_) requeue(lease, "", false);
     return true;
   }
 
@@ -295,13 +344,11 @@ bool JobQueue::run_one(Worker& worker, const std::string& owner) {
       return true;
     case TaskOutcome::Kind::killed:
       // Cancelled or deleted (the row says so already), or the server is stopping.
-      if (stop_)
-        db_.write([&](db::Connection& c) { db::requeue_task(c, task->id, owner, "", false); });
+      if (stop_) requeue(lease, "", false);
       return true;
     case TaskOutcome::Kind::no_worker:
       std::fprintf(stderr, "mpbench serve: job queue: %s\n", out.reason.c_str());
-      db_.write(
-          [&](db::Connection& c) { db::requeue_task(c, task->id, owner, out.reason, false); });
+      requeue(lease, out.reason, false);
       return false;  // back off
     case TaskOutcome::Kind::died:
     case TaskOutcome::Kind::timed_out:
@@ -321,6 +368,14 @@ bool JobQueue::run_one(Worker& worker, const std::string& owner) {
   return true;
 }
 
+void JobQueue::requeue(const Lease& lease, const std::string& why, bool count_attempt) {
+  std::lock_guard<std::mutex> transition(transition_mutex_);
+  const bool requeued = db_.write([&](db::Connection& c) {
+    return db::requeue_task(c, lease.task.id, lease.owner, why, count_attempt);
+  });
+  release_locked(*lease.worker, requeued, true);
+}
+
 void JobQueue::settle_failure(const Lease& lease, bool preparing_map, const std::string& why,
                               bool final) {
   const db::TaskRow& t = lease.task;
@@ -334,22 +389,28 @@ void JobQueue::settle_failure(const Lease& lease, bool preparing_map, const std:
       ++count;
       reason = why;
     }
-    db_.write([&](db::Connection& c) { db::requeue_task(c, t.id, lease.owner, why, false); });
+    requeue(lease, why, false);
     return;
   }
   const bool last = final || t.attempts >= options_.tasks.attempts;
+  if (!last) {
+    requeue(lease, why, true);
+    return;
+  }
   bool finished = false;
-  db_.write([&](db::Connection& c) {
-    if (!last) {
-      db::requeue_task(c, t.id, lease.owner, why, true);
-      return;
-    }
-    const std::string reason = final ? why
-                                     : why + " (attempt " + std::to_string(t.attempts) + " of " +
-                                           std::to_string(options_.tasks.attempts) + ")";
-    if (db::fail_task(c, t.id, lease.owner, reason)) finished = finish_if_complete(c, exp);
-  });
-  if (last) publish_progress(exp, finished);
+  {
+    std::lock_guard<std::mutex> transition(transition_mutex_);
+    bool failed = false;
+    db_.write([&](db::Connection& c) {
+      const std::string reason = final ? why
+                                       : why + " (attempt " + std::to_string(t.attempts) + " of " +
+                                             std::to_string(options_.tasks.attempts) + ")";
+      failed = db::fail_task(c, t.id, lease.owner, reason);
+      if (failed) finished = finish_if_complete(c, exp);
+    });
+    release_locked(*lease.worker, failed, false);
+  }
+  publish_progress(exp, finished);
   if (finished) {
     publish_experiment(exp);
     forget(exp);
@@ -375,8 +436,11 @@ void JobQueue::commit(const Lease& lease, const nlohmann::json& response) {
     trials.emplace_back(std::move(*record), &r.at("artifacts"));
   }
   bool finished = false;
+  std::unique_lock<std::mutex> transition(transition_mutex_);
+  bool completed = false;
   db_.write([&](db::Connection& c) {
     if (!db::complete_task(c, t.id, lease.owner)) return;  // cancelled or deleted: drop it
+    completed = true;
     std::optional<int64_t> map_row;
     if (report) {
       map_row = db::find_map_id(c, report->row.uid);
@@ -394,6 +458,8 @@ void JobQueue::commit(const Lease& lease, const nlohmann::json& response) {
     }
     finished = finish_if_complete(c, exp);
   });
+  release_locked(*lease.worker, completed, false);
+  transition.unlock();
   publish_progress(exp, finished);
   if (finished) {
     publish_experiment(exp);

@@ -60,16 +60,20 @@ class JobQueue {
   void remove(int64_t experiment_id);
 
   int workers() const { return options_.workers; }
-  // Workers running a task now (for /api/health).
-  int busy() const;
-  // Of those, the workers whose process has its map and runs the trial (for /api/health).
-  int planning() const;
-  // Queued and running tasks of every experiment, as last counted (for /api/health, which must
-  // not query): recounted when the queue changes here, and at most every second by idle workers.
+  // For /api/health, which must not query: queued and running tasks of every experiment, and the
+  // workers of this server that hold a running task (`busy`), from one snapshot. This server's
+  // task state changes update them together with their database write, so a leased task is
+  // running (not queued) from the moment its worker is busy; a recount from the database (on
+  // submit, cancel and delete, and at most every second by idle workers) adds what other
+  // processes sharing the file changed. Alone on its file: running == busy at every moment,
+  // except while a cancelled or deleted task's worker is being stopped.
   struct Counts {
     int64_t queued = 0, running = 0;
+    int busy = 0;
   };
-  Counts counts() const { return {queued_.load(), running_.load()}; }
+  Counts counts() const;
+  // Of the busy workers, those whose process has its map and runs the trial (for /api/health).
+  int planning() const;
 
  private:
   struct Worker;
@@ -78,6 +82,8 @@ class JobQueue {
   void worker_loop(Worker& worker, int index);
   bool run_one(Worker& worker, const std::string& owner);
   void commit(const Lease& lease, const nlohmann::json& response);
+  // Puts the leased task back in the queue (`count_attempt`: the attempt it used stays counted).
+  void requeue(const Lease& lease, const std::string& why, bool count_attempt);
   // A task whose worker died, timed out or threw: re-run, or failed when `final` (no retry can
   // help) or out of attempts. A death while preparing a map counts against the map instead.
   void settle_failure(const Lease& lease, bool preparing_map, const std::string& why, bool final);
@@ -90,7 +96,13 @@ class JobQueue {
   void publish_progress(int64_t experiment_id, bool force);
   void publish_experiment(int64_t experiment_id);
   void forget(int64_t experiment_id);
+  // With transition_mutex_ held: the counts from the database (busy is this server's own).
+  void recount_locked();
   void recount(bool now);
+  // With transition_mutex_ held: the worker's task left `running` (requeued: back to queued), or
+  // (changed false) someone else already moved it; no-op when the worker holds no lease.
+  void release_locked(Worker& worker, bool changed, bool requeued);
+  void release(Worker& worker, bool changed, bool requeued);
 
   db::Database& db_;
   EventHub& events_;
@@ -105,7 +117,12 @@ class JobQueue {
   std::map<int64_t, std::shared_ptr<const Job>> jobs_;
   std::map<std::pair<int64_t, int>, std::pair<int, std::string>> map_deaths_;  // count, reason
   std::map<int64_t, std::chrono::steady_clock::time_point> last_progress_;
-  std::atomic<int64_t> queued_{0}, running_{0};
+  // Every change of task states by this server, and every recount, holds transition_mutex_ over
+  // its database write and its update of tally_; tally_mutex_ guards only tally_'s copy, so
+  // /api/health never waits for the database.
+  std::mutex transition_mutex_;
+  mutable std::mutex tally_mutex_;
+  Counts tally_;
   std::atomic<int64_t> counted_at_ms_{0};
 };
 
