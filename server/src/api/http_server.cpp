@@ -283,10 +283,15 @@ struct HttpServer::Impl {
     c.in.clear();
     c.in_pos = 0;
     c.deadline = Clock::now() + seconds(kLingerSeconds);
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      c.in_poller = true;
-    }
+    hand_to_poller(c);
+  }
+
+  // A pool thread gives the connection back to the poller. Re-armed under the lock the poller
+  // takes to look the event up, so the re-arm visibly happens before the poller may drop (close)
+  // the connection: TSan (GCC 12) orders epoll_ctl with epoll_wait only for EPOLL_CTL_ADD.
+  void hand_to_poller(Connection& c) {
+    std::lock_guard<std::mutex> lock(mutex);
+    c.in_poller = true;
     arm(c, EPOLL_CTL_MOD);
   }
 
@@ -493,11 +498,7 @@ struct HttpServer::Impl {
     }
     c.deadline =
         Clock::now() + seconds(c.head_started ? limits.head_timeout_s : limits.idle_timeout_s);
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      c.in_poller = true;
-    }
-    arm(c, EPOLL_CTL_MOD);
+    hand_to_poller(c);
   }
 
   void pool_loop() {
