@@ -110,10 +110,6 @@ void list_trials(App& app, const httplib::Request& req, httplib::Response& res) 
   const int64_t id = path_id(req);
   const std::string version = experiment_version(app, id);  // 404 before any 400
   const auto f = filter_of(req);
-  nlohmann::json trials = nlohmann::json::array();
-  app.db.read([&](db::Connection& c) {
-    for (const auto& t : db::list_trials(c, id, f)) trials.push_back(db::to_api_json(t));
-  });
   // The total of the filter is a count over the experiment's trials: kept until one is added,
   // and summed from a summary's groups when one that covers the filter is at hand.
   const std::string total =
@@ -124,7 +120,16 @@ void list_trials(App& app, const httplib::Request& req, httplib::Response& res) 
         return std::to_string(
             app.db.read([&](db::Connection& c) { return db::count_trials_matching(c, id, all); }));
       });
-  send_json(res, {{"trials", std::move(trials)}, {"total", std::stoll(total)}});
+  const int64_t matching = std::stoll(total);
+  nlohmann::json trials = nlohmann::json::array();
+  // A filter that matches nothing (a map kind the experiment lacks) needs no listing, which
+  // would otherwise walk the experiment's index to the end to find no row.
+  if (matching > 0) {
+    app.db.read([&](db::Connection& c) {
+      for (const auto& t : db::list_trials(c, id, f)) trials.push_back(db::to_api_json(t));
+    });
+  }
+  send_json(res, {{"trials", std::move(trials)}, {"total", matching}});
 }
 
 void get_summary(App& app, const httplib::Request& req, httplib::Response& res) {
