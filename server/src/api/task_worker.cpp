@@ -135,6 +135,15 @@ class Worker {
 
 }  // namespace
 
+// ASan and TSan reserve terabytes of address space for their shadow memory at start-up and
+// later, so an address-space cap starves them ("Failed to mmap") long before the task uses its
+// share: sanitizer builds (scripts/sanitize.sh) run the workers without --task-memory-mb's cap.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kAddressSpaceCapWorks = false;
+#else
+constexpr bool kAddressSpaceCapWorks = true;
+#endif
+
 int run_task_worker(const TaskWorkerOptions& options) {
   // Dies with the server (even a kill -9 of it), never outlives it as an orphan.
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
@@ -142,7 +151,7 @@ int run_task_worker(const TaskWorkerOptions& options) {
   if (options.nice > 0) ::setpriority(PRIO_PROCESS, 0, options.nice);
   const rlimit no_core{0, 0};  // a crash or SIGXCPU leaves no core file in the server's folder
   ::setrlimit(RLIMIT_CORE, &no_core);
-  if (options.memory_mb > 0) {
+  if (kAddressSpaceCapWorks && options.memory_mb > 0) {
     const rlim_t bytes = static_cast<rlim_t>(options.memory_mb) << 20;
     rlimit r{bytes, bytes};
     ::setrlimit(RLIMIT_AS, &r);
