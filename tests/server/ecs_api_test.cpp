@@ -12,6 +12,7 @@
 
 #include "db/temp_dir.hpp"
 #include "mpbench/db/database.hpp"
+#include "server/fixture_server_test.hpp"
 #include "server/server_process.hpp"
 
 namespace mpb {
@@ -22,40 +23,11 @@ using testing_support::body_json;
 using testing_support::ServerProcess;
 using testing_support::TempDir;
 
-class EcsApiTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir();
-    const std::string db = dir_->file("ecs.db");
-    const std::string cmd = std::string(MPBENCH_BINARY) + " fixture --db " + db +
-                            " --maps 30 --trials 600 --seed 5 > /dev/null";
-    ASSERT_EQ(std::system(cmd.c_str()), 0);
-    server_ = new ServerProcess(db, {}, 1);
-    auto c = server_->client();
-    trials_ = testing_support::all_trials(c, 1);
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    delete dir_;
-  }
-  static json get(const std::string& path) {
-    auto c = server_->client();
-    auto r = c.Get(path.c_str());
-    if (!r || r->status != 200) ADD_FAILURE() << path << ": " << (r ? r->body : "no response");
-    return body_json(r);
-  }
-  static int status(const std::string& path) {
-    auto c = server_->client();
-    auto r = c.Get(path.c_str());
-    return r ? r->status : -1;
-  }
-  static TempDir* dir_;
-  static ServerProcess* server_;
-  static std::vector<json> trials_;
+struct EcsApiTestConfig {
+  static constexpr const char* db = "ecs.db";
+  static constexpr const char* args = "--maps 30 --trials 600 --seed 5";
 };
-TempDir* EcsApiTest::dir_ = nullptr;
-ServerProcess* EcsApiTest::server_ = nullptr;
-std::vector<json> EcsApiTest::trials_;
+class EcsApiTest : public testing_support::FixtureServerTest<EcsApiTestConfig> {};
 
 TEST_F(EcsApiTest, PointsCountThePairsOfEachMapFromItsTrials) {
   // Reference: per map, the pairs with a trial and those with a successful one.

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "db/temp_dir.hpp"
+#include "server/fixture_server_test.hpp"
 #include "server/server_process.hpp"
 
 namespace mpb {
@@ -19,43 +20,16 @@ using testing_support::body_json;
 using testing_support::ServerProcess;
 using testing_support::TempDir;
 
-class PlotsApiTest : public ::testing::Test {
+struct PlotsApiTestConfig {
+  static constexpr const char* db = "plots.db";
+  static constexpr const char* args = "--maps 24 --trials 1600 --seed 3";
+};
+class PlotsApiTest : public testing_support::FixtureServerTest<PlotsApiTestConfig> {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir();
-    const std::string db = dir_->file("plots.db");
-    const std::string cmd = std::string(MPBENCH_BINARY) + " fixture --db " + db +
-                            " --maps 24 --trials 1600 --seed 3 > /dev/null";
-    ASSERT_EQ(std::system(cmd.c_str()), 0);
-    server_ = new ServerProcess(db, {}, 1);
-    auto c = server_->client();
-    trials_ = testing_support::all_trials(c, 1);
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    delete dir_;
-  }
-  static json get(const std::string& path) {
-    auto c = server_->client();
-    auto r = c.Get(path.c_str());
-    if (!r || r->status != 200) ADD_FAILURE() << path << ": " << (r ? r->body : "no response");
-    return body_json(r);
-  }
-  static int status(const std::string& path) {
-    auto c = server_->client();
-    auto r = c.Get(path.c_str());
-    return r ? r->status : -1;
-  }
   static std::string pair_of(const json& t) {
     return t["frontend"].get<std::string>() + "/" + t["backend"].get<std::string>();
   }
-  static TempDir* dir_;
-  static ServerProcess* server_;
-  static std::vector<json> trials_;
 };
-TempDir* PlotsApiTest::dir_ = nullptr;
-ServerProcess* PlotsApiTest::server_ = nullptr;
-std::vector<json> PlotsApiTest::trials_;
 
 // Type-7 quantile of sorted values.
 double quantile(const std::vector<double>& s, double p) {
