@@ -378,6 +378,93 @@ TEST(AltroReference, SlowPlanIsFlownAtThePaceAndItsRestIsSkipped) {
   EXPECT_NEAR(own->duration(), slow->duration(), 1e-9);
 }
 
+// A crawling plan (1 m/s along x) that wiggles across its course every 1.2 m by +-10 cm, as SST's
+// chains of short controls and Dispersion's lattice primitives do, in a box that holds the wiggle.
+Problem1 wiggling_slow_plan() {
+  Problem1 p;
+  p.frontend.status = FrontEndStatus::solved;
+  const double kPi = 3.14159265358979323846, wave = 1.2, amplitude = 0.1, L = 8;
+  for (int i = 0; i <= 160; ++i) {
+    const double t = 0.05 * i, k = 2 * kPi / wave;
+    // The wiggle grows over the first metre and fades over the last (the ends at x = 1 and 9).
+    const double ramp = std::min({1.0, t, L - t});
+    const double ramp_rate = t < 1 ? 1.0 : (t > L - 1 ? -1.0 : 0.0);
+    const double y_rate = amplitude * (ramp_rate * std::sin(k * t) + ramp * k * std::cos(k * t));
+    p.frontend.states.push_back(
+        timed(t, {1 + t, 1 + ramp * amplitude * std::sin(k * t), 1.5}, {1, y_rate, 0}));
+  }
+  p.frontend.duration_s = L;
+  p.frontend.path = {{1, 1, 1.5}, {9, 1, 1.5}};
+  p.corridor.path = p.frontend.path;
+  p.corridor.polytopes = {box({0.5, 0.5, 1.0}, {9.5, 1.5, 2.0})};
+  return p;
+}
+
+// The paced turn window: the half-metre turn window reads a crawling plan's every wiggle as a turn
+// and holds its pace down; measured over 2 m the wiggles are not turns, so the same path is flown
+// in less time, still within v_max and a_max, along the plan's own points and ending at its end.
+TEST(AltroReference, PacedTurnWindowFliesAWigglingSlowPlanFaster) {
+  const Problem1 p = wiggling_slow_plan();
+  const RobotLimits limits;
+  AltroHorizonOptions half_metre, two_metres;
+  half_metre.paced_turn_window = half_metre.turn_window;  // the window before it had its own
+  two_metres.paced_turn_window = 2.0;
+  const auto slow = build_altro_reference(p.frontend, p.corridor, limits, half_metre);
+  const auto fast = build_altro_reference(p.frontend, p.corridor, limits, two_metres);
+  ASSERT_TRUE(slow.ok()) << slow.error().message;
+  ASSERT_TRUE(fast.ok()) << fast.error().message;
+  // 8 m at the 2.1 m/s pace plus ramps is about 5 s (4.7); the wiggles held the half-metre one
+  // to 6.6 s.
+  EXPECT_LT(fast->duration(), 0.85 * slow->duration());
+  EXPECT_LT(fast->duration(), 8 / 2.1 + 1.5);
+  for (int k = 1; k < fast->knots(); ++k) {
+    EXPECT_LE(fast->v[k].norm(), limits.v_max + 1e-9) << k;
+    // Speed (not direction: the wiggles are what ALTRO's loose tracking cuts) within a_max.
+    EXPECT_LE(std::abs(fast->v[k].norm() - fast->v[k - 1].norm()), limits.a_max * fast->dt + 0.05)
+        << k;
+    EXPECT_GE(fast->p[k].x(), fast->p[k - 1].x() - 1e-12) << k;         // forwards along the plan
+    const double kPi = 3.14159265358979323846, t = fast->p[k].x() - 1;  // the plan's own point
+    const double ramp = std::min({1.0, t, 8 - t});
+    EXPECT_NEAR(fast->p[k].y(), 1 + ramp * 0.1 * std::sin(2 * kPi / 1.2 * t), 2e-3) << k;
+  }
+  EXPECT_EQ(fast->p.back(), p.frontend.states.back().p);
+  EXPECT_EQ(fast->v.back(), Eigen::Vector3d::Zero());
+
+  // ALTRO flies it in that shorter time within the thrust, speed and corridor limits.
+  AltroOptions options;
+  options.horizon = two_metres;
+  const AltroSolution s = AltroBackEnd{options}.solve(p.request());
+  ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
+  EXPECT_NEAR(s.result.trajectory.duration(), fast->duration(), 1e-9);
+  expect_feasible_solution(p, s);
+}
+
+// Plans that do not crawl (MPL's, at 1.6-2.5 m/s) and geometric paths never see the paced window.
+TEST(AltroReference, PacedTurnWindowLeavesPlansThatDoNotCrawlAlone) {
+  Problem1 p = wiggling_slow_plan();
+  AltroHorizonOptions narrow, wide;
+  narrow.paced_turn_window = 0.5;
+  wide.paced_turn_window = 5.0;
+  narrow.crawl_fraction = wide.crawl_fraction = 0.2;  // 1 m/s is not below 0.2 v_max
+  const RobotLimits limits;
+  const auto a = build_altro_reference(p.frontend, p.corridor, limits, narrow);
+  const auto b = build_altro_reference(p.frontend, p.corridor, limits, wide);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->p, b->p);
+  EXPECT_EQ(a->v, b->v);
+  narrow.crawl_fraction = wide.crawl_fraction = 0.5;  // it crawls: the window now matters
+  const auto c = build_altro_reference(p.frontend, p.corridor, limits, narrow);
+  const auto d = build_altro_reference(p.frontend, p.corridor, limits, wide);
+  ASSERT_TRUE(c.ok() && d.ok());
+  EXPECT_NE(c->knots(), d->knots());
+
+  const Problem1 bend = bend_problem();  // geometric: timed by PathTiming with turn_window
+  const auto e = build_altro_reference(bend.frontend, bend.corridor, limits, narrow);
+  const auto f = build_altro_reference(bend.frontend, bend.corridor, limits, wide);
+  ASSERT_TRUE(e.ok() && f.ok());
+  EXPECT_EQ(e->p, f->p);
+}
+
 // A smooth rest-to-rest plan: 8 m along x and 1.5 m up in 6 s (quintic profiles), peak 2.5 m/s.
 Problem1 smooth_plan_problem() {
   Problem1 p;

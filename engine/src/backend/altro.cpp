@@ -51,6 +51,13 @@ ParamSpecs AltroBackEnd::param_specs() {
        "share of v_max: kinodynamic plans slower than this on average crawl and get the pace",
        false,
        {}},
+      {"paced_turn_window",
+       d.horizon.paced_turn_window,
+       0,
+       10,
+       "m; turn_window of the crawling kinodynamic plans flown at the pace (SST, Dispersion)",
+       false,
+       {}},
       {"smooth_geometric",
        d.horizon.smooth_geometric ? 1.0 : 0.0,
        0,
@@ -165,6 +172,7 @@ AltroBackEnd::AltroBackEnd(const ParamValues& v) {
   options_.horizon.turn_window = v.get("turn_window");
   options_.horizon.kinodynamic_pace = v.get("kinodynamic_pace");
   options_.horizon.crawl_fraction = v.get("crawl_fraction");
+  options_.horizon.paced_turn_window = v.get("paced_turn_window");
   options_.substeps = v.get_int("substeps");
   options_.horizon.max_knots = v.get_int("max_knots");
   options_.horizon.smooth_geometric = v.get_int("smooth_geometric") != 0;

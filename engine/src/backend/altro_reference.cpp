@@ -112,9 +112,12 @@ Result<AltroReference> build_altro_reference(const FrontEndResult& frontend,
       if (frontend.states[i].t < frontend.states[i - 1].t)
         return invalid_argument("altro: front-end states are not in time order");
     const PlanCurve plan(frontend.states);
-    const PlanRetiming retiming(plan, limits.v_max, limits.a_max, options.turn_window,
-                                options.kinodynamic_pace * limits.v_max,
-                                options.crawl_fraction * limits.v_max);
+    PlanRetiming::Options clock;
+    clock.turn_window = options.turn_window;
+    clock.pace = options.kinodynamic_pace * limits.v_max;
+    clock.crawl_speed = options.crawl_fraction * limits.v_max;
+    clock.paced_turn_window = options.paced_turn_window;
+    const PlanRetiming retiming(plan, limits.v_max, limits.a_max, clock);
     const double horizon = retiming.duration();
     const double N = std::ceil(horizon / options.dt - 1e-9);
     if (N + 1 > options.max_knots)

@@ -109,8 +109,9 @@ void PlanCurve::evaluate(double tau, Eigen::Vector3d& p, Eigen::Vector3d& v) con
       h;
 }
 
-PlanRetiming::PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, double turn_window,
-                           double pace, double crawl_speed, double step) {
+PlanRetiming::PlanRetiming(const PlanCurve& plan, double v_max, double a_brake,
+                           const Options& options) {
+  const double step = options.step;
   const double T = plan.end() - plan.start();
   const int M = std::max(1, static_cast<int>(std::ceil(T / step - 1e-9)));
   std::vector<double> speed(M + 1), length(M + 1, 0.0);
@@ -122,8 +123,11 @@ PlanRetiming::PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, 
     speed[j] = v.norm();
     if (j > 0) length[j] = length[j - 1] + (points[j] - points[j - 1]).norm();
   }
-  // A plan crawls when its mean speed is below crawl_speed; then it is flown at least at the pace.
-  if (!(length[M] < crawl_speed * T)) pace = 0;
+  // A plan crawls when its mean speed is below crawl_speed; then it is flown at least at the pace,
+  // its turns measured on the paced window.
+  const bool crawls = length[M] < options.crawl_speed * T && options.pace > 0;
+  const double pace = crawls ? options.pace : 0.0;
+  const double turn_window = crawls ? options.paced_turn_window : options.turn_window;
   // Profile u: the plan's speed, raised to the pace where the plan is slower (never at the start,
   // which is the vehicle's own state), capped by v_max, the turns and the braking distance.
   std::vector<double> u(M + 1);

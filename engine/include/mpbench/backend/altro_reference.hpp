@@ -25,6 +25,10 @@ struct AltroHorizonOptions {
   // other plans, or kinodynamic_pace 0: the plan's own clock wherever it is within the limits.
   double kinodynamic_pace = 0.7;
   double crawl_fraction = 0.5;
+  // m; the turn window (as turn_window) of the plans flown at the pace: their paths change heading
+  // with every control or primitive, which a half-metre window reads as turns (PlanRetiming).
+  // MPL's plans, which do not crawl, keep turn_window.
+  double paced_turn_window = 3.0;
   int max_knots = 1000;  // longer horizons are rejected as invalid input
   // Geometric paths: true gives the minimum-jerk spline through the waypoints on the trapezoid
   // clock (positions and velocities); false the polyline itself (positions only).

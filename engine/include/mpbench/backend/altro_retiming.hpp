@@ -64,16 +64,25 @@ class PathTiming {
 
 class PlanRetiming {
  public:
-  // Tabulates the retiming on a grid of plan time `step` (s). turn_window > 0 also caps u at
-  // PathTiming's turn limit sqrt(a_brake / kappa) and then keeps u's changes within a_brake
-  // (the plan's own acceleration steps, up to sqrt(3) a_max for per-axis bounds, are softened).
-  // A plan crawls when its mean speed (length over duration) is below crawl_speed (m/s); a
-  // crawling plan has u raised to at least `pace` (m/s) wherever it is slower (the limits above
-  // still apply) and its rests skipped: SST's and Dispersion's plans average 0.6-1.6 m/s on a
-  // 3 m/s robot and are flown at the pace of a geometric path instead of their own clock; MPL's
-  // (1.6-2.5 m/s) keep theirs.
-  PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, double turn_window = 0,
-               double pace = 0, double crawl_speed = 0, double step = 0.01);
+  // How a plan's clock may change. turn_window > 0 caps u at PathTiming's turn limit
+  // sqrt(a_brake / kappa) and then keeps u's changes within a_brake (the plan's own acceleration
+  // steps, up to sqrt(3) a_max for per-axis bounds, are softened). A plan crawls when its mean
+  // speed (length over duration) is below crawl_speed (m/s); a crawling plan has u raised to at
+  // least `pace` (m/s) wherever it is slower (the limits above still apply), its rests skipped,
+  // and its turns measured over paced_turn_window instead of turn_window: SST's and Dispersion's
+  // plans average 0.6-1.6 m/s on a 3 m/s robot and are flown at the pace of a geometric path
+  // instead of their own clock; MPL's (1.6-2.5 m/s) keep theirs. Why a window of their own: their
+  // paths change heading with every control (SST's last 0.9-3.25 s, 0.7-2.6 m at 0.8 m/s) or
+  // lattice primitive, and a half-metre window reads each change as a turn to slow down for, where
+  // ALTRO's loose tracking cuts it (docs/altro.md, "Dev sweep 4").
+  struct Options {
+    double turn_window = 0;
+    double pace = 0;
+    double crawl_speed = 0;
+    double paced_turn_window = 0;
+    double step = 0.01;  // s of plan time between the tabulated points
+  };
+  PlanRetiming(const PlanCurve& plan, double v_max, double a_brake, const Options& options);
   double duration() const { return t_.back(); }  // the retimed horizon (s)
   // Plan time and the profile speed u (m/s) at retimed time t (clamped to [0, duration()]).
   void lookup(double t, double& tau, double& speed) const;
