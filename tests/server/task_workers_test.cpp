@@ -6,6 +6,7 @@
 #include "db/temp_dir.hpp"
 #include "mpbench/core/limits.hpp"
 #include "mpbench/db/sqlite.hpp"
+#include "sanitizer_build.hpp"
 #include "server/server_process.hpp"
 
 namespace mpb {
@@ -115,6 +116,10 @@ TEST(TaskWorkers, ATaskPastItsCpuLimitFailsAloneAndTheOthersFinish) {
 // against the map (and twice gives the map up, so its trial fails at stage "map" at once). The
 // worker says when it plans (health's planning_workers), so every kill here lands in the trial.
 TEST(TaskWorkers, ATaskThatKillsItsWorkerIsFailedAfterItsAttempts) {
+  // As a bug in a planner would. A sanitizer's runtime catches SIGSEGV itself and exits with its
+  // own status (TSan: 66, "SEGV on unknown address", the address being the sender's pid), so
+  // under one the worker dies of SIGKILL instead, which no handler can turn into an exit.
+  const int crash = testing_support::kSanitized ? SIGKILL : SIGSEGV;
   TempDir dir;
   ServerProcess server(dir.file("a.db"), {"--task-attempts", "2", "--task-stage-cpu-s", "0"}, 1);
   auto c = server.client();
@@ -124,14 +129,14 @@ TEST(TaskWorkers, ATaskThatKillsItsWorkerIsFailedAfterItsAttempts) {
     const pid_t worker = wait_worker(server, c, true, last);
     ASSERT_GT(worker, 0) << "attempt " << attempt;
     ASSERT_EQ(running_task_attempts(dir.file("a.db")), attempt);
-    ::kill(worker, SIGSEGV);  // as a bug in a planner would
+    ::kill(worker, crash);
     ASSERT_TRUE(process_gone(worker));
     last = worker;
   }
   const json e = testing_support::wait_final(c, id);
   ASSERT_EQ(e["status"], "failed") << e.dump();
   const std::string error = e["error"];
-  EXPECT_NE(error.find("SIGSEGV"), std::string::npos) << error;
+  EXPECT_NE(error.find(crash == SIGSEGV ? "SIGSEGV" : "SIGKILL"), std::string::npos) << error;
   EXPECT_NE(error.find("attempt 2 of 2"), std::string::npos) << error;
   EXPECT_LT(server.rss_mb(), 300);
   // The server goes on: the next experiment runs.
