@@ -22,6 +22,10 @@ common=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -g1" -DMPBENCH
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=0:strict_string_checks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp"
+# A report ends the test process at once (_exit), so a server it started is left running with
+# the test's output pipe open, and ctest would wait for that pipe for ever: a per-test timeout
+# ends the wait (the test fails, with the report in its output).
+timeout=(--timeout 1800)
 TSAN_PATTERN='^(experiment\.RunnerTest|server\.|db\.(TaskQueue|TrialPages)|core\.ChildProcess'
 TSAN_PATTERN+='|frontend\..*(TwoThreads|AcrossThreads))'
 TSAN_TARGETS=(mpbench mpbench_experiment_tests mpbench_server_tests mpbench_db_tests
@@ -53,13 +57,13 @@ for scope in "$@"; do
       echo "sanitize: ASan + UBSan, every GoogleTest suite (build-asan/)"
       asan_configure
       cmake --build build-asan -j"$jobs"
-      ctest --test-dir build-asan --output-on-failure -j"$jobs" -E '^(web|scripts)\.'
+      ctest --test-dir build-asan --output-on-failure -j"$jobs" "${timeout[@]}" -E '^(web|scripts)\.'
       ;;
     tsan)
       echo "sanitize: TSan, the concurrency tests (build-tsan/)"
       cmake -S . -B build-tsan "${common[@]}" -DMPBENCH_SANITIZE=thread >/dev/null
       tsan_run cmake --build build-tsan -j"$jobs" --target "${TSAN_TARGETS[@]}"  # test discovery runs them
-      tsan_run ctest --test-dir build-tsan --output-on-failure -j"$jobs" -R "$TSAN_PATTERN"
+      tsan_run ctest --test-dir build-tsan --output-on-failure -j"$jobs" "${timeout[@]}" -R "$TSAN_PATTERN"
       ;;
     full) bash "$0" asan tsan ;;
     *)

@@ -192,7 +192,8 @@ TEST(MetricDistributions, EqualsAReferenceOnSeededRandomTrials) {
     if (r.success) reference[fe].push_back(*r.backend_ms);
     fx.add(r);
   }
-  for (const auto& g : distribution(fx, "backend_ms")["groups"]) {
+  const json d = distribution(fx, "backend_ms");  // not a temporary: the loop reads its groups
+  for (const auto& g : d["groups"]) {
     auto ref = reference[g["frontend"].get<std::string>()];
     std::sort(ref.begin(), ref.end());
     ASSERT_GT(ref.size(), kSketchSize);  // a sketch, not the whole sample

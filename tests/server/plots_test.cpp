@@ -76,8 +76,10 @@ TEST_F(PlotsApiTest, DistributionEqualsTheTrialsBackEndTimesPerPair) {
   }
   // The filter narrows the groups to one back-end.
   const std::string be = trials_.front()["backend"];
-  for (const auto& g : get("/api/experiments/1/distributions?backend=" + be)["groups"])
-    EXPECT_EQ(g["backend"], be);
+  // The answer is a named local: a range-for over a temporary's ["groups"] reads freed memory
+  // (the temporary dies before the loop; TSan and ASan report it).
+  const json filtered = get("/api/experiments/1/distributions?backend=" + be);
+  for (const auto& g : filtered["groups"]) EXPECT_EQ(g["backend"], be);
 }
 
 TEST_F(PlotsApiTest, SuccessByEcsBinsAddUpToEachPairsTrialsAndSuccesses) {
