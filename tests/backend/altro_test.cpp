@@ -401,19 +401,21 @@ Problem1 wiggling_slow_plan() {
 }
 
 // The paced turn window: the half-metre turn window reads a crawling plan's every wiggle as a turn
-// and holds its pace down; measured over 2 m the wiggles are not turns, so the same path is flown
-// in less time, still within v_max and a_max, along the plan's own points and ending at its end.
+// and holds its pace down; measured over the default 3 m the wiggles are not turns, so the same
+// path is flown in less time, still within v_max and a_max, along the plan's own points and ending
+// at its end.
 TEST(AltroReference, PacedTurnWindowFliesAWigglingSlowPlanFaster) {
   const Problem1 p = wiggling_slow_plan();
   const RobotLimits limits;
-  AltroHorizonOptions half_metre, two_metres;
+  const AltroHorizonOptions paced_window;  // the defaults
+  AltroHorizonOptions half_metre;
   half_metre.paced_turn_window = half_metre.turn_window;  // the window before it had its own
-  two_metres.paced_turn_window = 2.0;
+  ASSERT_GT(paced_window.paced_turn_window, half_metre.paced_turn_window);
   const auto slow = build_altro_reference(p.frontend, p.corridor, limits, half_metre);
-  const auto fast = build_altro_reference(p.frontend, p.corridor, limits, two_metres);
+  const auto fast = build_altro_reference(p.frontend, p.corridor, limits, paced_window);
   ASSERT_TRUE(slow.ok()) << slow.error().message;
   ASSERT_TRUE(fast.ok()) << fast.error().message;
-  // 8 m at the 2.1 m/s pace plus ramps is about 5 s (4.7); the wiggles held the half-metre one
+  // 8 m at the 2.1 m/s pace plus ramps is about 5 s; the wiggles held the half-metre one
   // to 6.6 s.
   EXPECT_LT(fast->duration(), 0.85 * slow->duration());
   EXPECT_LT(fast->duration(), 8 / 2.1 + 1.5);
@@ -432,7 +434,7 @@ TEST(AltroReference, PacedTurnWindowFliesAWigglingSlowPlanFaster) {
 
   // ALTRO flies it in that shorter time within the thrust, speed and corridor limits.
   AltroOptions options;
-  options.horizon = two_metres;
+  options.horizon = paced_window;
   const AltroSolution s = AltroBackEnd{options}.solve(p.request());
   ASSERT_EQ(s.result.status, BackEndStatus::solved) << s.result.reason;
   EXPECT_NEAR(s.result.trajectory.duration(), fast->duration(), 1e-9);
@@ -710,6 +712,7 @@ TEST(Altro, ParamsResolveToTheDefaults) {
   EXPECT_EQ(altro.options().horizon.dt, 0.1);
   EXPECT_EQ(altro.options().constraint_tolerance, 1e-3);
   EXPECT_EQ(altro.options().corridor_tolerance, 0.01);
+  EXPECT_EQ(altro.options().horizon.paced_turn_window, 3.0);
   EXPECT_EQ(altro.options().max_iterations, AltroOptions{}.max_iterations);
   nlohmann::json bad = {{"dt", 0}};
   EXPECT_FALSE(resolve_params(AltroBackEnd::param_specs(), bad, "altro").ok());
