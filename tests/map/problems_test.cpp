@@ -141,6 +141,48 @@ TEST(Problems, TheBodyFitsInsideTheMapAtStartAndGoal) {
   EXPECT_TRUE(sample_problems(thin, MapRecord{}, 2, 1, 14.0, {&thin, radius}).empty());
 }
 
+// The trials' set-up (experiment/map_instance.cpp): the floor inflated as an obstacle by the
+// 0.3 m planning inflation, start and goal at least that far above it, so no floor cell blocks
+// them; the draws are those of the body radius alone, so problems that already kept 0.3 m are
+// unchanged. The other faces keep the radius.
+TEST(Problems, StartAndGoalKeepTheWholeInflationFromTheFloor) {
+  const VoxelMap map = generate_environment("obstacle", {{"fraction", 0.1}}, 5)->rasterize(0.1);
+  const double radius = 0.21, inflation = 0.3;
+  const FaceMargins floor = FaceMargins::floor(inflation);
+  const VoxelMap inflated = inflated_with_faces(map, inflation, floor);
+  const auto problems = sample_problems(inflated, map.record, 60, 3, 14.0, {&map, radius, floor});
+  ASSERT_EQ(problems.size(), 60u);
+  double lowest = 1e9, nearest_face = 1e9;
+  for (const auto& p : problems)
+    for (const Eigen::Vector3d& q : {p.start, p.goal}) {
+      lowest = std::min(lowest, q.z() - map.origin().z());
+      nearest_face = std::min(nearest_face, face_distance(map, q));
+      EXPECT_FALSE(inflated.blocked(q)) << q.transpose();
+      EXPECT_GE(point_clearance(map, q, radius), radius);
+    }
+  EXPECT_GE(lowest, inflation);
+  EXPECT_GE(nearest_face, radius);
+  EXPECT_LT(nearest_face, inflation);  // a side face: only the radius
+  // With the body radius alone (on the plain inflation) some of 60 pairs lie between 0.21 and
+  // 0.3 m above the floor; most pairs are drawn by both.
+  const auto radius_only =
+      sample_problems(map.inflated(inflation), map.record, 60, 3, 14.0, {&map, radius});
+  double lowest_radius_only = 1e9;
+  for (const auto& p : radius_only)
+    for (const Eigen::Vector3d& q : {p.start, p.goal})
+      lowest_radius_only = std::min(lowest_radius_only, q.z() - map.origin().z());
+  EXPECT_LT(lowest_radius_only, inflation);
+  EXPECT_GE(lowest_radius_only, radius);
+  int shared = 0;
+  for (const auto& p : radius_only)
+    shared += std::any_of(problems.begin(), problems.end(),
+                          [&](const Problem& q) { return p.start == q.start && p.goal == q.goal; });
+  EXPECT_GT(shared, 40);
+  // A map less than the inflation plus the radius tall has no problems.
+  VoxelMap thin(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(200, 100, 5));
+  EXPECT_TRUE(sample_problems(thin, MapRecord{}, 2, 1, 14.0, {&thin, radius, floor}).empty());
+}
+
 TEST(Problems, MazeGivesItsFixedProblemFirst) {
   auto env = generate_environment("maze", {{"p", 0.1}}, 8);
   const VoxelMap inflated = env->rasterize(0.1).inflated(0.3);

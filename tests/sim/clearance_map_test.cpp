@@ -30,20 +30,22 @@ double brute_force_clearance(const VoxelMap& map, const Eigen::Vector3d& p) {
     const Eigen::Vector3d hi = lo.array() + map.resolution();
     best = std::min(best, (lo - p).cwiseMax(p - hi).cwiseMax(0.0).norm());
   }
+  // The floor is an obstacle too.
+  best = std::min(best, p.z() - map.origin().z());
   return best;
 }
 
 TEST(ClearanceMap, IsExactBelowTheHorizonAndALowerBoundAbove) {
   Rng rng(7);
-  VoxelMap map(Eigen::Vector3d(-1, 0.5, 0), 0.1, Eigen::Vector3i(16, 12, 10));
-  for (size_t k = 0; k < map.cell_count(); ++k) map.set_occupied(k, rng.bernoulli(0.01));
+  VoxelMap map(Eigen::Vector3d(-1, 0.5, 0), 0.1, Eigen::Vector3i(30, 24, 20));
+  for (size_t k = 0; k < map.cell_count(); ++k) map.set_occupied(k, rng.bernoulli(0.003));
   const ClearanceMap cm(map);
   const double horizon = 0.25;
   int exact = 0, bounded = 0;
   for (int n = 0; n < 400; ++n) {
     const Eigen::Vector3d p =
         map.origin() +
-        Eigen::Vector3d(rng.uniform(0, 1.6), rng.uniform(0, 1.2), rng.uniform(0, 1.0));
+        Eigen::Vector3d(rng.uniform(0, 3.0), rng.uniform(0, 2.4), rng.uniform(0, 2.0));
     const double truth = brute_force_clearance(map, p), got = cm.clearance(p, horizon);
     if (truth < horizon) {
       EXPECT_NEAR(got, truth, 1e-12) << p.transpose();
@@ -98,17 +100,51 @@ TEST(ClearanceMap, AcceptsAPathJustOutsideTheRadiusAndRejectsOneJustInside) {
 
 TEST(ClearanceMap, LeavingTheMapIsACollision) {
   const ClearanceMap cm(VoxelMap(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(20, 20, 20)));
+  // Up through the ceiling (z = 2): the ceiling is where the map ends, not an obstacle, so the
+  // sample collides when the centre leaves the map.
   const Trajectory out =
       rest_to_rest_quintic(Eigen::Vector3d(1, 1, 1), Eigen::Vector3d::UnitZ(), 1.5, 2);
   const CollisionReport r = cm.check(out, 0.2);
   EXPECT_TRUE(r.collision);
   EXPECT_NEAR(out.position(r.t_first).z(), 2.0, 0.05);
-  // Inside an empty map: no collision, clearance capped at the diagonal.
+  // Inside an empty map: no collision, the clearance is the height above the floor (1 m).
   const Trajectory in =
       rest_to_rest_quintic(Eigen::Vector3d(1, 1, 1), Eigen::Vector3d::UnitZ(), 0.5, 2);
   const CollisionReport fine = cm.check(in, 0.2);
   EXPECT_FALSE(fine.collision);
-  EXPECT_NEAR(fine.min_clearance_m, std::sqrt(12.0), 1e-12);
+  EXPECT_NEAR(fine.min_clearance_m, 1.0, 1e-12);
+  // Without the floor as an obstacle the clearance is capped at the diagonal, as before.
+  const ClearanceMap no_floor(VoxelMap(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(20, 20, 20)),
+                              false);
+  EXPECT_NEAR(no_floor.check(in, 0.2).min_clearance_m, std::sqrt(12.0), 1e-12);
+}
+
+// A quadrotor whose body overlaps the floor has crashed, wherever its centre is: a body of radius
+// 0.3 m flying 1 cm above the floor collides from the first sample; at 0.31 m it does not.
+TEST(ClearanceMap, ABodyOneCentimetreAboveTheFloorCollides) {
+  const VoxelMap empty(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(60, 30, 20));
+  const ClearanceMap cm(empty);
+  const Trajectory skim =
+      rest_to_rest_quintic(Eigen::Vector3d(1, 1.5, 0.01), Eigen::Vector3d::UnitX(), 4, 3);
+  const CollisionReport hit = cm.check(skim, 0.3);
+  EXPECT_TRUE(hit.collision);
+  EXPECT_EQ(hit.t_first, 0);
+  EXPECT_NEAR(hit.min_clearance_m, 0.01, 1e-12);
+  const Trajectory above =
+      rest_to_rest_quintic(Eigen::Vector3d(1, 1.5, 0.31), Eigen::Vector3d::UnitX(), 4, 3);
+  const CollisionReport clear = cm.check(above, 0.3);
+  EXPECT_FALSE(clear.collision);
+  EXPECT_NEAR(clear.min_clearance_m, 0.31, 1e-12);
+  // Side faces are where the map ends: a body that overlaps one does not collide.
+  const Trajectory by_the_side =
+      rest_to_rest_quintic(Eigen::Vector3d(1, 0.01, 1), Eigen::Vector3d::UnitX(), 4, 3);
+  EXPECT_FALSE(cm.check(by_the_side, 0.3).collision);
+  // Nor does the floor without the rule (the check before session 5).
+  EXPECT_FALSE(ClearanceMap(empty, false).check(skim, 0.3).collision);
+  // The flown-path check applies the same rule.
+  const std::vector<Eigen::Vector3d> flown{{1, 1.5, 0.01}, {5, 1.5, 0.01}};
+  EXPECT_TRUE(cm.check_path(flown, {}, 0.3).collision);
+  EXPECT_FALSE(cm.check_path({{1, 1.5, 0.31}, {5, 1.5, 0.31}}, {}, 0.3).collision);
 }
 
 TEST(ClearanceMap, PolylinesAreSubdividedToTheStep) {

@@ -11,7 +11,8 @@
 namespace mpb {
 namespace {
 
-constexpr size_t kLookahead = 64;  // path points tried per kept point
+constexpr size_t kLookahead = 64;    // path points tried per kept point
+constexpr double kFaceSlack = 1e-4;  // m a local box keeps beyond a segment close to a map face
 
 double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                            const Eigen::Vector3d& b) {
@@ -155,16 +156,35 @@ Result<Corridor> build_corridor(const VoxelMap& map, const std::vector<Eigen::Ve
   std::vector<Eigen::Vector3d> points, boxes;
   const double need = body.radius + options.clearance_margin;
   corridor.body_clearance = body.obstacles ? need : 0;
-  const Eigen::Vector3d map_lo = map.origin(), map_hi = map.max_corner();
+  // The faces the body treats as obstacles (the floor, in the trials) are kept `need` away, as
+  // obstacle boxes are: a polytope that reached the floor let GCOPTER fly the robot's centre
+  // 2 cm above it. The other faces only bound the centre.
+  const FaceMargins& faces = body.faces;
+  auto gap = [&](double margin) { return body.obstacles && margin > 0 ? need : 0.0; };
+  const Eigen::Vector3d map_lo = map.origin() + faces.lo.unaryExpr(gap);
+  const Eigen::Vector3d map_hi = map.max_corner() - faces.hi.unaryExpr(gap);
   corridor.polytopes.reserve(corridor.path.size() - 1);
   for (size_t i = 0; i + 1 < corridor.path.size(); ++i) {
     const Eigen::Vector3d& p1 = corridor.path[i];
     const Eigen::Vector3d& p2 = corridor.path[i + 1];
-    // The local box keeps the decomposition cheap and the polytope inside the map.
+    const Eigen::Vector3d seg_lo = p1.cwiseMin(p2), seg_hi = p1.cwiseMax(p2);
+    // The local box keeps the decomposition cheap and the polytope inside the (shrunk) map box;
+    // where the segment itself comes closer to a face, the box keeps what the segment has (less
+    // 0.1 mm, as keep_boxes_clear does, so the segment stays inside).
+    const Eigen::Vector3d keep_lo = (seg_lo.array() - kFaceSlack).matrix().cwiseMax(map.origin());
+    const Eigen::Vector3d keep_hi =
+        (seg_hi.array() + kFaceSlack).matrix().cwiseMin(map.max_corner());
     const Eigen::Vector3d lo =
-        (p1.cwiseMin(p2).array() - options.box_margin).matrix().cwiseMax(map_lo);
+        (seg_lo.array() - options.box_margin).matrix().cwiseMax(map_lo).cwiseMin(keep_lo);
     const Eigen::Vector3d hi =
-        (p1.cwiseMax(p2).array() + options.box_margin).matrix().cwiseMin(map_hi);
+        (seg_hi.array() + options.box_margin).matrix().cwiseMin(map_hi).cwiseMax(keep_hi);
+    for (int axis = 0; axis < 3 && body.obstacles; ++axis) {  // the polytope lies in [lo, hi]
+      if (faces.lo[axis] > 0)
+        corridor.body_clearance = std::min(corridor.body_clearance, lo[axis] - map.origin()[axis]);
+      if (faces.hi[axis] > 0)
+        corridor.body_clearance =
+            std::min(corridor.body_clearance, map.max_corner()[axis] - hi[axis]);
+    }
     gather_points(map, lo, hi, points);
     if (!decompose_segment(p1, p2, lo, hi, points, segment_options, scratch))
       return invalid_argument("corridor: segment " + format_point(p1) + " - " + format_point(p2) +

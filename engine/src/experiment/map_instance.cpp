@@ -7,6 +7,7 @@
 #include "mpbench/core/params.hpp"
 #include "mpbench/core/rng.hpp"
 #include "mpbench/corridor/corridor.hpp"
+#include "mpbench/map/body_clearance.hpp"
 #include "mpbench/map/environment.hpp"
 #include "mpbench/map/mpmap_io.hpp"
 #include "mpbench/map/problems.hpp"
@@ -38,6 +39,10 @@ MapSlot map_slot(const ExperimentSpec& spec, int map_index) {
     first += spec.maps[s].count;
   }
   throw std::out_of_range("map index " + std::to_string(map_index) + " is beyond the spec");
+}
+
+FaceMargins body_faces(const ExperimentSpec& spec) {
+  return FaceMargins::floor(spec.inflation);
 }
 
 uint64_t map_seed(const ExperimentSpec& spec, int map_index) {
@@ -179,10 +184,14 @@ Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index,
     out.id = content_id(out.record.kind.empty() ? set.kind : out.record.kind, identity);
 
   out.planning = env->rasterize(spec.resolution);
-  out.inflated = out.planning.inflated(spec.inflation);
+  // The floor is an obstacle, inflated as the occupied cells are: a body that touches it has
+  // crashed (docs/maps.md, "Keeping the body off the floor").
+  out.inflated = inflated_with_faces(out.planning, spec.inflation, body_faces(spec));
   out.ecs = compute_ecs(env->rasterize(spec.robot.radius));
-  // The robot must fit at start and goal with what the corridor keeps (radius + margin).
-  const BodyClearance body{&out.planning, spec.robot.radius + CorridorOptions{}.clearance_margin};
+  // The robot must fit at start and goal with what the corridor keeps (radius + margin), and
+  // both keep the whole inflation from the floor, so the inflated floor never blocks them.
+  const BodyClearance body{&out.planning, spec.robot.radius + CorridorOptions{}.clearance_margin,
+                           body_faces(spec)};
   out.problems = sample_problems(out.inflated, out.record, spec.problems_per_map,
                                  derive_seed(seed, 11), spec.min_problem_distance, body);
   out.clearance = std::make_shared<ClearanceMap>(out.planning);

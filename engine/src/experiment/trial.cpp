@@ -319,7 +319,8 @@ std::vector<TrialResult> run_trial(const ExperimentSpec& spec, const MapInstance
   Stopwatch corridor_clock;
   Result<Corridor> corridor = [&]() -> Result<Corridor> {
     try {
-      return build_corridor(map.inflated, front.path, {}, {&map.planning, spec.robot.radius});
+      return build_corridor(map.inflated, front.path, {},
+                            {&map.planning, spec.robot.radius, body_faces(spec)});
     } catch (const std::exception& e) {
       return Error{"crash", e.what()};
     }

@@ -111,13 +111,22 @@ std::vector<Problem> sample_problems(const VoxelMap& inflated, const MapRecord& 
   auto inside = [&](const Eigen::Vector3d& q) {
     return (q.array() >= inner_lo.array()).all() && (q.array() <= inner_hi.array()).all();
   };
+  // Drawn from the box shrunk by the radius (the stream of draws does not depend on the faces'
+  // margins), kept only when also each face's margin away from it: uniform in the box shrunk by
+  // the larger of the two, and where the margins change nothing the problems are those drawn
+  // before they existed.
+  FaceMargins keep = body.faces;
+  keep.lo = keep.lo.cwiseMax(margin);
+  keep.hi = keep.hi.cwiseMax(margin);
   auto fits = [&](const Problem& p) {
     if (!body.obstacles) return true;
-    return inside(p.start) && inside(p.goal) &&
+    return inside(p.start) && inside(p.goal) && keep.kept_by(inflated, p.start) &&
+           keep.kept_by(inflated, p.goal) &&
            point_clearance(*body.obstacles, p.start, body.radius) >= body.radius &&
            point_clearance(*body.obstacles, p.goal, body.radius) >= body.radius;
   };
-  if ((inner_hi.array() < inner_lo.array()).any()) return out;  // the body fits nowhere
+  if ((inflated.size().array() < keep.lo.array() + keep.hi.array()).any())
+    return out;  // the body fits nowhere
   if (record.fixed_problem) {
     const int32_t ls = label_at(record.fixed_problem->start);
     if (ls >= 0 && ls == label_at(record.fixed_problem->goal) && fits(*record.fixed_problem))

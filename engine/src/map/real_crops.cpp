@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "mpbench/core/rng.hpp"
+#include "mpbench/map/body_clearance.hpp"
 #include "mpbench/map/point_cloud.hpp"
 #include "mpbench/map/problems.hpp"
 
@@ -100,7 +101,9 @@ std::optional<std::string> crop_rejection(const Environment& env, const CropFilt
   if (ecs.density < filter.min_density)
     return "trivial: ECS density " + number(ecs.density) + " is below min_density " +
            number(filter.min_density);
-  const VoxelMap inflated = env.rasterize(filter.resolution).inflated(filter.inflation);
+  // The trials' planning map (experiment/map_instance.cpp): the floor is an obstacle too.
+  const VoxelMap inflated = inflated_with_faces(env.rasterize(filter.resolution), filter.inflation,
+                                                FaceMargins::floor(filter.inflation));
   if (sample_problems(inflated, env.record, 1, /*seed=*/1, filter.min_problem_distance).empty())
     return "infeasible: no start-goal pair " + number(filter.min_problem_distance) +
            " m apart is connected on the inflated map";

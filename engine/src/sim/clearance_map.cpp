@@ -25,8 +25,8 @@ struct ClearanceMap::Accumulator {
   }
 };
 
-ClearanceMap::ClearanceMap(const VoxelMap& uninflated)
-    : map_(uninflated), cap_m_(uninflated.size().norm()) {
+ClearanceMap::ClearanceMap(const VoxelMap& uninflated, bool floor_is_obstacle)
+    : map_(uninflated), cap_m_(uninflated.size().norm()), floor_is_obstacle_(floor_is_obstacle) {
   const std::vector<double> d2 = squared_distance_transform(map_.occupancy(), map_.dims());
   centre_distance_m_.resize(d2.size());
   for (size_t k = 0; k < d2.size(); ++k)
@@ -35,6 +35,11 @@ ClearanceMap::ClearanceMap(const VoxelMap& uninflated)
 
 double ClearanceMap::clearance(const Eigen::Vector3d& p, double horizon) const {
   if (!p.allFinite() || !map_.contains(p)) return 0;
+  const double c = obstacle_clearance(p, horizon);
+  return floor_is_obstacle_ ? std::min(c, p.z() - map_.origin().z()) : c;
+}
+
+double ClearanceMap::obstacle_clearance(const Eigen::Vector3d& p, double horizon) const {
   const double res = map_.resolution();
   const Eigen::Vector3i cell = map_.to_index(p);
   if (!map_.in_bounds(cell)) return 0;  // on the far face, by rounding

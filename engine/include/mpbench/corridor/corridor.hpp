@@ -16,8 +16,9 @@ namespace mpb {
 struct Corridor {
   std::vector<Polytope> polytopes;    // polytopes[i] contains path segment i (after merging)
   std::vector<Eigen::Vector3d> path;  // the (possibly simplified) path the corridor covers
-  // m; with a BodyClearance, the least distance any polytope keeps from an obstacle box: the
-  // robot radius plus the margin, unless the path itself came closer (0 without one).
+  // m; with a BodyClearance, the least distance any polytope keeps from an obstacle box or a
+  // face the body treats as an obstacle (BodyClearance::faces): the robot radius plus the margin,
+  // unless the path itself came closer (0 without one).
   double body_clearance = 0;
 };
 
@@ -46,8 +47,9 @@ struct CorridorOptions {
 
 // `map` is the inflated planning map; its occupied cell centres are the obstacle points.
 // With `body` set, every polytope also keeps body.radius + options.clearance_margin from every
-// occupied box of body.obstacles wherever the path segment it holds does (where the path comes
-// closer, the polytope keeps what the path has; Corridor::body_clearance says what was kept).
+// occupied box of body.obstacles and from every face of body.faces wherever the path segment it
+// holds does (where the path comes closer, the polytope keeps what the path has;
+// Corridor::body_clearance says what was kept). Polytopes always stay inside the map box.
 // Fails (invalid_argument) on an empty path or one that leaves the map or crosses an obstacle.
 Result<Corridor> build_corridor(const VoxelMap& map, const std::vector<Eigen::Vector3d>& path,
                                 const CorridorOptions& options = {},

@@ -8,6 +8,7 @@
 
 #include "mpbench/core/result.hpp"
 #include "mpbench/experiment/spec.hpp"
+#include "mpbench/map/body_clearance.hpp"
 #include "mpbench/map/ecs.hpp"
 #include "mpbench/map/problem.hpp"
 #include "mpbench/map/voxel_map.hpp"
@@ -41,6 +42,11 @@ MapSlot map_slot(const ExperimentSpec& spec, int map_index);
 // The generator parameters of map `map_index`: [lo, hi] ranges drawn with the map's seed.
 nlohmann::json draw_map_params(const ExperimentSpec& spec, int map_index);
 uint64_t map_seed(const ExperimentSpec& spec, int map_index);
+
+// The faces of the map box the robot's body keeps off, as obstacles: the floor, inflated by the
+// planning inflation (docs/maps.md, "Keeping the body off the floor"). The planning map, the
+// problems and the corridor all use it.
+FaceMargins body_faces(const ExperimentSpec& spec);
 
 // A map of a results database, as the host hands it to the engine: the voxels and the uid the
 // database knows it by (the trials then link to that row instead of adding a copy).

@@ -31,8 +31,9 @@ inline constexpr int kProblemAttemptsPerProblem = 2000;
 // cells, at least `min_distance` apart and in the same free component. With `body` set, the
 // robot must also fit at both: each at least body.radius from every occupied box of
 // body.obstacles (a free inflated cell alone does not ensure it: a point in its corner can be
-// 1.7 cells from an obstacle box with a 3-cell inflation), and at least body.radius inside every
-// face of the map (drawn from the box shrunk by the radius). After count *
+// 1.7 cells from an obstacle box with a 3-cell inflation), and at least the larger of
+// body.radius and the face's body.faces margin inside every face of the map (drawn from the box
+// shrunk by the radius, kept when the margins hold too). After count *
 // kProblemAttemptsPerProblem draws without enough pairs it returns fewer (the caller records the
 // shortfall). Deterministic for (map, record, count, seed, min_distance, body).
 std::vector<Problem> sample_problems(const VoxelMap& inflated, const MapRecord& record, int count,

@@ -8,7 +8,11 @@
 // to the nearest occupied box. An exact distance transform of the occupied cell centres, built
 // once, answers most queries with a lower bound; only points whose bound is below the radius of
 // interest look at the boxes around them, so the answer is exact where it matters.
-// The map boundary is not an obstacle, but a robot centre outside the map box is a collision.
+// The floor of the map box (its lowest face) is an obstacle too: it is the ground of every
+// generated map, and a body that overlaps it has crashed (until session 5 only a centre below it
+// collided, and a flight 1 cm above the floor of an obstacle map with most of the body under it
+// passed; docs/simulator.md, "Metrics and checks"). The other faces are where the map ends, not
+// walls: a robot centre outside the map box is a collision, a body that overlaps them is not.
 #include <vector>
 
 #include <Eigen/Core>
@@ -33,19 +37,20 @@ class ClearanceMap {
   ClearanceMap() = default;
   // One exact Euclidean distance transform of `uninflated`: O(cells) time, 4 bytes per cell
   // (plus a copy of the occupancy).
-  explicit ClearanceMap(const VoxelMap& uninflated);
+  // `floor_is_obstacle` false: the floor is only where the map ends, as the other faces are.
+  explicit ClearanceMap(const VoxelMap& uninflated, bool floor_is_obstacle = true);
 
   const VoxelMap& map() const { return map_; }
 
-  // Distance from p to the nearest occupied voxel box: exact when below `horizon`, otherwise a
-  // lower bound >= horizon (capped at the map diagonal). 0 outside the map.
+  // Distance from p to the nearest occupied voxel box or the floor: exact when below
+  // `horizon`, otherwise a lower bound >= horizon (capped at the map diagonal). 0 outside the map.
   double clearance(const Eigen::Vector3d& p, double horizon) const;
 
   // Samples t at spatial_sample_times(t, max_step_m) (sim/spatial_sampling.hpp): the path
   // between consecutive samples is at most max_step_m long, so every point of the path is
   // within max_step_m / 2 of a sample and a wall thicker than max_step_m cannot slip between
-  // samples. A sample collides when its clearance is below robot_radius or it lies outside
-  // the map.
+  // samples. A sample collides when its clearance is below robot_radius (the body overlaps an
+  // occupied box or the floor) or it lies outside the map.
   CollisionReport check(const Trajectory& t, double robot_radius, double max_step_m = 0.05) const;
 
   // The same for a polyline (e.g. the flown samples of a simulation): every segment is split
@@ -57,9 +62,11 @@ class ClearanceMap {
 
  private:
   struct Accumulator;
+  double obstacle_clearance(const Eigen::Vector3d& p, double horizon) const;
   VoxelMap map_;
   std::vector<float> centre_distance_m_;  // cell centre to nearest occupied centre, m
   double cap_m_ = 0;                      // map diagonal
+  bool floor_is_obstacle_ = true;
 };
 
 }  // namespace mpb
