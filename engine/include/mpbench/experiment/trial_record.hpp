@@ -91,7 +91,7 @@ enum class FieldRole { none, mean, timing };
   X(jerk_integral,        OptReal,  "m^2/s^5",   mean,   "integral of the squared jerk over the trajectory") \
   X(max_speed,            OptReal,  "m/s",       none,   "largest speed along the trajectory") \
   X(max_thrust,           OptReal,  "N",         none,   "largest total thrust along the trajectory") \
-  X(min_clearance_m,      OptReal,  "m",         none,   "smallest distance from the trajectory to an obstacle cell") \
+  X(min_clearance_m,      OptReal,  "m",         none,   "smallest distance from the trajectory to an obstacle cell or the floor") \
   X(tracking_error_m,     OptReal,  "m",         mean,   "simulator: time mean of the distance from the flown to the planned position (the paper's tracking error, docs/simulator.md)") \
   X(max_tracking_error_m, OptReal,  "m",         none,   "simulator: largest distance from the flown to the planned position") \
   X(rotor_cubed_integral, OptReal,  "(rad/s)^3 s", mean, "simulator: integral over the flight of the sum of the four rotor speeds cubed, rad/s (the paper's RPM^3 column, docs/simulator.md)") \
