@@ -3,14 +3,15 @@
 # the browser end-to-end tests) through ctest, then the sanitizer pass (scripts/sanitize.sh) of
 # the scopes in MPBENCH_SANITIZERS (space-separated; docs/benchmarks.md "Sanitizers in CI" says
 # what each costs and why this default):
-#   parsers (the default): the core suite and the fuzz corpus replay again, built with ASan +
-#     UBSan in build-asan/ (the map area only: minutes, not a second build);
-#   asan: every suite under ASan + UBSan; tsan: the concurrency tests under TSan; full: both;
+#   parsers: the core suite and the fuzz corpus replay again, built with ASan + UBSan in
+#     build-asan/ (the map area only: minutes, not a second build);
+#   tsan: the concurrency tests under TSan in build-tsan/ (about 10 more minutes cold);
+#   the default is "parsers tsan"; asan: every suite under ASan + UBSan; full: asan and tsan;
 #   0, or --no-sanitizers as the first argument: none.
 # Other arguments go to ctest (e.g. -R '^map\.').
 set -euo pipefail
 cd "$(dirname "$0")/.."
-sanitizers=${MPBENCH_SANITIZERS:-parsers}
+sanitizers=${MPBENCH_SANITIZERS:-parsers tsan}
 if [ "${1:-}" = --no-sanitizers ]; then
   sanitizers=0
   shift
