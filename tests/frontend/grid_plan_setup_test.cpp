@@ -15,6 +15,7 @@
 #include "mpbench/frontend/astar.hpp"
 #include "mpbench/frontend/grid_search.hpp"
 #include "mpbench/frontend/jps.hpp"
+#include "sanitizer_build.hpp"
 
 namespace mpb {
 namespace {
@@ -67,6 +68,8 @@ TwoPlans plan_twice_on_a_new_thread(FrontEnd& planner, const FrontEndRequest& re
 constexpr long kSlackPages = 8;
 
 TEST(GridPlanSetup, FirstPlanAfterPrepareDoesTheWorkOfARepeatPlan) {
+  if (testing_support::kAddressSanitizer)  // ASan's quarantine and shadow pages fault on their own
+    GTEST_SKIP() << "under ASan the page faults count the sanitizer's memory, not the search's";
   const VoxelMap map = large_free_map();
   const FrontEndRequest req = short_request(map);
   JpsFrontEnd jps{*resolve_params(JpsFrontEnd::param_specs(), nullptr, "jps")};
@@ -90,6 +93,8 @@ bool transparent_huge_pages_always() {
 // The measure above sees what it guards against: without prepare() the first plan faults the
 // arrays in (36 MB of records alone: over 8,000 pages of 4 kB).
 TEST(GridPlanSetup, WithoutPrepareTheFirstPlanFaultsItsArraysIn) {
+  if (testing_support::kAddressSanitizer)  // ASan's quarantine and shadow pages fault on their own
+    GTEST_SKIP() << "under ASan the page faults count the sanitizer's memory, not the search's";
   if (transparent_huge_pages_always())
     GTEST_SKIP() << "huge pages make the arrays a few dozen faults; the count cannot tell";
   const VoxelMap map = large_free_map();
