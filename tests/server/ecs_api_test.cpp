@@ -8,7 +8,6 @@
 #include <cstdlib>
 #include <map>
 #include <set>
-#include <thread>
 
 #include "db/temp_dir.hpp"
 #include "mpbench/db/database.hpp"
@@ -177,10 +176,7 @@ TEST(EcsStoredAnswers, TheWarmerStoresAFinishedExperimentsScatter) {
   ServerProcess server(file, {}, 1);
   auto c = server.client();
   // Wait for the state, not a time: health says the experiment was warmed.
-  for (int polls = 0; body_json(c.Get("/api/health"))["warmed_experiments"] < 1; ++polls) {
-    ASSERT_LT(polls, 600000) << "never warmed";
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  ASSERT_TRUE(testing_support::wait_warmed(c)) << "never warmed";
   db::Database db(file);
   const std::string stored = db.read([](db::Connection& k) {
     db::Statement st(k, "SELECT body FROM experiment_results_cache WHERE key LIKE 'ecs:1:auto:%'");

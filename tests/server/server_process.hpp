@@ -229,6 +229,16 @@ inline nlohmann::json wait_final(httplib::Client& c, int64_t id, int seconds = 1
   return e;
 }
 
+// Polls GET /api/health until the answer warmer has stored `count` experiments' first answers;
+// false if it never did within the polls.
+inline bool wait_warmed(httplib::Client& c, int count = 1, int max_polls = 600000) {
+  for (int polls = 0; body_json(c.Get("/api/health"))["warmed_experiments"] < count; ++polls) {
+    if (polls >= max_polls) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
 // Every trial of an experiment, through the paged API.
 inline std::vector<nlohmann::json> all_trials(httplib::Client& c, int64_t id) {
   std::vector<nlohmann::json> out;

@@ -3,9 +3,7 @@
 // that lands makes them stale, and trials totals summed from a summary equal the trials listed.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdlib>
-#include <thread>
 
 #include "db/temp_dir.hpp"
 #include "mpbench/db/database.hpp"
@@ -129,10 +127,7 @@ TEST(StoredAnswers, AServerWarmsAFinishedExperimentsPageAnswersByItself) {
   ServerProcess server(file, {}, 1);
   auto c = server.client();
   // Wait for the state, not a time: health says the experiment was warmed.
-  for (int polls = 0; body_json(c.Get("/api/health"))["warmed_experiments"] < 1; ++polls) {
-    ASSERT_LT(polls, 600000) << "never warmed";
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  ASSERT_TRUE(testing_support::wait_warmed(c)) << "never warmed";
   const json spec = get(server, "/api/experiments/1")["spec"];
   const std::string a =
       spec["frontends"][0].get<std::string>() + "/" + spec["backends"][0].get<std::string>();
