@@ -45,6 +45,23 @@ FaceMargins body_faces(const ExperimentSpec& spec) {
   return FaceMargins::floor(spec.inflation);
 }
 
+VoxelMap trial_inflated_map(const ExperimentSpec& spec, const VoxelMap& planning) {
+  // The floor is an obstacle, inflated as the occupied cells are: a body that touches it has
+  // crashed (docs/maps.md, "Keeping the body off the floor").
+  return inflated_with_faces(planning, spec.inflation, body_faces(spec));
+}
+
+std::vector<Problem> trial_problems(const ExperimentSpec& spec, const VoxelMap& planning,
+                                    const VoxelMap& inflated, const MapRecord& record,
+                                    uint64_t map_seed) {
+  // The robot must fit at start and goal with what the corridor keeps (radius + margin), and
+  // both keep the whole inflation from the floor, so the inflated floor never blocks them.
+  const BodyClearance body{&planning, spec.robot.radius + CorridorOptions{}.clearance_margin,
+                           body_faces(spec)};
+  return sample_problems(inflated, record, spec.problems_per_map, derive_seed(map_seed, 11),
+                         spec.min_problem_distance, body);
+}
+
 uint64_t map_seed(const ExperimentSpec& spec, int map_index) {
   // 53 bits so the seed survives a round trip through JSON numbers and JavaScript.
   return derive_seed(spec.seed, static_cast<uint64_t>(map_index)) >> 11;
@@ -184,16 +201,9 @@ Result<MapInstance> prepare_map(const ExperimentSpec& spec, int map_index,
     out.id = content_id(out.record.kind.empty() ? set.kind : out.record.kind, identity);
 
   out.planning = env->rasterize(spec.resolution);
-  // The floor is an obstacle, inflated as the occupied cells are: a body that touches it has
-  // crashed (docs/maps.md, "Keeping the body off the floor").
-  out.inflated = inflated_with_faces(out.planning, spec.inflation, body_faces(spec));
+  out.inflated = trial_inflated_map(spec, out.planning);
   out.ecs = compute_ecs(env->rasterize(spec.robot.radius));
-  // The robot must fit at start and goal with what the corridor keeps (radius + margin), and
-  // both keep the whole inflation from the floor, so the inflated floor never blocks them.
-  const BodyClearance body{&out.planning, spec.robot.radius + CorridorOptions{}.clearance_margin,
-                           body_faces(spec)};
-  out.problems = sample_problems(out.inflated, out.record, spec.problems_per_map,
-                                 derive_seed(seed, 11), spec.min_problem_distance, body);
+  out.problems = trial_problems(spec, out.planning, out.inflated, out.record, seed);
   out.clearance = std::make_shared<ClearanceMap>(out.planning);
   return out;
 }

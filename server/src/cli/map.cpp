@@ -36,8 +36,8 @@ constexpr const char* kUsage =
     "  mpbench map ecs FILE.mpmap [--radius R] [--json]\n"
     "  mpbench map info FILE.mpmap [--json]\n"
     "  mpbench map export FILE.mpmap --pcd OUT.pcd\n"
-    "  mpbench map problems FILE.mpmap --count N [--seed S] [--inflation M] [--min-distance D]"
-    " [--json]\n"
+    "  mpbench map problems FILE.mpmap --count N [--seed MAP_SEED] [--inflation M] [--radius R]"
+    " [--min-distance D] [--json]   (the trials' problems; MAP_SEED defaults to the file's)\n"
     "  mpbench map params --kind maze|obstacle   (the generator's parameters as JSON)";
 
 // The CLI admits what it makes and loads against the default limits (docs/maps.md).
@@ -231,6 +231,8 @@ int run_export(Args& args) {
   return 0;
 }
 
+// The problems the trials fly on this map (trial_problems, the runner's own sampler): the spec's
+// settings, with the flags for inflation, robot radius, minimum distance and the map's seed.
 int run_problems(Args& args) {
   const long long count = args.integer("count", -1);
   if (count < 1) throw UsageError("--count N (a positive integer) is required");
@@ -238,22 +240,27 @@ int run_problems(Args& args) {
                            kLimits.max_problems_per_map);
       !s)
     return fail(s.error());
-  const uint64_t seed = args.seed("seed", 1);
-  const double inflation = args.number("inflation", 0.3);
-  if (!(inflation >= 0)) throw UsageError("--inflation must be non-negative");
-  const double min_distance = args.number("min-distance", 14.0);
-  if (!(min_distance >= 0)) throw UsageError("--min-distance must be non-negative");
+  constexpr uint64_t kFileSeed = ~uint64_t{0};  // above any seed --seed accepts (2^53 - 1)
+  const uint64_t seed = args.seed("seed", kFileSeed);
+  ExperimentSpec spec;
+  spec.problems_per_map = static_cast<int>(count);
+  spec.inflation = args.number("inflation", spec.inflation);
+  if (!(spec.inflation >= 0)) throw UsageError("--inflation must be non-negative");
+  spec.robot.radius = args.number("radius", spec.robot.radius);
+  if (!(spec.robot.radius >= 0)) throw UsageError("--radius must be non-negative");
+  spec.min_problem_distance = args.number("min-distance", spec.min_problem_distance);
+  if (!(spec.min_problem_distance >= 0)) throw UsageError("--min-distance must be non-negative");
   args.flag("json");  // the output is always JSON; the flag is accepted for symmetry
   auto map = load(args);
   args.finish();
   if (!map) return fail(map.error());
   if (auto s = admit_map("map", map->origin(), map->size(),
-                         {map->resolution(), map->resolution(), inflation}, kLimits);
+                         {map->resolution(), map->resolution(), spec.inflation}, kLimits);
       !s)
     return fail(s.error());
-  const VoxelMap inflated = map->inflated(inflation);
-  const auto problems =
-      sample_problems(inflated, map->record, static_cast<int>(count), seed, min_distance);
+  const VoxelMap inflated = trial_inflated_map(spec, *map);
+  const auto problems = trial_problems(spec, *map, inflated, map->record,
+                                       seed == kFileSeed ? map->record.seed : seed);
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (const auto& p : problems) {
     nlohmann::ordered_json item;  // start before goal, as documented

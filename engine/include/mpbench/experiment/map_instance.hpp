@@ -48,6 +48,18 @@ uint64_t map_seed(const ExperimentSpec& spec, int map_index);
 // problems and the corridor all use it.
 FaceMargins body_faces(const ExperimentSpec& spec);
 
+// The map the front-ends and the corridor plan on: `planning` inflated by spec.inflation, with
+// the floor an obstacle inflated alike (body_faces).
+VoxelMap trial_inflated_map(const ExperimentSpec& spec, const VoxelMap& planning);
+
+// The problems the trials of a map fly: spec.problems_per_map pairs sampled on `inflated` (made
+// by trial_inflated_map from `planning`) with the robot's body (radius + the corridor's clearance
+// margin) and the floor rule, seeded from the map's seed as the trials record it (`map_seed`).
+// prepare_map and `mpbench map problems` both call it, so the CLI prints what the trials use.
+std::vector<Problem> trial_problems(const ExperimentSpec& spec, const VoxelMap& planning,
+                                    const VoxelMap& inflated, const MapRecord& record,
+                                    uint64_t map_seed);
+
 // A map of a results database, as the host hands it to the engine: the voxels and the uid the
 // database knows it by (the trials then link to that row instead of adding a copy).
 struct StoredMap {
