@@ -18,7 +18,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 [ $# -gt 0 ] || set -- parsers
 jobs=${JOBS:-2}
-common=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -g1" -DMPBENCH_BUILD_BENCH=OFF)
+# Unity builds (batches of 8 sources per translation unit): the instrumented builds are made from
+# scratch in CI, and merging sources halves their compile time (each batch parses the headers and
+# instantiates the json, Eigen and GoogleTest templates once); docs/benchmarks.md has the numbers.
+common=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -g1" -DMPBENCH_BUILD_BENCH=OFF
+  -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=8)
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=0:strict_string_checks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp"

@@ -9,3 +9,9 @@ target_compile_options(mpbench PRIVATE ${MPBENCH_WARNINGS})
 target_include_directories(mpbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mpbench PRIVATE mpbench_server)
 set_target_properties(mpbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Compiled on its own in unity builds (CMAKE_UNITY_BUILD, scripts/sanitize.sh): HttpServer::Impl
+# holds the file's anonymous-namespace connection types, which GCC rightly warns about
+# (-Wsubobject-linkage) when the file is not the translation unit's main file.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/api/http_server.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

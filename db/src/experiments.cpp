@@ -4,17 +4,12 @@ namespace mpb::db {
 
 namespace {
 
-constexpr const char* kSelect =
+constexpr const char* kSelectExperiments =
     "SELECT e.id, e.name, e.spec, e.status, e.owner, e.created, e.started, e.finished, e.error, "
     "e.total_trials, e.trial_count "
     "FROM experiments e ";
 
-std::optional<std::string> opt_text(Statement& st, int col) {
-  if (st.is_null(col)) return std::nullopt;
-  return st.text(col);
-}
-
-ExperimentRow read_row(Statement& st) {
+ExperimentRow read_experiment_row(Statement& st) {
   ExperimentRow e;
   e.id = st.int64(0);
   e.name = st.text(1);
@@ -23,9 +18,9 @@ ExperimentRow read_row(Statement& st) {
   e.status = st.text(3);
   e.owner = st.text(4);
   e.created = st.text(5);
-  e.started = opt_text(st, 6);
-  e.finished = opt_text(st, 7);
-  e.error = opt_text(st, 8);
+  e.started = st.opt_text(6);
+  e.finished = st.opt_text(7);
+  e.error = st.opt_text(8);
   e.total_trials = st.int64(9);
   e.done_trials = st.int64(10);
   return e;
@@ -50,10 +45,10 @@ int64_t insert_experiment(Connection& c, ExperimentRow& e) {
 }
 
 std::optional<ExperimentRow> get_experiment(Connection& c, int64_t id) {
-  Statement st(c, std::string(kSelect) + "WHERE e.id = ?");
+  Statement st(c, std::string(kSelectExperiments) + "WHERE e.id = ?");
   st.bind(1, id);
   if (!st.step()) return std::nullopt;
-  return read_row(st);
+  return read_experiment_row(st);
 }
 
 bool experiment_exists(Connection& c, int64_t id) {
@@ -63,9 +58,9 @@ bool experiment_exists(Connection& c, int64_t id) {
 }
 
 std::vector<ExperimentRow> list_experiments(Connection& c) {
-  Statement st(c, std::string(kSelect) + "ORDER BY e.id DESC");
+  Statement st(c, std::string(kSelectExperiments) + "ORDER BY e.id DESC");
   std::vector<ExperimentRow> out;
-  while (st.step()) out.push_back(read_row(st));
+  while (st.step()) out.push_back(read_experiment_row(st));
   return out;
 }
 

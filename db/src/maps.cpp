@@ -4,12 +4,12 @@ namespace mpb::db {
 
 namespace {
 
-constexpr const char* kColumns =
+constexpr const char* kMapColumns =
     "m.id, m.uid, m.name, m.kind, m.params, m.seed, m.origin_x, m.origin_y, m.origin_z, "
     "m.size_x, m.size_y, m.size_z, m.resolution, m.nx, m.ny, m.nz, m.encoding, m.created, "
     "m.cloud_format, e.density, e.clutter, e.structure, e.radius, e.cells, e.occupied";
 
-MapRow read_row(Statement& st) {
+MapRow read_map_row(Statement& st) {
   MapRow m;
   m.id = st.int64(0);
   m.uid = st.text(1);
@@ -90,11 +90,11 @@ void set_map_voxels(Connection& c, int64_t id, const std::string& mpmap) {
 }
 
 std::optional<MapRow> get_map(Connection& c, int64_t id, bool with_data) {
-  Statement st(c, std::string("SELECT ") + kColumns +
+  Statement st(c, std::string("SELECT ") + kMapColumns +
                       " FROM maps m LEFT JOIN ecs e ON e.map_id = m.id WHERE m.id = ?");
   st.bind(1, id);
   if (!st.step()) return std::nullopt;
-  MapRow m = read_row(st);
+  MapRow m = read_map_row(st);
   if (with_data) {
     Statement d(c, "SELECT data, cloud FROM maps WHERE id = ?");
     d.bind(1, id);
@@ -107,13 +107,13 @@ std::optional<MapRow> get_map(Connection& c, int64_t id, bool with_data) {
 }
 
 std::vector<MapRow> list_maps(Connection& c, const MapFilter& f) {
-  Statement st(c, std::string("SELECT ") + kColumns +
+  Statement st(c, std::string("SELECT ") + kMapColumns +
                       " FROM maps m LEFT JOIN ecs e ON e.map_id = m.id"
                       " WHERE (?1 = '' OR m.kind = ?1) ORDER BY m.id" +
                       (f.newest_first ? " DESC" : "") + " LIMIT ?2 OFFSET ?3");
   st.bind(1, f.kind).bind(2, f.limit).bind(3, f.offset);
   std::vector<MapRow> out;
-  while (st.step()) out.push_back(read_row(st));
+  while (st.step()) out.push_back(read_map_row(st));
   return out;
 }
 

@@ -125,6 +125,10 @@ std::optional<int64_t> Statement::opt_int64(int col) const {
   if (is_null(col)) return std::nullopt;
   return int64(col);
 }
+std::optional<std::string> Statement::opt_text(int col) const {
+  if (is_null(col)) return std::nullopt;
+  return text(col);
+}
 std::string Statement::text(int col) const {
   const auto* p = sqlite3_column_text(st_, col);
   if (!p) return {};

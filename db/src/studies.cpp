@@ -4,14 +4,9 @@ namespace mpb::db {
 
 namespace {
 
-constexpr const char* kSelect =
+constexpr const char* kSelectStudies =
     "SELECT id, name, request, status, owner, created, started, finished, error, n_trials, "
     "importances FROM studies ";
-
-std::optional<std::string> opt_text(Statement& st, int col) {
-  if (st.is_null(col)) return std::nullopt;
-  return st.text(col);
-}
 
 nlohmann::json parse_or(const std::string& text, nlohmann::json fallback) {
   auto j = nlohmann::json::parse(text, nullptr, false);
@@ -26,9 +21,9 @@ StudyRow read_study(Statement& st) {
   s.status = st.text(3);
   s.owner = st.text(4);
   s.created = st.text(5);
-  s.started = opt_text(st, 6);
-  s.finished = opt_text(st, 7);
-  s.error = opt_text(st, 8);
+  s.started = st.opt_text(6);
+  s.finished = st.opt_text(7);
+  s.error = st.opt_text(8);
   s.n_trials = static_cast<int>(st.int64(9));
   s.importances = parse_or(st.text(10), nlohmann::json::object());
   return s;
@@ -53,14 +48,14 @@ int64_t insert_study(Connection& c, StudyRow& s) {
 }
 
 std::optional<StudyRow> get_study(Connection& c, int64_t id) {
-  Statement st(c, std::string(kSelect) + "WHERE id = ?");
+  Statement st(c, std::string(kSelectStudies) + "WHERE id = ?");
   st.bind(1, id);
   if (!st.step()) return std::nullopt;
   return read_study(st);
 }
 
 std::vector<StudyRow> list_studies(Connection& c) {
-  Statement st(c, std::string(kSelect) + "ORDER BY id DESC");
+  Statement st(c, std::string(kSelectStudies) + "ORDER BY id DESC");
   std::vector<StudyRow> out;
   while (st.step()) out.push_back(read_study(st));
   return out;
@@ -82,7 +77,7 @@ void set_study_importances(Connection& c, int64_t id, const nlohmann::json& impo
 }
 
 std::optional<StudyRow> lease_study(Connection& c) {
-  Statement st(c, std::string(kSelect) + "WHERE status = 'queued' ORDER BY id LIMIT 1");
+  Statement st(c, std::string(kSelectStudies) + "WHERE status = 'queued' ORDER BY id LIMIT 1");
   if (!st.step()) return std::nullopt;
   StudyRow s = read_study(st);
   set_study_status(c, s.id, "running");
@@ -136,7 +131,7 @@ std::vector<StudyTrialRow> list_study_trials(Connection& c, int64_t study_id) {
     t.trials = st.int64(7);
     t.successes = st.int64(8);
     t.cost = st.opt_real(9);
-    t.error = opt_text(st, 10);
+    t.error = st.opt_text(10);
     out.push_back(std::move(t));
   }
   return out;

@@ -4,11 +4,11 @@ namespace mpb::db {
 
 namespace {
 
-constexpr const char* kColumns =
+constexpr const char* kTaskColumns =
     "id, experiment_id, task_index, map_index, problem_index, frontend_index, state, attempts, "
     "COALESCE(lease_owner, ''), COALESCE(error, '')";
 
-TaskRow read_row(Statement& st) {
+TaskRow read_task_row(Statement& st) {
   TaskRow t;
   t.id = st.int64(0);
   t.experiment_id = st.int64(1);
@@ -62,10 +62,10 @@ std::optional<TaskRow> lease_task(Connection& c, const std::string& owner, int l
                      "lease_owner = ?1, lease_expires = datetime('now', '+' || ?2 || ' seconds') "
                      "WHERE id = (SELECT id FROM trial_tasks WHERE state = 'queued' "
                      "ORDER BY experiment_id, task_index LIMIT 1) RETURNING ") +
-             kColumns);
+             kTaskColumns);
   st.bind(1, owner).bind(2, lease_seconds);
   if (!st.step()) return std::nullopt;
-  TaskRow t = read_row(st);
+  TaskRow t = read_task_row(st);
   st.run();  // finish the statement so the update is complete before commit
   return t;
 }
@@ -98,12 +98,12 @@ bool requeue_task(Connection& c, int64_t task_id, const std::string& owner,
 }
 
 std::optional<TaskRow> first_failed_task(Connection& c, int64_t experiment_id) {
-  Statement st(c, std::string("SELECT ") + kColumns +
+  Statement st(c, std::string("SELECT ") + kTaskColumns +
                       " FROM trial_tasks WHERE experiment_id = ? AND state = 'failed' "
                       "ORDER BY task_index LIMIT 1");
   st.bind(1, experiment_id);
   if (!st.step()) return std::nullopt;
-  return read_row(st);
+  return read_task_row(st);
 }
 
 int requeue_running(Connection& c) {
@@ -142,10 +142,10 @@ TaskCounts count_all_tasks(Connection& c) {
 }
 
 std::optional<TaskRow> get_task(Connection& c, int64_t task_id) {
-  Statement st(c, std::string("SELECT ") + kColumns + " FROM trial_tasks WHERE id = ?");
+  Statement st(c, std::string("SELECT ") + kTaskColumns + " FROM trial_tasks WHERE id = ?");
   st.bind(1, task_id);
   if (!st.step()) return std::nullopt;
-  return read_row(st);
+  return read_task_row(st);
 }
 
 }  // namespace mpb::db

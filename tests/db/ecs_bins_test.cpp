@@ -109,12 +109,12 @@ std::string uid(size_t i) {
 }
 
 // Two experiments over four maps, the last without an ECS. Pairs per map counted by hand.
-struct Fixture {
+struct EcsFixture {
   TempDir dir;
   Database db{dir.file("ecs.db")};
   int64_t one = 0, two = 0;
   std::vector<int64_t> maps;
-  Fixture() {
+  EcsFixture() {
     db.write([&](Connection& c) {
       for (const char* e : {"one", "two"}) {
         ExperimentRow row;
@@ -147,7 +147,7 @@ struct Fixture {
 };
 
 TEST(EcsPoints, PairsPerMapFromTheTrialsPerExperimentAndOverAll) {
-  Fixture fx;
+  EcsFixture fx;
   // map 0: jps/gcopter fails then succeeds (ok), jps/altro fails (not ok), mpl/altro ok.
   fx.add(fx.one, 0, 0, "jps", "gcopter", false);
   fx.add(fx.one, 0, 1, "jps", "gcopter", true);
@@ -175,7 +175,7 @@ TEST(EcsPoints, PairsPerMapFromTheTrialsPerExperimentAndOverAll) {
 }
 
 TEST(EcsPoints, PagesCoverEveryMapOnceAndCountOnlyTheirOwnTrials) {
-  Fixture fx;
+  EcsFixture fx;
   for (size_t m : {0, 1, 2}) fx.add(fx.one, m, 0, "jps", "gcopter", m != 1);
   std::vector<int64_t> seen;
   int64_t after = 0;

@@ -100,12 +100,12 @@ TEST(PlotMetrics, TotalTimeThenTimingThenTableTwoFields) {
 }
 
 // A database with one experiment; trials added through the real inserter.
-struct Fixture {
+struct PlotFixture {
   TempDir dir;
   Database db{dir.file("plots.db")};
   int64_t experiment = 0;
   int64_t next_task = 0;
-  Fixture() {
+  PlotFixture() {
     ExperimentRow e;
     e.name = "plots";
     experiment = db.write([&](Connection& c) { return insert_experiment(c, e); });
@@ -143,7 +143,7 @@ TrialRecord trial(const std::string& map, int problem, const std::string& fe, co
 }
 
 TEST(MetricDistributions, GroupsPerPairWithSuccessesAndFailuresApart) {
-  Fixture fx;
+  PlotFixture fx;
   fx.add(trial("m1", 0, "jps", "gcopter", true, 1, 10));  // total 11.5
   fx.add(trial("m1", 0, "jps", "altro", false, 1, 30));   // failed, total 31.5
   fx.add(trial("m2", 0, "jps", "gcopter", true, 3, 20));  // total 23.5
@@ -180,7 +180,7 @@ TEST(MetricDistributions, GroupsPerPairWithSuccessesAndFailuresApart) {
 }
 
 TEST(MetricDistributions, EqualsAReferenceOnSeededRandomTrials) {
-  Fixture fx;
+  PlotFixture fx;
   std::mt19937_64 rng(5);
   std::lognormal_distribution<double> ms(2.0, 1.5);  // spans decades
   std::bernoulli_distribution ok(0.7);
@@ -209,7 +209,7 @@ TEST(MetricDistributions, EqualsAReferenceOnSeededRandomTrials) {
 }
 
 TEST(SuccessByEcs, CountsPerBinPairAndFrontEndTask) {
-  Fixture fx;
+  PlotFixture fx;
   // Four maze maps with clutter 0.1 .. 0.4; two bins: {0.1, 0.2} and {0.3, 0.4}.
   for (int m = 0; m < 4; ++m) {
     const std::string uid = map_name(m);
@@ -251,7 +251,7 @@ TEST(SuccessByEcs, CountsPerBinPairAndFrontEndTask) {
 }
 
 TEST(SuccessByEcs, BinsAddUpToEveryPairsTrials) {
-  Fixture fx;
+  PlotFixture fx;
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0, 1);
   std::map<std::string, std::pair<int64_t, int64_t>> totals;  // pair -> (trials, successes)
@@ -289,7 +289,7 @@ TEST(SuccessByEcs, BinsAddUpToEveryPairsTrials) {
 }
 
 TEST(PairedComparison, SuccessTableWinsTiesAndLossesOnCommonProblems) {
-  Fixture fx;
+  PlotFixture fx;
   // Problems 0..5 on one map, both pairs attempt 0..4; B alone attempts 5.
   //   p0: both succeed, A faster (10 vs 20)      -> A better
   //   p1: both succeed, 100 vs 100.5 (within 1 %) -> tie
@@ -325,7 +325,7 @@ TEST(PairedComparison, SuccessTableWinsTiesAndLossesOnCommonProblems) {
 }
 
 TEST(PairedComparison, ScatterSampleHasExactlyMaxPointsAndKeepsItsProblems) {
-  Fixture fx;
+  PlotFixture fx;
   for (int p = 0; p < 300; ++p) {
     fx.add(trial("m", p, "jps", "gcopter", true, 0, p));
     fx.add(trial("m", p, "mpl", "gcopter", true, 0, 2 * p + 1));

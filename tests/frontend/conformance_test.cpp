@@ -34,7 +34,8 @@ const Scenario& scenario(const std::string& kind) {
   return cache.emplace(kind, std::move(s)).first->second;
 }
 
-FrontEndRequest request_on(const VoxelMap& map, const Problem& problem, int64_t iterations) {
+FrontEndRequest conformance_request(const VoxelMap& map, const Problem& problem,
+                                    int64_t iterations) {
   FrontEndRequest req;
   req.map = &map;
   req.problem = problem;
@@ -77,7 +78,7 @@ void expect_valid_plan(const std::string& name, const std::string& kind) {
   const Scenario& s = scenario(kind);
   auto planner = make(name);
   ASSERT_TRUE(planner);
-  const FrontEndRequest req = request_on(s.map, s.problem, 20000);
+  const FrontEndRequest req = conformance_request(s.map, s.problem, 20000);
   const FrontEndResult r = planner->plan(req);
   ASSERT_TRUE(r.success()) << name << " on " << kind << ": " << to_string(r.status) << " "
                            << r.reason;
@@ -117,8 +118,8 @@ TEST_P(FrontEndConformance, SameSeedGivesTheSamePath) {
   const Scenario& s = scenario("obstacle");
   auto a = make(GetParam()), b = make(GetParam());
   ASSERT_TRUE(a && b);
-  const FrontEndResult ra = a->plan(request_on(s.map, s.problem, 3000));
-  const FrontEndResult rb = b->plan(request_on(s.map, s.problem, 3000));
+  const FrontEndResult ra = a->plan(conformance_request(s.map, s.problem, 3000));
+  const FrontEndResult rb = b->plan(conformance_request(s.map, s.problem, 3000));
   EXPECT_EQ(ra.status, rb.status);
   EXPECT_EQ(ra.expansions, rb.expansions);
   ASSERT_EQ(ra.path.size(), rb.path.size());
@@ -133,7 +134,7 @@ TEST_P(FrontEndConformance, EnclosedGoalFailsWithinTheBudget) {
   Problem problem{map.to_center({5, 5, 5}), map.to_center({29, 14, 9})};
   auto planner = make(GetParam());
   ASSERT_TRUE(planner);
-  FrontEndRequest req = request_on(map, problem, 2000);
+  FrontEndRequest req = conformance_request(map, problem, 2000);
   req.goal_threshold = 0.15;  // the goal region must not poke out of the box
   const FrontEndResult r = planner->plan(req);
   EXPECT_FALSE(r.success()) << GetParam();
@@ -150,13 +151,13 @@ TEST_P(FrontEndConformance, StartOrGoalBlockedOrOutsideIsReported) {
   ASSERT_TRUE(planner);
   const Eigen::Vector3d free_a = map.to_center({2, 2, 2}), free_b = map.to_center({25, 15, 5});
   const Eigen::Vector3d inside = map.to_center({12, 7, 4}), outside(5.0, 1.0, 0.5);
-  EXPECT_EQ(planner->plan(request_on(map, {inside, free_b}, 100)).status,
+  EXPECT_EQ(planner->plan(conformance_request(map, {inside, free_b}, 100)).status,
             FrontEndStatus::start_in_collision);
-  EXPECT_EQ(planner->plan(request_on(map, {outside, free_b}, 100)).status,
+  EXPECT_EQ(planner->plan(conformance_request(map, {outside, free_b}, 100)).status,
             FrontEndStatus::start_in_collision);
-  EXPECT_EQ(planner->plan(request_on(map, {free_a, inside}, 100)).status,
+  EXPECT_EQ(planner->plan(conformance_request(map, {free_a, inside}, 100)).status,
             FrontEndStatus::goal_in_collision);
-  EXPECT_EQ(planner->plan(request_on(map, {free_a, outside}, 100)).status,
+  EXPECT_EQ(planner->plan(conformance_request(map, {free_a, outside}, 100)).status,
             FrontEndStatus::goal_in_collision);
 }
 

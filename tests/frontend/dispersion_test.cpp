@@ -241,7 +241,8 @@ VoxelMap two_walls() {
 using test::generated_case;
 using test::GeneratedCase;
 
-FrontEndRequest request_on(const VoxelMap& map, Eigen::Vector3d start, Eigen::Vector3d goal) {
+FrontEndRequest dispersion_request(const VoxelMap& map, Eigen::Vector3d start,
+                                   Eigen::Vector3d goal) {
   FrontEndRequest r;
   r.map = &map;
   r.problem = {start, goal};
@@ -278,7 +279,7 @@ void expect_feasible_plan(const FrontEndRequest& request, const FrontEndResult& 
 
 TEST_F(DispersionPlanner, PlansThroughTwoWallsWithinTheLimits) {
   const VoxelMap map = two_walls();
-  const auto request = request_on(map, {1, 1, 0.8}, {9, 4, 2.2});
+  const auto request = dispersion_request(map, {1, 1, 0.8}, {9, 4, 2.2});
   const auto result = make()->plan(request);
   expect_feasible_plan(request, result);
   EXPECT_GT(result.expansions, 0);
@@ -286,7 +287,7 @@ TEST_F(DispersionPlanner, PlansThroughTwoWallsWithinTheLimits) {
 
 TEST_F(DispersionPlanner, TighterLimitsAreRespected) {
   const VoxelMap map = two_walls();
-  auto request = request_on(map, {1, 1, 0.8}, {9, 4, 2.2});
+  auto request = dispersion_request(map, {1, 1, 0.8}, {9, 4, 2.2});
   request.limits.v_max = 2.0;
   request.limits.a_max = 1.5;
   expect_feasible_plan(request, make()->plan(request));
@@ -294,7 +295,7 @@ TEST_F(DispersionPlanner, TighterLimitsAreRespected) {
 
 TEST_F(DispersionPlanner, DeterministicAlsoFromTwoThreads) {
   const VoxelMap map = two_walls();
-  const auto request = request_on(map, {1, 1, 0.8}, {9, 4, 2.2});
+  const auto request = dispersion_request(map, {1, 1, 0.8}, {9, 4, 2.2});
   const auto first = make()->plan(request);
   ASSERT_TRUE(first.success());
   FrontEndResult a, b;
@@ -317,16 +318,16 @@ TEST_F(DispersionPlanner, EnclosedGoalExhaustsTheLatticeOrTheBudget) {
   const VoxelMap map = raw.inflated(0.3);
   // The free-space bound cannot see the enclosure: the search exhausts the reachable lattice.
   const nlohmann::json blind = {{"heuristic", "free_space"}};
-  const auto result = make(blind)->plan(request_on(map, {1, 1, 1}, {4.5, 2, 1.5}));
+  const auto result = make(blind)->plan(dispersion_request(map, {1, 1, 1}, {4.5, 2, 1.5}));
   EXPECT_EQ(result.status, FrontEndStatus::no_path);
   EXPECT_TRUE(result.states.empty());
   EXPECT_GT(result.expansions, 100);
   // The goal-distance field proves it at once: no successor lies in a cube that reaches it.
-  const auto proved = make()->plan(request_on(map, {1, 1, 1}, {4.5, 2, 1.5}));
+  const auto proved = make()->plan(dispersion_request(map, {1, 1, 1}, {4.5, 2, 1.5}));
   EXPECT_EQ(proved.status, FrontEndStatus::no_path);
   EXPECT_LE(proved.expansions, 1);
 
-  auto capped = request_on(map, {1, 1, 1}, {4.5, 2, 1.5});
+  auto capped = dispersion_request(map, {1, 1, 1}, {4.5, 2, 1.5});
   capped.budget.iterations = 5;
   const auto early = make(blind)->plan(capped);
   EXPECT_EQ(early.status, FrontEndStatus::timeout);
@@ -339,7 +340,7 @@ TEST_F(DispersionPlanner, DistanceFieldHeuristicExpandsFewerNodesInMazes) {
   int64_t field = 0, blind = 0;
   for (uint64_t seed : {3, 4, 5}) {
     const GeneratedCase c = generated_case("maze", seed, {{"p", 0.2}});
-    const auto request = request_on(c.map, c.problem.start, c.problem.goal);
+    const auto request = dispersion_request(c.map, c.problem.start, c.problem.goal);
     const auto a = make({{"heuristic_weight", 2.0}})->plan(request);
     const auto b = make({{"heuristic_weight", 2.0}, {"heuristic", "free_space"}})->plan(request);
     ASSERT_TRUE(a.success() && b.success()) << seed;
@@ -352,9 +353,9 @@ TEST_F(DispersionPlanner, DistanceFieldHeuristicExpandsFewerNodesInMazes) {
 TEST_F(DispersionPlanner, BadStartOrGoalGivesTheMatchingStatus) {
   const VoxelMap map = two_walls();
   auto planner = make();
-  EXPECT_EQ(planner->plan(request_on(map, {3.4, 0.2, 0.2}, {9, 4, 2.2})).status,
+  EXPECT_EQ(planner->plan(dispersion_request(map, {3.4, 0.2, 0.2}, {9, 4, 2.2})).status,
             FrontEndStatus::start_in_collision);
-  EXPECT_EQ(planner->plan(request_on(map, {1, 1, 0.8}, {11, 4, 2.2})).status,
+  EXPECT_EQ(planner->plan(dispersion_request(map, {1, 1, 0.8}, {11, 4, 2.2})).status,
             FrontEndStatus::goal_in_collision);
 }
 
@@ -365,7 +366,7 @@ TEST_F(DispersionPlanner, SolvesAGeneratedMazeAndObstacleMapWithTheDefaultLattic
   // The same fixed generated maps as the sampling planners' tests.
   for (const auto& [kind, seed] : {std::pair<std::string, int>{"maze", 21}, {"obstacle", 24}}) {
     const GeneratedCase c = generated_case(kind, seed);
-    const auto request = request_on(c.map, c.problem.start, c.problem.goal);
+    const auto request = dispersion_request(c.map, c.problem.start, c.problem.goal);
     SCOPED_TRACE(kind);
     expect_feasible_plan(request, planner.plan(request));
   }

@@ -39,7 +39,7 @@ const DefaultScenario& default_maze_map() {
   return s;
 }
 
-FrontEndRequest request_on(const DefaultScenario& s, int64_t units, uint64_t seed) {
+FrontEndRequest ompl_request(const DefaultScenario& s, int64_t units, uint64_t seed) {
   FrontEndRequest req;
   req.map = &s.map;
   req.problem = s.problem;
@@ -169,7 +169,7 @@ TEST_P(OmplGeometricPlans, CollisionFreePathOnTheDefaultObstacleMap) {
   const auto& s = default_obstacle_map();
   auto planner = make_frontend(GetParam());
   ASSERT_TRUE(planner.ok()) << planner.error().message;
-  const FrontEndRequest req = request_on(s, units_for(GetParam()), 9);
+  const FrontEndRequest req = ompl_request(s, units_for(GetParam()), 9);
   const FrontEndResult r = (*planner)->plan(req);
   ASSERT_TRUE(r.success()) << GetParam() << ": " << to_string(r.status) << " " << r.reason;
   expect_valid_path(s, req, r);
@@ -181,7 +181,7 @@ TEST_P(OmplGeometricPlans, CollisionFreePathOnTheDefaultMaze) {
   const auto& s = default_maze_map();
   auto planner = make_frontend(GetParam());
   ASSERT_TRUE(planner.ok()) << planner.error().message;
-  const FrontEndRequest req = request_on(s, 2 * units_for(GetParam()), 10);
+  const FrontEndRequest req = ompl_request(s, 2 * units_for(GetParam()), 10);
   const FrontEndResult r = (*planner)->plan(req);
   ASSERT_TRUE(r.success()) << GetParam() << ": " << to_string(r.status) << " " << r.reason;
   expect_valid_path(s, req, r);
@@ -195,7 +195,7 @@ TEST_P(OmplGeometricPlans, IterationBudgetBoundsTheWork) {
   auto planner = make_frontend(GetParam());
   ASSERT_TRUE(planner.ok()) << planner.error().message;
   for (const int64_t units : {200, 5000}) {
-    const FrontEndRequest req = request_on(s, units, 11);
+    const FrontEndRequest req = ompl_request(s, units, 11);
     const FrontEndResult r = (*planner)->plan(req);
     EXPECT_GE(r.expansions, std::min<int64_t>(units, 1)) << units;
     EXPECT_LE(r.expansions, work_bound(units)) << units;
@@ -212,9 +212,9 @@ TEST_P(OmplGeometricPlans, SameSeedSamePathOtherSeedOtherPath) {
   auto planner = make_frontend(GetParam());
   ASSERT_TRUE(planner.ok()) << planner.error().message;
   const int64_t units = units_for(GetParam()) * 2 / 3;
-  const FrontEndResult a = (*planner)->plan(request_on(s, units, 21));
-  const FrontEndResult b = (*planner)->plan(request_on(s, units, 21));
-  const FrontEndResult c = (*planner)->plan(request_on(s, units, 22));
+  const FrontEndResult a = (*planner)->plan(ompl_request(s, units, 21));
+  const FrontEndResult b = (*planner)->plan(ompl_request(s, units, 21));
+  const FrontEndResult c = (*planner)->plan(ompl_request(s, units, 22));
   ASSERT_TRUE(a.success()) << to_string(a.status) << " " << a.reason;
   ASSERT_TRUE(c.success()) << to_string(c.status) << " " << c.reason;
   EXPECT_EQ(a.status, b.status);
@@ -230,11 +230,11 @@ TEST(OmplGeometric, TwoThreadsAtOncePlanWhatOneThreadPlans) {
   for (const char* name : {"ompl:PRM", "ompl:KPIECE1", "ompl:InformedRRTstar", "ompl:FMT"}) {
     auto planner = make_frontend(name);
     ASSERT_TRUE(planner.ok()) << name;
-    const FrontEndResult alone = (*planner)->plan(request_on(s, 20000, 31));
+    const FrontEndResult alone = (*planner)->plan(ompl_request(s, 20000, 31));
     ASSERT_TRUE(alone.success()) << name << ": " << alone.reason;
     FrontEndResult a, b;
-    std::thread ta([&] { a = (*planner)->plan(request_on(s, 20000, 31)); });
-    std::thread tb([&] { b = (*planner)->plan(request_on(s, 20000, 31)); });
+    std::thread ta([&] { a = (*planner)->plan(ompl_request(s, 20000, 31)); });
+    std::thread tb([&] { b = (*planner)->plan(ompl_request(s, 20000, 31)); });
     ta.join();
     tb.join();
     EXPECT_EQ(a.path, alone.path) << name;

@@ -43,8 +43,8 @@ VoxelMap random_boxes(uint64_t seed) {
 using test::generated_case;
 using test::GeneratedCase;
 
-FrontEndRequest request_on(const VoxelMap& map, Eigen::Vector3d start, Eigen::Vector3d goal,
-                           int64_t iterations, uint64_t seed = 7) {
+FrontEndRequest rrtstar_request(const VoxelMap& map, Eigen::Vector3d start, Eigen::Vector3d goal,
+                                int64_t iterations, uint64_t seed = 7) {
   FrontEndRequest r;
   r.map = &map;
   r.problem = {start, goal};
@@ -73,7 +73,7 @@ std::unique_ptr<FrontEnd> make_rrtstar(const nlohmann::json& params = nullptr) {
 
 TEST(RrtStar, FindsCollisionFreePathThroughWindow) {
   const VoxelMap map = wall_with_gap();
-  const auto request = request_on(map, {1, 3.5, 0.5}, {9, 3.5, 2.5}, 4000);
+  const auto request = rrtstar_request(map, {1, 3.5, 0.5}, {9, 3.5, 2.5}, 4000);
   const auto result = make_rrtstar()->plan(request);
   expect_valid_path(request, result);
   EXPECT_EQ(result.expansions, 4000);
@@ -84,14 +84,14 @@ TEST(RrtStar, FindsCollisionFreePathThroughWindow) {
 TEST(RrtStar, SolvesRandomBoxMaps) {
   for (uint64_t seed = 1; seed <= 3; ++seed) {
     const VoxelMap map = random_boxes(seed);
-    const auto request = request_on(map, {0.8, 0.8, 1.0}, {11.2, 7.2, 3.0}, 2000, seed);
+    const auto request = rrtstar_request(map, {0.8, 0.8, 1.0}, {11.2, 7.2, 3.0}, 2000, seed);
     expect_valid_path(request, make_rrtstar()->plan(request));
   }
 }
 
 TEST(RrtStar, SameSeedAndIterationsGiveTheSamePathAlsoFromTwoThreads) {
   const VoxelMap map = wall_with_gap();
-  const auto request = request_on(map, {1, 1, 1}, {9, 3, 2}, 2500, 42);
+  const auto request = rrtstar_request(map, {1, 1, 1}, {9, 3, 2}, 2500, 42);
   const auto first = make_rrtstar()->plan(request);
   ASSERT_TRUE(first.success());
   const auto second = make_rrtstar()->plan(request);
@@ -113,7 +113,7 @@ TEST(RrtStar, SameSeedAndIterationsGiveTheSamePathAlsoFromTwoThreads) {
 
 TEST(RrtStar, WallClockBudgetFindsAPathInOpenSpace) {
   const VoxelMap map = VoxelMap::covering({0, 0, 0}, {10, 4, 3}, 0.1);
-  auto request = request_on(map, {1, 1, 1}, {9, 3, 2}, 0);
+  auto request = rrtstar_request(map, {1, 1, 1}, {9, 3, 2}, 0);
   request.budget.iterations.reset();
   request.budget.time_ms = 30;
   const auto result = make_rrtstar()->plan(request);
@@ -125,7 +125,7 @@ TEST(RrtStar, WallClockBudgetFindsAPathInOpenSpace) {
 // one it uses every iteration. Both nearest-neighbour structures find valid paths.
 TEST(RrtStar, CostThresholdEndsThePlanAtAShortEnoughPath) {
   const VoxelMap map = VoxelMap::covering({0, 0, 0}, {10, 4, 3}, 0.1);
-  const auto request = request_on(map, {1, 1, 1}, {9, 3, 2}, 20000);
+  const auto request = rrtstar_request(map, {1, 1, 1}, {9, 3, 2}, 20000);
   const double straight = (request.problem.goal - request.problem.start).norm();
   const auto stopped = make_rrtstar({{"cost_threshold", 1.5}})->plan(request);
   expect_valid_path(request, stopped);
@@ -147,7 +147,7 @@ TEST(RrtStar, EnclosedGoalFailsWithinTheBudget) {
     if (m >= 0.8 && m <= 1.0) raw.set_occupied(k);
   }
   const VoxelMap map = raw.inflated(0.3);
-  const auto request = request_on(map, {1, 1, 1}, {4.5, 2, 1.5}, 1500);
+  const auto request = rrtstar_request(map, {1, 1, 1}, {4.5, 2, 1.5}, 1500);
   const auto result = make_rrtstar()->plan(request);
   EXPECT_FALSE(result.success());
   EXPECT_EQ(result.status, FrontEndStatus::timeout);
@@ -158,13 +158,13 @@ TEST(RrtStar, EnclosedGoalFailsWithinTheBudget) {
 TEST(RrtStar, BadStartOrGoalGivesTheMatchingStatus) {
   const VoxelMap map = wall_with_gap();
   auto planner = make_rrtstar();
-  EXPECT_EQ(planner->plan(request_on(map, {5, 1, 1}, {9, 3, 2}, 100)).status,
+  EXPECT_EQ(planner->plan(rrtstar_request(map, {5, 1, 1}, {9, 3, 2}, 100)).status,
             FrontEndStatus::start_in_collision);
-  EXPECT_EQ(planner->plan(request_on(map, {-1, 1, 1}, {9, 3, 2}, 100)).status,
+  EXPECT_EQ(planner->plan(rrtstar_request(map, {-1, 1, 1}, {9, 3, 2}, 100)).status,
             FrontEndStatus::start_in_collision);
-  EXPECT_EQ(planner->plan(request_on(map, {1, 1, 1}, {5, 1, 1}, 100)).status,
+  EXPECT_EQ(planner->plan(rrtstar_request(map, {1, 1, 1}, {5, 1, 1}, 100)).status,
             FrontEndStatus::goal_in_collision);
-  EXPECT_EQ(planner->plan(request_on(map, {1, 1, 1}, {9, 3, 7}, 100)).status,
+  EXPECT_EQ(planner->plan(rrtstar_request(map, {1, 1, 1}, {9, 3, 7}, 100)).status,
             FrontEndStatus::goal_in_collision);
 }
 
@@ -179,7 +179,7 @@ TEST(RrtStar, SolvesAGeneratedMazeAndObstacleMap) {
   // fixed maps the budget solves, so the test checks the plan, not luck.
   for (const auto& [kind, seed] : {std::pair<std::string, int>{"maze", 21}, {"obstacle", 24}}) {
     const GeneratedCase c = generated_case(kind, seed);
-    const auto request = request_on(c.map, c.problem.start, c.problem.goal, 3000);
+    const auto request = rrtstar_request(c.map, c.problem.start, c.problem.goal, 3000);
     SCOPED_TRACE(kind);
     expect_valid_path(request, make_rrtstar()->plan(request));
   }
@@ -191,7 +191,7 @@ TEST(RrtStar, InformedSamplingSolvesMoreMazesWithinASmallBudget) {
   int informed = 0, uniform = 0;
   for (uint64_t seed = 40; seed < 50; ++seed) {
     const GeneratedCase c = generated_case("maze", seed, {{"p", 0.1}});
-    const auto request = request_on(c.map, c.problem.start, c.problem.goal, 600);
+    const auto request = rrtstar_request(c.map, c.problem.start, c.problem.goal, 600);
     const auto a = make_rrtstar({{"informed_share", 0.7}})->plan(request);
     if (a.success()) {
       ++informed;

@@ -32,8 +32,8 @@ std::unique_ptr<FrontEnd> make_sst(const nlohmann::json& params = nullptr) {
   return std::make_unique<SstFrontEnd>(*values);
 }
 
-FrontEndRequest request_on(const VoxelMap& map, Eigen::Vector3d start, Eigen::Vector3d goal,
-                           int64_t iterations, uint64_t seed = 5) {
+FrontEndRequest sst_request(const VoxelMap& map, Eigen::Vector3d start, Eigen::Vector3d goal,
+                            int64_t iterations, uint64_t seed = 5) {
   FrontEndRequest r;
   r.map = &map;
   r.problem = {start, goal};
@@ -71,7 +71,7 @@ void expect_feasible_plan(const FrontEndRequest& request, const FrontEndResult& 
 
 TEST(Sst, PlansThroughAWindowWithinTheLimits) {
   const VoxelMap map = wall_with_window();
-  const auto request = request_on(map, {1, 2, 1.5}, {7, 2, 1.5}, 20000);
+  const auto request = sst_request(map, {1, 2, 1.5}, {7, 2, 1.5}, 20000);
   const auto result = make_sst()->plan(request);
   expect_feasible_plan(request, result, 0.05);
   EXPECT_EQ(result.expansions, 20000);
@@ -83,7 +83,7 @@ TEST(Sst, PlansThroughAWindowWithinTheLimits) {
 
 TEST(Sst, RespectsTighterLimitsAndAnotherStepSize) {
   const VoxelMap map = wall_with_window();
-  auto request = request_on(map, {1, 2, 1.5}, {7, 2, 1.5}, 20000);
+  auto request = sst_request(map, {1, 2, 1.5}, {7, 2, 1.5}, 20000);
   request.limits.v_max = 1.5;
   request.limits.a_max = 1.0;
   const auto result =
@@ -93,7 +93,7 @@ TEST(Sst, RespectsTighterLimitsAndAnotherStepSize) {
 
 TEST(Sst, SameSeedAndIterationsGiveTheSamePlanAlsoFromTwoThreads) {
   const VoxelMap map = wall_with_window();
-  const auto request = request_on(map, {1, 2, 1.5}, {7, 2, 1.5}, 8000, 99);
+  const auto request = sst_request(map, {1, 2, 1.5}, {7, 2, 1.5}, 8000, 99);
   const auto first = make_sst()->plan(request);
   const auto second = make_sst()->plan(request);
   ASSERT_EQ(first.status, second.status);
@@ -122,7 +122,7 @@ TEST(Sst, EnclosedGoalFailsWithinTheBudget) {
     if (m >= 0.8 && m <= 1.0) raw.set_occupied(k);
   }
   const VoxelMap map = raw.inflated(0.3);
-  const auto result = make_sst()->plan(request_on(map, {1, 1, 1}, {4.5, 2, 1.5}, 3000));
+  const auto result = make_sst()->plan(sst_request(map, {1, 1, 1}, {4.5, 2, 1.5}, 3000));
   EXPECT_EQ(result.status, FrontEndStatus::timeout);
   EXPECT_EQ(result.expansions, 3000);
   EXPECT_TRUE(result.states.empty());
@@ -131,12 +131,12 @@ TEST(Sst, EnclosedGoalFailsWithinTheBudget) {
 TEST(Sst, BadStartOrGoalGivesTheMatchingStatus) {
   const VoxelMap map = wall_with_window();
   auto planner = make_sst();
-  EXPECT_EQ(planner->plan(request_on(map, {4, 0.5, 0.5}, {7, 2, 1.5}, 100)).status,
+  EXPECT_EQ(planner->plan(sst_request(map, {4, 0.5, 0.5}, {7, 2, 1.5}, 100)).status,
             FrontEndStatus::start_in_collision);
-  EXPECT_EQ(planner->plan(request_on(map, {1, 2, 1.5}, {7, 2, 3.5}, 100)).status,
+  EXPECT_EQ(planner->plan(sst_request(map, {1, 2, 1.5}, {7, 2, 3.5}, 100)).status,
             FrontEndStatus::goal_in_collision);
   EXPECT_EQ(make_sst({{"min_steps", 30}, {"max_steps", 10}})
-                ->plan(request_on(map, {1, 2, 1.5}, {7, 2, 1.5}, 100))
+                ->plan(sst_request(map, {1, 2, 1.5}, {7, 2, 1.5}, 100))
                 .status,
             FrontEndStatus::invalid_input);
 }
@@ -146,7 +146,7 @@ TEST(Sst, SolvesAGeneratedMazeAndObstacleMap) {
   // fixed maps the budget solves, so the test checks the plan, not luck.
   for (const auto& [kind, seed] : {std::pair<std::string, int>{"maze", 21}, {"obstacle", 24}}) {
     const GeneratedCase c = generated_case(kind, seed);
-    const auto request = request_on(c.map, c.problem.start, c.problem.goal, 30000);
+    const auto request = sst_request(c.map, c.problem.start, c.problem.goal, 30000);
     SCOPED_TRACE(kind);
     expect_feasible_plan(request, make_sst()->plan(request), 0.05);
   }
@@ -162,12 +162,12 @@ TEST(Sst, SteeringAndInformedSamplingKeepThePlanFeasible) {
   const VoxelMap map = wall_with_window();
   for (const auto& params : variants) {
     SCOPED_TRACE(params.dump());
-    const auto request = request_on(map, {1, 2, 1.5}, {7, 2, 1.5}, 10000);
+    const auto request = sst_request(map, {1, 2, 1.5}, {7, 2, 1.5}, 10000);
     expect_feasible_plan(request, make_sst(params)->plan(request), 0.05);
   }
   for (const auto& [kind, seed] : {std::pair<std::string, int>{"maze", 21}, {"obstacle", 24}}) {
     const GeneratedCase c = generated_case(kind, seed);
-    const auto generated = request_on(c.map, c.problem.start, c.problem.goal, 20000);
+    const auto generated = sst_request(c.map, c.problem.start, c.problem.goal, 20000);
     SCOPED_TRACE(kind);
     expect_feasible_plan(generated, make_sst(variants[2])->plan(generated), 0.05);
   }
@@ -179,7 +179,7 @@ TEST(Sst, SteeringSolvesMoreGeneratedProblemsThanRandomAccelerations) {
   int steer = 0, random = 0;
   for (int seed = 30; seed < 40; ++seed) {
     const GeneratedCase c = generated_case("obstacle", static_cast<uint64_t>(seed));
-    const auto request = request_on(c.map, c.problem.start, c.problem.goal, 8000);
+    const auto request = sst_request(c.map, c.problem.start, c.problem.goal, 8000);
     steer += make_sst({{"control", "steer"}})->plan(request).success();
     random += make_sst({{"control", "acceleration"}})->plan(request).success();
   }

@@ -9,6 +9,7 @@
 #include <bit>
 #include <cstring>
 
+#include "binary_append.hpp"
 #include "mpbench/core/limits.hpp"
 #include "mpbench/map/environment.hpp"
 #include "mpbench/map/mpmap_io.hpp"
@@ -31,13 +32,7 @@ void expect_small_peak(F&& f, double mb = 64) {
   EXPECT_LT(peak_rss_mb() - before, mb) << "peak RSS grew by " << peak_rss_mb() - before << " MB";
 }
 
-template <typename T>
-void append(std::string& s, T v) {
-  char raw[sizeof(T)];
-  std::memcpy(raw, &v, sizeof(T));
-  if (std::endian::native == std::endian::big) std::reverse(raw, raw + sizeof(T));
-  s.append(raw, sizeof(T));
-}
+using test::append_binary;
 
 // Item 3: a CRC-valid .mpmap of 1 x 1 x 2 cells at resolution 419430.4 m.
 TEST(HostileInput, Item3_HugeResolutionMpmapIsRefusedByItsResolution) {
@@ -144,8 +139,8 @@ TEST(HostileInput, Item13_PcdClaimingMorePointsThanItHoldsAllocatesNothing) {
         std::string("# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n") +
         "COUNT 1 1 1\nWIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\nDATA " + data + "\n";
     if (std::string(data) == "binary_compressed") {
-      append(pcd, uint32_t{16});
-      append(pcd, uint32_t{1200000000});
+      append_binary(pcd, uint32_t{16});
+      append_binary(pcd, uint32_t{1200000000});
     }
     pcd += std::string(16, '\x01');
     AdmissionLimits generous;

@@ -56,17 +56,17 @@ std::string write_las(int minor, int format, const std::vector<LasPoint>& points
   return s;
 }
 
-const std::vector<LasPoint> kPoints = {{0, 0, 0, 1}, {150, -250, 1234, 2}, {-7, 8, -9, 7}};
+const std::vector<LasPoint> kLasPoints = {{0, 0, 0, 1}, {150, -250, 1234, 2}, {-7, 8, -9, 7}};
 
 TEST(Las, ScaleAndOffsetGiveMetres) {
   const Eigen::Vector3d scale(0.01, 0.001, 0.5), offset(500000.0, 4100000.0, -30.0);
-  auto cloud = read_las(write_las(2, 3, kPoints, scale, offset));
+  auto cloud = read_las(write_las(2, 3, kLasPoints, scale, offset));
   ASSERT_TRUE(cloud.ok()) << cloud.error().message;
   ASSERT_EQ(cloud->points.size(), 3u);
   for (size_t i = 0; i < 3; ++i) {
-    EXPECT_DOUBLE_EQ(cloud->points[i].x(), kPoints[i].x * 0.01 + 500000.0);
-    EXPECT_DOUBLE_EQ(cloud->points[i].y(), kPoints[i].y * 0.001 + 4100000.0);
-    EXPECT_DOUBLE_EQ(cloud->points[i].z(), kPoints[i].z * 0.5 - 30.0);
+    EXPECT_DOUBLE_EQ(cloud->points[i].x(), kLasPoints[i].x * 0.01 + 500000.0);
+    EXPECT_DOUBLE_EQ(cloud->points[i].y(), kLasPoints[i].y * 0.001 + 4100000.0);
+    EXPECT_DOUBLE_EQ(cloud->points[i].z(), kLasPoints[i].z * 0.5 - 30.0);
   }
 }
 
@@ -78,7 +78,7 @@ TEST(Las, EveryPointFormatOfEveryVersionReads) {
       for (int extra : {0, 5}) {
         SCOPED_TRACE("1." + std::to_string(minor) + " format " + std::to_string(format) +
                      " extra bytes " + std::to_string(extra));
-        auto cloud = read_las(write_las(minor, format, kPoints, scale, offset, extra),
+        auto cloud = read_las(write_las(minor, format, kLasPoints, scale, offset, extra),
                               {.drop_classes = {7}});
         ASSERT_TRUE(cloud.ok()) << cloud.error().message;
         ASSERT_EQ(cloud->points.size(), 2u);
@@ -89,13 +89,13 @@ TEST(Las, EveryPointFormatOfEveryVersionReads) {
 }
 
 TEST(Las, Las14UsesTheExtendedPointCount) {
-  auto cloud = read_las(write_las(4, 6, kPoints, Eigen::Vector3d::Constant(0.01),
+  auto cloud = read_las(write_las(4, 6, kLasPoints, Eigen::Vector3d::Constant(0.01),
                                   Eigen::Vector3d::Zero(), 0, /*legacy_count=*/false));
   ASSERT_TRUE(cloud.ok()) << cloud.error().message;
   EXPECT_EQ(cloud->header.point_count, 3u);
   EXPECT_EQ(cloud->points.size(), 3u);
   // Two counts that disagree are a lying header.
-  std::string bad = write_las(4, 6, kPoints, Eigen::Vector3d::Constant(0.01), {0, 0, 0});
+  std::string bad = write_las(4, 6, kLasPoints, Eigen::Vector3d::Constant(0.01), {0, 0, 0});
   put<uint32_t>(bad, 107, 2);
   auto refused = read_las(bad);
   ASSERT_FALSE(refused.ok());
@@ -104,20 +104,20 @@ TEST(Las, Las14UsesTheExtendedPointCount) {
 
 TEST(Las, FormatsOutsideTheirVersionAndShortRecordsAreRefused) {
   const Eigen::Vector3d s = Eigen::Vector3d::Constant(0.01), o = Eigen::Vector3d::Zero();
-  std::string v12_format6 = write_las(2, 3, kPoints, s, o);
+  std::string v12_format6 = write_las(2, 3, kLasPoints, s, o);
   v12_format6[104] = 6;
   EXPECT_NE(read_las(v12_format6).error().message.find("not defined in LAS 1.2"),
             std::string::npos);
-  std::string short_record = write_las(2, 3, kPoints, s, o);
+  std::string short_record = write_las(2, 3, kLasPoints, s, o);
   put<uint16_t>(short_record, 105, 20);
   EXPECT_NE(read_las(short_record).error().message.find("below the 34 bytes"), std::string::npos);
-  std::string version2 = write_las(2, 3, kPoints, s, o);
+  std::string version2 = write_las(2, 3, kLasPoints, s, o);
   version2[24] = 2;
   EXPECT_NE(read_las(version2).error().message.find("not LAS 1.0 - 1.4"), std::string::npos);
-  std::string zero_scale = write_las(2, 3, kPoints, s, o);
+  std::string zero_scale = write_las(2, 3, kLasPoints, s, o);
   put<double>(zero_scale, 131, 0.0);
   EXPECT_FALSE(read_las(zero_scale).ok());
-  std::string offset_in_header = write_las(2, 3, kPoints, s, o);
+  std::string offset_in_header = write_las(2, 3, kLasPoints, s, o);
   put<uint32_t>(offset_in_header, 96, 100);
   EXPECT_NE(read_las(offset_in_header).error().message.find("inside the header"),
             std::string::npos);
@@ -126,22 +126,22 @@ TEST(Las, FormatsOutsideTheirVersionAndShortRecordsAreRefused) {
 
 TEST(Las, LyingPointCountsAreRefusedBeforeAllocating) {
   const Eigen::Vector3d s = Eigen::Vector3d::Constant(0.01), o = Eigen::Vector3d::Zero();
-  std::string huge = write_las(4, 10, kPoints, s, o, 0, false);
+  std::string huge = write_las(4, 10, kLasPoints, s, o, 0, false);
   put<uint64_t>(huge, 247, uint64_t{1} << 62);  // 2^62 x 67 bytes would wrap a 64-bit product
   auto refused = read_las(huge);
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.error().message.find("claims 4611686018427387904 points"), std::string::npos);
-  std::string legacy = write_las(2, 0, kPoints, s, o);
+  std::string legacy = write_las(2, 0, kLasPoints, s, o);
   put<uint32_t>(legacy, 107, 0xFFFFFFFFu);
   EXPECT_NE(read_las(legacy).error().message.find("lying header"), std::string::npos);
   // Within the bytes but above the admission limit.
   LasReadOptions two;
   two.max_points = 2;
-  auto limited = read_las(write_las(2, 0, kPoints, s, o), two);
+  auto limited = read_las(write_las(2, 0, kLasPoints, s, o), two);
   ASSERT_FALSE(limited.ok());
   EXPECT_EQ(limited.error().code, "limit_exceeded");
   // Every truncation of a valid file is an error or a prefix of whole records, never a crash.
-  const std::string full = write_las(3, 5, kPoints, s, o);
+  const std::string full = write_las(3, 5, kLasPoints, s, o);
   for (size_t n = 0; n < full.size(); ++n) {
     auto cut = read_las(std::string_view(full).substr(0, n));
     EXPECT_FALSE(cut.ok()) << "a file cut to " << n << " bytes was accepted";
@@ -154,7 +154,7 @@ TEST(Las, LazIsRefusedWithTheFileName) {
   EXPECT_NE(by_name.error().message.find("tile_17.laz"), std::string::npos);
   EXPECT_NE(by_name.error().message.find("LAZ"), std::string::npos);
   // Compressed point data inside a .las name: the format id's compression bit, or the LASzip VLR.
-  std::string marked = write_las(2, 3, kPoints, Eigen::Vector3d::Constant(0.01), {0, 0, 0});
+  std::string marked = write_las(2, 3, kLasPoints, Eigen::Vector3d::Constant(0.01), {0, 0, 0});
   marked[104] = static_cast<char>(3 | 0x80);
   EXPECT_NE(read_las(marked).error().message.find("LASzip"), std::string::npos);
   std::string with_vlr = write_las(2, 3, {}, Eigen::Vector3d::Constant(0.01), {0, 0, 0});

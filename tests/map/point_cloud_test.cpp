@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#include "binary_append.hpp"
 
 namespace mpb {
 namespace {
@@ -30,13 +31,7 @@ void expect_three_points(const Result<Environment>& env) {
 
 const double kRes = 0.5;  // the resolution the readers' tests build their environments for
 
-template <typename T>
-void append(std::string& s, T v, bool big_endian = false) {
-  char raw[sizeof(T)];
-  std::memcpy(raw, &v, sizeof(T));
-  if (big_endian != (std::endian::native == std::endian::big)) std::reverse(raw, raw + sizeof(T));
-  s.append(raw, sizeof(T));
-}
+using test::append_binary;
 
 std::string pcd_header(const std::string& data, const std::string& fields = "x y z",
                        const std::string& size = "4 4 4", const std::string& type = "F F F",
@@ -57,10 +52,10 @@ TEST(PointCloud, PcdAscii) {
 TEST(PointCloud, PcdBinaryWithDoublesAndAnExtraField) {
   std::string pcd = pcd_header("binary", "x y z intensity", "8 8 8 4", "F F F F", "1 1 1 1");
   for (const auto& p : kPoints) {
-    append(pcd, p.x());
-    append(pcd, p.y());
-    append(pcd, p.z());
-    append(pcd, 7.0f);
+    append_binary(pcd, p.x());
+    append_binary(pcd, p.y());
+    append_binary(pcd, p.z());
+    append_binary(pcd, 7.0f);
   }
   expect_three_points(environment_from_cloud_bytes(pcd, "pcd", std::nullopt, kRes));
 }
@@ -70,7 +65,7 @@ TEST(PointCloud, PcdBinaryCompressed) {
   // LZF-compressed. A stream of literal runs (control byte = run length - 1 < 32) is valid LZF.
   std::string raw;
   for (int a = 0; a < 3; ++a)
-    for (const auto& p : kPoints) append(raw, static_cast<float>(p[a]));
+    for (const auto& p : kPoints) append_binary(raw, static_cast<float>(p[a]));
   std::string lzf;
   for (size_t at = 0; at < raw.size(); at += 32) {
     const size_t n = std::min<size_t>(32, raw.size() - at);
@@ -78,8 +73,8 @@ TEST(PointCloud, PcdBinaryCompressed) {
     lzf += raw.substr(at, n);
   }
   std::string pcd = pcd_header("binary_compressed");
-  append(pcd, static_cast<uint32_t>(lzf.size()));
-  append(pcd, static_cast<uint32_t>(raw.size()));
+  append_binary(pcd, static_cast<uint32_t>(lzf.size()));
+  append_binary(pcd, static_cast<uint32_t>(raw.size()));
   pcd += lzf;
   expect_three_points(environment_from_cloud_bytes(pcd, "pcd", std::nullopt, kRes));
 }
@@ -103,13 +98,13 @@ TEST(PointCloud, PlyBinaryDoubleAfterAnotherElement) {
       "ply\r\nformat binary_little_endian 1.0\r\nelement camera 1\r\n"
       "property list uchar float params\r\nelement vertex 3\r\nproperty double x\r\n"
       "property double y\r\nproperty double z\r\nend_header\r\n";
-  append(ply, static_cast<uint8_t>(2));
-  append(ply, 1.5f);
-  append(ply, 2.5f);
+  append_binary(ply, static_cast<uint8_t>(2));
+  append_binary(ply, 1.5f);
+  append_binary(ply, 2.5f);
   for (const auto& p : kPoints) {
-    append(ply, p.x());
-    append(ply, p.y());
-    append(ply, p.z());
+    append_binary(ply, p.x());
+    append_binary(ply, p.y());
+    append_binary(ply, p.z());
   }
   expect_three_points(environment_from_cloud_bytes(ply, "ply", std::nullopt, kRes));
 }
@@ -119,9 +114,9 @@ TEST(PointCloud, PlyBinaryBigEndianFloat) {
       "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float z\nproperty float y\n"
       "property float x\nend_header\n";
   for (const auto& p : kPoints) {
-    append(ply, static_cast<float>(p.z()), true);
-    append(ply, static_cast<float>(p.y()), true);
-    append(ply, static_cast<float>(p.x()), true);
+    append_binary(ply, static_cast<float>(p.z()), true);
+    append_binary(ply, static_cast<float>(p.y()), true);
+    append_binary(ply, static_cast<float>(p.x()), true);
   }
   expect_three_points(environment_from_cloud_bytes(ply, "ply", std::nullopt, kRes));
 }
@@ -159,12 +154,12 @@ TEST(PointCloud, BadInputsAreClearErrors) {
   EXPECT_FALSE(environment_from_cloud_bytes("\x01\x02garbage", "pcd", std::nullopt).ok());
   EXPECT_FALSE(environment_from_cloud_bytes("garbage", "ply", std::nullopt).ok());
   std::string truncated = pcd_header("binary");
-  append(truncated, 1.0f);
+  append_binary(truncated, 1.0f);
   EXPECT_FALSE(environment_from_cloud_bytes(truncated, "pcd", std::nullopt).ok());
   std::string short_ply =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
       "property float y\nproperty float z\nend_header\n";
-  append(short_ply, 1.0f);
+  append_binary(short_ply, 1.0f);
   EXPECT_NE(message(environment_from_cloud_bytes(short_ply, "ply", std::nullopt)).find("truncated"),
             std::string::npos);
   auto outside = environment_from_cloud_bytes(

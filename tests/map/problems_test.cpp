@@ -11,7 +11,7 @@
 namespace mpb {
 namespace {
 
-VoxelMap random_map(uint64_t seed, const Eigen::Vector3i& dims, double fill) {
+VoxelMap random_problem_map(uint64_t seed, const Eigen::Vector3i& dims, double fill) {
   Rng rng(seed);
   VoxelMap m(Eigen::Vector3d(0.5, -1, 0), 0.5, dims);
   for (size_t k = 0; k < m.cell_count(); ++k) m.set_occupied(k, rng.bernoulli(fill));
@@ -52,7 +52,7 @@ std::vector<int> reach_from(const VoxelMap& m, size_t start) {
 // reference on every cell.
 TEST(Problems, ConnectedAndComponentsMatchAReference) {
   for (uint64_t seed = 1; seed <= 24; ++seed) {
-    const VoxelMap m = random_map(seed, Eigen::Vector3i(7, 6, 4), seed % 2 ? 0.45 : 0.3);
+    const VoxelMap m = random_problem_map(seed, Eigen::Vector3i(7, 6, 4), seed % 2 ? 0.45 : 0.3);
     const auto label = free_components(m);
     for (size_t start = 0; start < m.cell_count(); ++start) {
       if (m.occupied(start)) {

@@ -8,7 +8,7 @@
 namespace mpb {
 namespace {
 
-VoxelMap random_map(uint64_t seed, Eigen::Vector3i dims, double fill) {
+VoxelMap random_voxel_map(uint64_t seed, Eigen::Vector3i dims, double fill) {
   Rng rng(seed);
   VoxelMap map(Eigen::Vector3d(-1, 2, 0.5), 0.1, dims);
   for (size_t k = 0; k < map.cell_count(); ++k) map.set_occupied(k, rng.bernoulli(fill));
@@ -41,7 +41,7 @@ TEST(VoxelMap, SegmentQueryFindsAThinWall) {
 
 TEST(DistanceTransform, MatchesBruteForceOnRandomGrids) {
   for (uint64_t seed = 1; seed <= 20; ++seed) {
-    VoxelMap map = random_map(seed, Eigen::Vector3i(7, 5, 6), 0.05);
+    VoxelMap map = random_voxel_map(seed, Eigen::Vector3i(7, 5, 6), 0.05);
     auto d2 = squared_distance_transform(map.occupancy(), map.dims());
     for (size_t k = 0; k < map.cell_count(); ++k) {
       Eigen::Vector3i a = map.unlinear(k);
@@ -55,7 +55,7 @@ TEST(DistanceTransform, MatchesBruteForceOnRandomGrids) {
 
 TEST(VoxelMap, InflationEqualsBruteForceBallTest) {
   for (uint64_t seed = 1; seed <= 10; ++seed) {
-    VoxelMap map = random_map(seed, Eigen::Vector3i(12, 9, 7), 0.02);
+    VoxelMap map = random_voxel_map(seed, Eigen::Vector3i(12, 9, 7), 0.02);
     const double radius = 0.1 + 0.05 * static_cast<double>(seed % 4);
     VoxelMap inflated = map.inflated(radius);
     for (size_t k = 0; k < map.cell_count(); ++k) {
@@ -75,7 +75,7 @@ TEST(VoxelMap, InflationEqualsBruteForceAtLatticeAndLargeRadii) {
   const double res = 0.1;
   for (double r_cells : {1.0, std::sqrt(2.0), std::sqrt(5.0), 3.0, 12.5, 14.0}) {
     VoxelMap map =
-        random_map(static_cast<uint64_t>(r_cells * 100), Eigen::Vector3i(31, 17, 9), 0.002);
+        random_voxel_map(static_cast<uint64_t>(r_cells * 100), Eigen::Vector3i(31, 17, 9), 0.002);
     map.set_occupied(Eigen::Vector3i(15, 8, 4));
     const double radius = r_cells * res;
     const VoxelMap inflated = map.inflated(radius);

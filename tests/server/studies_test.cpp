@@ -55,7 +55,7 @@ json pair_study(int n_trials) {
   return s;
 }
 
-int64_t submit(httplib::Client& c, const json& study) {
+int64_t submit_study(httplib::Client& c, const json& study) {
   auto r = c.Post("/api/studies", study.dump(), "application/json");
   if (!r || r->status != 202)
     throw std::runtime_error("study refused: " + (r ? r->body : httplib::to_string(r.error())));
@@ -160,8 +160,8 @@ TEST(Studies, SeededStudyIsReproducibleAndImprovesABadStart) {
   ServerProcess server(dir.file("s.db"), {}, 2);
   auto c = server.client();
   const int n = 8;
-  const int64_t a_id = submit(c, rrtstar_study(n));
-  const int64_t b_id = submit(c, rrtstar_study(n));
+  const int64_t a_id = submit_study(c, rrtstar_study(n));
+  const int64_t b_id = submit_study(c, rrtstar_study(n));
   const json a = wait_study(c, a_id);
   const json b = wait_study(c, b_id);
   ASSERT_EQ(a["status"], "done") << a.dump();
@@ -223,8 +223,8 @@ TEST(Studies, ATwoPlannerStudyIsReproducibleAndSetsEachPlannersParameters) {
   ServerProcess server(dir.file("s.db"), {}, 2);
   auto c = server.client();
   const int n = 6;
-  const int64_t a_id = submit(c, pair_study(n));
-  const int64_t b_id = submit(c, pair_study(n));
+  const int64_t a_id = submit_study(c, pair_study(n));
+  const int64_t b_id = submit_study(c, pair_study(n));
   const json a = wait_study(c, a_id);
   const json b = wait_study(c, b_id);
   ASSERT_EQ(a["status"], "done") << a.dump();
@@ -266,7 +266,7 @@ TEST(Studies, CancelStopsTheStudyAndItsRunningExperiment) {
   TempDir dir;
   ServerProcess server(dir.file("s.db"), {}, 1);
   auto c = server.client();
-  const int64_t id = submit(c, rrtstar_study(50));
+  const int64_t id = submit_study(c, rrtstar_study(50));
   // Wait for its first experiment to exist.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(600);
   json s;
@@ -301,7 +301,7 @@ TEST(Studies, AStudyResumesAfterARestart) {
     auto c = server.client();
     json study = rrtstar_study(n);
     study.erase("held_out");
-    id = submit(c, study);
+    id = submit_study(c, study);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(600);
     while (std::chrono::steady_clock::now() < deadline) {
       before = body_json(c.Get(("/api/studies/" + std::to_string(id)).c_str()));

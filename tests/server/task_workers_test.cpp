@@ -26,7 +26,7 @@ json endless_spec(const std::string& name) {
   return spec;
 }
 
-int64_t submit(httplib::Client& c, const json& spec) {
+int64_t submit_experiment(httplib::Client& c, const json& spec) {
   auto r = c.Post("/api/experiments", spec.dump(), "application/json");
   if (!r || r->status != 202) throw std::runtime_error("submit failed: " + (r ? r->body : ""));
   return json::parse(r->body)["id"];
@@ -69,7 +69,7 @@ TEST(TaskWorkers, CancelStopsTheRunningTaskAndTheNextExperimentRuns) {
   TempDir dir;
   ServerProcess server(dir.file("c.db"), {"--task-stage-cpu-s", "0"}, 1);
   auto c = server.client();
-  const int64_t endless = submit(c, endless_spec("endless"));
+  const int64_t endless = submit_experiment(c, endless_spec("endless"));
   // Planning, not only busy: a cancel that lands after the lease but before the task is handed
   // to the process only withholds the task, and the idle process rightly lives on (a CI failure
   // under load: "the worker kept its cancelled task").
@@ -80,7 +80,7 @@ TEST(TaskWorkers, CancelStopsTheRunningTaskAndTheNextExperimentRuns) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200) << r->body;
   EXPECT_TRUE(process_gone(worker)) << "the worker kept its cancelled task";
-  const int64_t next = submit(c, testing_support::small_spec("next", 1, 1));
+  const int64_t next = submit_experiment(c, testing_support::small_spec("next", 1, 1));
   EXPECT_EQ(testing_support::wait_final(c, next)["status"], "done");
   EXPECT_EQ(testing_support::body_json(
                 c.Get(("/api/experiments/" + std::to_string(endless)).c_str()))["status"],
@@ -95,7 +95,7 @@ TEST(TaskWorkers, ATaskPastItsCpuLimitFailsAloneAndTheOthersFinish) {
   json spec = testing_support::small_spec("cpu", 1, 1);
   spec["frontends"] = {"jps", "rrtstar"};  // jps: done in milliseconds; rrtstar: endless
   spec["budget_iters"] = 1000000000;
-  const int64_t id = submit(c, spec);
+  const int64_t id = submit_experiment(c, spec);
   const json e = testing_support::wait_final(c, id, 300);
   ASSERT_EQ(e["status"], "failed") << e.dump();
   const std::string error = e["error"];
@@ -123,7 +123,7 @@ TEST(TaskWorkers, ATaskThatKillsItsWorkerIsFailedAfterItsAttempts) {
   TempDir dir;
   ServerProcess server(dir.file("a.db"), {"--task-attempts", "2", "--task-stage-cpu-s", "0"}, 1);
   auto c = server.client();
-  const int64_t id = submit(c, endless_spec("crashy"));
+  const int64_t id = submit_experiment(c, endless_spec("crashy"));
   pid_t last = 0;
   for (int attempt = 1; attempt <= 2; ++attempt) {
     const pid_t worker = wait_worker(server, c, true, last);
@@ -140,7 +140,7 @@ TEST(TaskWorkers, ATaskThatKillsItsWorkerIsFailedAfterItsAttempts) {
   EXPECT_NE(error.find("attempt 2 of 2"), std::string::npos) << error;
   EXPECT_LT(server.rss_mb(), 300);
   // The server goes on: the next experiment runs.
-  const int64_t next = submit(c, testing_support::small_spec("after", 1, 1));
+  const int64_t next = submit_experiment(c, testing_support::small_spec("after", 1, 1));
   EXPECT_EQ(testing_support::wait_final(c, next)["status"], "done");
 }
 
@@ -168,7 +168,7 @@ TEST(TaskWorkers, AMapThatCrashesItsWorkersFailsItsTrialsNotTheServer) {
   }
   EXPECT_TRUE(server.alive());
   EXPECT_LT(server.rss_mb(), 300);
-  const int64_t next = submit(c, testing_support::small_spec("after", 1, 1));
+  const int64_t next = submit_experiment(c, testing_support::small_spec("after", 1, 1));
   EXPECT_EQ(testing_support::wait_final(c, next)["status"], "done");
 }
 
@@ -177,7 +177,7 @@ TEST(TaskWorkers, SigtermStopsAServerWithATaskAndARequestInFlight) {
   const std::string db = dir.file("t.db");
   ServerProcess server(db, {"--task-stage-cpu-s", "0", "--body-timeout-s", "3600"}, 1);
   auto c = server.client();
-  submit(c, endless_spec("endless"));
+  submit_experiment(c, endless_spec("endless"));
   const pid_t worker = wait_busy_worker(server, c);
   ASSERT_GT(worker, 0);
   // A request whose body never comes: its thread waits in a read.

@@ -37,12 +37,6 @@ Vec13 derivative(const QuadrotorParams& P, const Vec13& X, const Eigen::Vector4d
   return k;
 }
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
-  Eigen::Matrix3d s;
-  s << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
-  return s;
-}
-
 // Sensitivity of one RK4 stage's derivative: dk = Fx S + Fu dF, where the stage's thrust is
 // F = f_k + ramp u_k (ramp = the stage's time into the interval), so dF/d(df) = I and
 // dF/du = ramp I. Rotation is Eigen's

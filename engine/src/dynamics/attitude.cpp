@@ -3,15 +3,12 @@
 #include <cmath>
 
 namespace mpb {
-namespace {
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
   Eigen::Matrix3d s;
   s << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
   return s;
 }
-
-}  // namespace
 
 Eigen::Vector4d quat_to_vector(const Eigen::Quaterniond& q) {
   return {q.w(), q.x(), q.y(), q.z()};

@@ -16,7 +16,7 @@
 namespace mpb {
 namespace {
 
-struct Node {
+struct LatticeNode {
   int vertex;
   Eigen::Vector3i tile;
   double g;
@@ -178,7 +178,7 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
   auto offset = [&](const Eigen::Vector3i& tile) -> Eigen::Vector3d {
     return start + period * tile.cast<double>();
   };
-  auto position = [&](const Node& n) -> Eigen::Vector3d {
+  auto position = [&](const LatticeNode& n) -> Eigen::Vector3d {
     return offset(n.tile) + lattice->vertices[n.vertex].p;
   };
   // The straight-line bound is admissible: no primitive covers distance faster than v_max, and
@@ -191,7 +191,7 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
     return rho * std::max(0.0, d) / request.limits.v_max;
   };
 
-  std::vector<Node> nodes{{0, Eigen::Vector3i::Zero(), 0.0, -1, -1, false, false}};
+  std::vector<LatticeNode> nodes{{0, Eigen::Vector3i::Zero(), 0.0, -1, -1, false, false}};
   std::unordered_map<uint64_t, int> index{{node_key(0, Eigen::Vector3i::Zero()), 0}};
   std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<>> open;
   uint64_t order = 0;
@@ -215,7 +215,7 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
       break;
     }
     nodes[top.node].closed = true;
-    const Node current = nodes[top.node];
+    const LatticeNode current = nodes[top.node];
     const Eigen::Vector3d here = position(current);
     if ((here - goal).norm() <= request.goal_threshold) {
       found = top.node;
@@ -271,8 +271,8 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
     std::reverse(chain.begin(), chain.end());
     double t0 = 0;
     for (size_t c = 1; c < chain.size(); ++c) {
-      const Node& from = nodes[chain[c - 1]];
-      const Node& to = nodes[chain[c]];
+      const LatticeNode& from = nodes[chain[c - 1]];
+      const LatticeNode& to = nodes[chain[c]];
       const auto& edges = to.start_list ? lattice->start_edges : lattice->edges[from.vertex];
       const LatticePrimitive& m = edges[to.edge].primitive;
       const Eigen::Vector3d o = offset(from.tile);

@@ -14,7 +14,7 @@
 namespace mpb::cloud {
 namespace {
 
-Error fail(const std::string& message) {
+Error ply_fail(const std::string& message) {
   return format_error("ply", message);
 }
 
@@ -71,35 +71,36 @@ double binary_value(const char* p, size_t size, char kind, bool swap) {
   return size == 1 ? as(uint8_t{}) : size == 2 ? as(uint16_t{}) : as(uint32_t{});
 }
 
-struct Header {
+struct PlyHeader {
   Format format = Format::ascii;
   std::vector<Element> elements;
   size_t body = 0;
 };
 
-Result<Header> parse_header(std::string_view bytes) {
-  if (bytes.substr(0, 3) != "ply") return fail("not a PLY file (no 'ply' magic)");
-  Header h;
+Result<PlyHeader> parse_header(std::string_view bytes) {
+  if (bytes.substr(0, 3) != "ply") return ply_fail("not a PLY file (no 'ply' magic)");
+  PlyHeader h;
   std::optional<Format> format;
   size_t pos = 0;
   bool first = true;
   for (;;) {
-    if (pos >= bytes.size()) return fail("not a PLY file (no 'end_header' line)");
+    if (pos >= bytes.size()) return ply_fail("not a PLY file (no 'end_header' line)");
     size_t eol = bytes.find('\n', pos);
-    if (eol == std::string_view::npos) return fail("header is not terminated by a newline");
+    if (eol == std::string_view::npos) return ply_fail("header is not terminated by a newline");
     std::string_view line = bytes.substr(pos, eol - pos);
     pos = eol + 1;
     Tokens words(line);
     const std::string_view word = words.next();
     if (first) {
-      if (word != "ply" || !words.next().empty()) return fail("not a PLY file (bad first line)");
+      if (word != "ply" || !words.next().empty())
+        return ply_fail("not a PLY file (bad first line)");
       first = false;
       continue;
     }
     if (word == "end_header") break;
     if (word.empty() || word == "comment" || word == "obj_info") continue;
     auto bad_line = [&] {
-      return fail("bad header line '" + std::string(line.substr(0, 60)) + "'");
+      return ply_fail("bad header line '" + std::string(line.substr(0, 60)) + "'");
     };
     if (word == "format") {
       const std::string_view f = words.next();
@@ -110,7 +111,7 @@ Result<Header> parse_header(std::string_view bytes) {
       else if (f == "binary_big_endian")
         format = Format::big;
       else
-        return fail("unknown format '" + std::string(f.substr(0, 40)) + "'");
+        return ply_fail("unknown format '" + std::string(f.substr(0, 40)) + "'");
     } else if (word == "element") {
       Element e;
       e.name = std::string(words.next());
@@ -119,9 +120,10 @@ Result<Header> parse_header(std::string_view bytes) {
       e.count = *count;
       h.elements.push_back(std::move(e));
     } else if (word == "property") {
-      if (h.elements.empty()) return fail("property before any element");
+      if (h.elements.empty()) return ply_fail("property before any element");
       if (h.elements.back().properties.size() >= kMaxProperties)
-        return fail("more than " + std::to_string(kMaxProperties) + " properties in an element");
+        return ply_fail("more than " + std::to_string(kMaxProperties) +
+                        " properties in an element");
       Property p;
       std::string_view type = words.next();
       if (type == "list") {
@@ -134,10 +136,10 @@ Result<Header> parse_header(std::string_view bytes) {
         return bad_line();
       h.elements.back().properties.push_back(std::move(p));
     } else {
-      return fail("unexpected header line '" + std::string(line.substr(0, 60)) + "'");
+      return ply_fail("unexpected header line '" + std::string(line.substr(0, 60)) + "'");
     }
   }
-  if (!format) return fail("no format line");
+  if (!format) return ply_fail("no format line");
   h.format = *format;
   h.body = pos;
   return h;
@@ -214,7 +216,7 @@ Result<Points> read_ply(std::string_view bytes, const AdmissionLimits& limits) {
         ++found;
       }
     }
-    if (is_vertex && found != 3) return fail("vertex element lacks x, y and z properties");
+    if (is_vertex && found != 3) return ply_fail("vertex element lacks x, y and z properties");
     if (is_vertex)
       if (auto s = admit_count("ply: vertex count", "max_cloud_points", e.count,
                                limits.max_cloud_points);
@@ -222,8 +224,8 @@ Result<Points> read_ply(std::string_view bytes, const AdmissionLimits& limits) {
         return s.error();
     if (e.properties.empty()) continue;  // an element without properties has no data
     if (!body.can_hold(e))
-      return fail("element '" + e.name + "' claims " + std::to_string(e.count) +
-                  " entries, more than the data that follows can hold (truncated?)");
+      return ply_fail("element '" + e.name + "' claims " + std::to_string(e.count) +
+                      " entries, more than the data that follows can hold (truncated?)");
     Points points;
     if (is_vertex) points.reserve(e.count);
     std::string why;
@@ -235,15 +237,15 @@ Result<Points> read_ply(std::string_view bytes, const AdmissionLimits& limits) {
         if (prop.list_size) {
           double n = 0;
           if (!body.value(prop.list_size, prop.list_kind, n, why))
-            return fail(why + " list in element '" + e.name + "'");
+            return ply_fail(why + " list in element '" + e.name + "'");
           if (!(n >= 0 && n <= double(kMaxListItems)) || n != static_cast<double>(uint64_t(n)))
-            return fail("bad list length in element '" + e.name + "'");
+            return ply_fail("bad list length in element '" + e.name + "'");
           items = static_cast<uint64_t>(n);
         }
         for (uint64_t item = 0; item < items; ++item) {
           double v = 0;
           if (!body.value(prop.size, prop.kind, v, why))
-            return fail(why + " data in element '" + e.name + "'");
+            return ply_fail(why + " data in element '" + e.name + "'");
           if (axis_of[k] >= 0) p[axis_of[k]] = v;
         }
       }
@@ -251,7 +253,7 @@ Result<Points> read_ply(std::string_view bytes, const AdmissionLimits& limits) {
     }
     if (is_vertex) return points;  // nothing after the vertices is needed
   }
-  return fail("no vertex element");
+  return ply_fail("no vertex element");
 }
 
 }  // namespace mpb::cloud

@@ -1,27 +1,19 @@
 #include "mpbench/map/point_cloud.hpp"
 
-#include <cctype>
 #include <cmath>
 #include <sstream>
 
 #include "cloud_readers.hpp"
+#include "mpbench/core/ascii.hpp"
 #include "mpbench/map/las.hpp"
 #include "mpbench/map/mpmap_io.hpp"
 
 namespace mpb {
-namespace {
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-}  // namespace
 
 Result<std::vector<Eigen::Vector3d>> read_cloud_bytes(std::string_view bytes,
                                                       const std::string& format,
                                                       const AdmissionLimits& limits) {
-  const std::string f = lower(format);
+  const std::string f = ascii_lower(format);
   if (f == "pcd") return cloud::read_pcd(bytes, limits);
   if (f == "ply") return cloud::read_ply(bytes, limits);
   if (f == "xyz") return cloud::read_xyz(bytes, limits);
@@ -37,7 +29,7 @@ Result<std::vector<Eigen::Vector3d>> read_cloud_bytes(std::string_view bytes,
 
 Result<std::string> cloud_format_from_path(const std::string& path) {
   const size_t dot = path.find_last_of('.');
-  const std::string ext = dot == std::string::npos ? "" : lower(path.substr(dot + 1));
+  const std::string ext = dot == std::string::npos ? "" : ascii_lower(path.substr(dot + 1));
   if (ext == "pcd" || ext == "ply" || ext == "xyz" || ext == "las") return ext;
   if (ext == "laz")
     return invalid_argument("'" + path +
@@ -111,7 +103,7 @@ Result<Environment> environment_from_cloud_bytes(std::string_view bytes, const s
   auto points = read_cloud_bytes(bytes, format, limits);
   if (!points) return points.error();
   return environment_from_points(std::move(*points), crop, resolution,
-                                 {{"source", "upload." + lower(format)}});
+                                 {{"source", "upload." + ascii_lower(format)}});
 }
 
 }  // namespace mpb

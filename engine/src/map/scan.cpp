@@ -1,10 +1,10 @@
 #include "mpbench/map/scan.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <sstream>
 
+#include "mpbench/core/ascii.hpp"
 #include "mpbench/core/hash.hpp"
 #include "mpbench/map/las.hpp"
 #include "mpbench/map/mpmap_io.hpp"
@@ -13,11 +13,6 @@
 
 namespace mpb {
 namespace {
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 std::string base_name(const std::string& path) {
   const size_t slash = path.find_last_of('/');
@@ -69,7 +64,7 @@ bool is_scan_format(const std::string& format) {
 
 Result<std::string> scan_format_from_path(const std::string& path) {
   const size_t dot = path.find_last_of('.');
-  const std::string ext = dot == std::string::npos ? "" : lower(path.substr(dot + 1));
+  const std::string ext = dot == std::string::npos ? "" : ascii_lower(path.substr(dot + 1));
   if (ext == "bt" || ext == "ot") return ext;
   auto cloud = cloud_format_from_path(path);
   if (!cloud) {
@@ -82,7 +77,7 @@ Result<std::string> scan_format_from_path(const std::string& path) {
 
 Result<Scan> read_scan(std::string_view bytes, const std::string& format_in,
                        const std::string& name, const ScanOptions& options) {
-  const std::string format = lower(format_in);
+  const std::string format = ascii_lower(format_in);
   if (!is_scan_format(format))
     return invalid_argument("unknown scan format '" + format_in +
                             "' (known: pcd, ply, xyz, las, bt, ot)");
@@ -96,9 +91,8 @@ Result<Scan> read_scan(std::string_view bytes, const std::string& format_in,
 
   std::vector<Eigen::Vector3d> points;
   if (format == "las") {
-    auto las =
-        read_las(bytes, {.drop_classes = options.drop_classes,
-                         .max_points = options.limits.max_cloud_points});
+    auto las = read_las(bytes, {.drop_classes = options.drop_classes,
+                                .max_points = options.limits.max_cloud_points});
     if (!las) return las.error();
     scan.info = {{"las_version", std::to_string(las->header.version_major) + "." +
                                      std::to_string(las->header.version_minor)},

@@ -39,6 +39,9 @@ struct App {
 using Handler = void (*)(App&, const httplib::Request&, httplib::Response&);
 
 // Helpers shared by handlers.
+// A response body's JSON text; invalid UTF-8 (it may come from an uploaded file name) is
+// replaced, not thrown.
+std::string json_text(const nlohmann::json& body);
 void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200);
 nlohmann::json parse_body(const httplib::Request& req);  // 400 on malformed JSON
 int64_t path_id(const httplib::Request& req, size_t index = 1);

@@ -26,7 +26,7 @@ std::vector<std::string_view> comma_list(std::string_view s) {
   }
 }
 
-[[noreturn]] void refuse(const std::string& message) {
+[[noreturn]] void refuse_ecs_query(const std::string& message) {
   throw ApiError(ErrorCode::bad_request, message);
 }
 
@@ -37,14 +37,14 @@ db::EcsGrid grid_of(const httplib::Request& req) {
     for (const std::string_view name : comma_list(text)) {
       const auto c = db::parse_ecs_component(name);
       if (!c)
-        refuse("axes: unknown ECS component '" + std::string(name) +
-               "' (density, clutter, structure)");
+        refuse_ecs_query("axes: unknown ECS component '" + std::string(name) +
+                         "' (density, clutter, structure)");
       if (std::find(axes.begin(), axes.end(), *c) != axes.end())
-        refuse("axes: '" + std::string(name) + "' twice");
+        refuse_ecs_query("axes: '" + std::string(name) + "' twice");
       axes.push_back(*c);
     }
     if (axes.size() != 2 && axes.size() != 3)
-      refuse("axes: two or three of density, clutter, structure, comma-separated");
+      refuse_ecs_query("axes: two or three of density, clutter, structure, comma-separated");
   }
   db::EcsGrid grid = db::default_ecs_grid(axes.empty() ? 2 : axes.size());
   if (!axes.empty()) grid.axes = axes;
@@ -52,14 +52,14 @@ db::EcsGrid grid_of(const httplib::Request& req) {
     const std::string text = req.get_param_value("bins");
     const auto parts = comma_list(text);
     if (parts.size() != grid.axes.size())
-      refuse("bins: one count per axis (" + std::to_string(grid.axes.size()) + "), got '" + text +
-             "'");
+      refuse_ecs_query("bins: one count per axis (" + std::to_string(grid.axes.size()) +
+                       "), got '" + text + "'");
     for (size_t a = 0; a < parts.size(); ++a) {
       int n = 0;
       const auto [end, ec] = std::from_chars(parts[a].data(), parts[a].data() + parts[a].size(), n);
       if (ec != std::errc() || end != parts[a].data() + parts[a].size() || n < 1 || n > kMaxBins)
-        refuse("bins: each 1-" + std::to_string(kMaxBins) + ", got '" + std::string(parts[a]) +
-               "'");
+        refuse_ecs_query("bins: each 1-" + std::to_string(kMaxBins) + ", got '" +
+                         std::string(parts[a]) + "'");
       grid.bins[a] = n;
     }
   }
@@ -71,10 +71,6 @@ std::string grid_key(const db::EcsGrid& g) {
   for (size_t a = 0; a < g.axes.size(); ++a)
     key += std::string(db::ecs_component_name(g.axes[a])) + "=" + std::to_string(g.bins[a]) + ",";
   return key;
-}
-
-std::string dump(const nlohmann::json& j) {
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 nlohmann::json points_json(const db::EcsPointPage& page) {
@@ -96,19 +92,19 @@ void get_ecs(App& app, const httplib::Request& req, httplib::Response& res) {
               : experiment_version(app, id);
   const std::string view = req.has_param("view") ? req.get_param_value("view") : "auto";
   if (view != "auto" && view != "points" && view != "bins")
-    refuse("view: auto, points or bins, got '" + view + "'");
+    refuse_ecs_query("view: auto, points or bins, got '" + view + "'");
   std::string key = "ecs:" + std::to_string(id) + ":" + view + ":";
   std::function<nlohmann::json(db::Connection&)> compute;
   if (view == "points") {
     if (req.has_param("axes") || req.has_param("bins") || req.has_param("bin_above"))
-      refuse("axes, bins and bin_above shape binned answers: not with view=points");
+      refuse_ecs_query("axes, bins and bin_above shape binned answers: not with view=points");
     const int64_t after = query_int(req, "after", 0, 0, INT64_MAX);
     const int64_t limit = query_int(req, "limit", kMaxPointsPage, 1, kMaxPointsPage);
     key += std::to_string(after) + ":" + std::to_string(limit);
     compute = [=](db::Connection& c) { return points_json(db::ecs_points(c, id, after, limit)); };
   } else {
     if (req.has_param("after") || req.has_param("limit"))
-      refuse("after and limit page the points: use view=points");
+      refuse_ecs_query("after and limit page the points: use view=points");
     const db::EcsGrid grid = grid_of(req);
     const int64_t bin_above =
         view == "bins" ? -1 : query_int(req, "bin_above", kDefaultBinAbove, 0, kMaxPointsPage);
@@ -121,7 +117,7 @@ void get_ecs(App& app, const httplib::Request& req, httplib::Response& res) {
   }
   key += ":maps=" + maps;
   const auto body_of = [&] {
-    return dump(app.db.read([&](db::Connection& c) { return compute(c); }));
+    return json_text(app.db.read([&](db::Connection& c) { return compute(c); }));
   };
   // The dashboard's own answers of an experiment (the default grids of both views) are kept in
   // the database too (experiment_cache.hpp), so a fresh server does not read its trials again;

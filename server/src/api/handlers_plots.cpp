@@ -15,10 +15,6 @@ namespace mpb::server {
 
 namespace {
 
-std::string dump(const nlohmann::json& j) {
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
 // The experiment page's filters: map kind, front-end, back-end.
 db::TrialFilter plot_filter(const httplib::Request& req) {
   db::TrialFilter f;
@@ -28,7 +24,7 @@ db::TrialFilter plot_filter(const httplib::Request& req) {
   return f;
 }
 
-std::string filter_key(const db::TrialFilter& f) {
+std::string plot_filter_key(const db::TrialFilter& f) {
   return f.map_kind + "\n" + f.frontend + "\n" + f.backend;
 }
 
@@ -64,7 +60,7 @@ void send_aggregate(App& app, int64_t id, const std::string& key, httplib::Respo
   const std::string body = experiment_answer(app, id, key, version, [&] {
     nlohmann::json out = app.db.read([&](db::Connection& c) { return compute(c); });
     out["experiment_id"] = id;
-    return dump(out);
+    return json_text(out);
   });
   res.set_content(body, "application/json");
 }
@@ -76,7 +72,7 @@ void get_distributions(App& app, const httplib::Request& req, httplib::Response&
   const db::PlotMetric& metric = metric_param(req, "metric");
   const db::TrialFilter f = plot_filter(req);
   const std::string key =
-      "distributions:" + std::to_string(id) + ":" + filter_key(f) + ":" + metric.name;
+      "distributions:" + std::to_string(id) + ":" + plot_filter_key(f) + ":" + metric.name;
   send_aggregate(app, id, key, res,
                  [&](db::Connection& c) { return db::metric_distribution(c, id, f, metric); });
 }
@@ -85,8 +81,8 @@ void get_success_by_ecs(App& app, const httplib::Request& req, httplib::Response
   const int64_t id = path_id(req);
   const int bins = static_cast<int>(query_int(req, "bins", db::kDefaultEcsBins, 1, 50));
   const db::TrialFilter f = plot_filter(req);
-  const std::string key =
-      "success-by-ecs:" + std::to_string(id) + ":" + filter_key(f) + ":" + std::to_string(bins);
+  const std::string key = "success-by-ecs:" + std::to_string(id) + ":" + plot_filter_key(f) + ":" +
+                          std::to_string(bins);
   send_aggregate(app, id, key, res,
                  [&](db::Connection& c) { return db::success_by_ecs(c, id, f, bins); });
 }

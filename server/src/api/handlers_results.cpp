@@ -52,14 +52,14 @@ db::TrialFilter filter_of(const httplib::Request& req) {
   return f;
 }
 
-std::string filter_key(const db::TrialFilter& f) {
+std::string trials_filter_key(const db::TrialFilter& f) {
   return f.map_kind + "|" + f.frontend + "|" + f.backend + "|" +
          (f.success ? (*f.success ? "1" : "0") : "") + "|" +
          (f.map_id ? std::to_string(*f.map_id) : std::string());
 }
 
 std::string summary_key(int64_t id, const db::TrialFilter& f) {
-  return "summary:" + std::to_string(id) + ":" + filter_key(f);
+  return "summary:" + std::to_string(id) + ":" + trials_filter_key(f);
 }
 
 // The count of `f` from a summary already computed (in memory or stored) that covers it: the
@@ -113,7 +113,7 @@ void list_trials(App& app, const httplib::Request& req, httplib::Response& res) 
   // The total of the filter is a count over the experiment's trials: kept until one is added,
   // and summed from a summary's groups when one that covers the filter is at hand.
   const std::string total =
-      app.cache.get("count:" + std::to_string(id) + ":" + filter_key(f), version, [&] {
+      app.cache.get("count:" + std::to_string(id) + ":" + trials_filter_key(f), version, [&] {
         db::TrialFilter all = f;
         all.after = 0;
         if (auto n = count_from_stored_summary(app, id, all, version)) return std::to_string(*n);
@@ -140,7 +140,7 @@ void get_summary(App& app, const httplib::Request& req, httplib::Response& res) 
   std::string body = experiment_answer(app, id, summary_key(id, f), version, [&] {
     auto summary = app.db.read([&](db::Connection& c) { return db::experiment_summary(c, id, f); });
     summary["experiment_id"] = id;
-    return summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    return json_text(summary);
   });
   send_versioned(req, res, version, std::move(body));
 }
@@ -151,13 +151,13 @@ void get_paper_comparison(App& app, const httplib::Request& req, httplib::Respon
   const std::string version = experiment_version(app, id);
   auto f = filter_of(req);
   f.after = 0;
-  std::string body =
-      experiment_answer(app, id, "paper:" + std::to_string(id) + ":" + filter_key(f), version, [&] {
+  std::string body = experiment_answer(
+      app, id, "paper:" + std::to_string(id) + ":" + trials_filter_key(f), version, [&] {
         const auto summary =
             app.db.read([&](db::Connection& c) { return db::experiment_summary(c, id, f); });
         auto comparison = to_json(compare_with_paper(summary));
         comparison["experiment_id"] = id;
-        return comparison.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+        return json_text(comparison);
       });
   send_versioned(req, res, version, std::move(body));
 }

@@ -6,11 +6,13 @@
 
 namespace mpb::server {
 
+std::string json_text(const nlohmann::json& body) {
+  return body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 void send_json(httplib::Response& res, const nlohmann::json& body, int status) {
   res.status = status;
-  // Replace, not throw, on invalid UTF-8 that may come from an uploaded file name.
-  res.set_content(body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
-                  "application/json");
+  res.set_content(json_text(body), "application/json");
 }
 
 nlohmann::json parse_body(const httplib::Request& req) {

@@ -16,7 +16,7 @@ namespace {
 
 using nlohmann::json;
 
-[[noreturn]] void refuse(const std::string& message) {
+[[noreturn]] void refuse_study(const std::string& message) {
   throw ApiError(ErrorCode::unprocessable, message);
 }
 
@@ -29,11 +29,11 @@ std::string joined(const std::vector<std::string>& names) {
 void check_keys(const json& j, const std::string& where, const std::vector<std::string>& known) {
   for (const auto& [key, value] : j.items())
     if (std::find(known.begin(), known.end(), key) == known.end())
-      refuse(where + "unknown key '" + key + "' (known: " + joined(known) + ")");
+      refuse_study(where + "unknown key '" + key + "' (known: " + joined(known) + ")");
 }
 
 double number(const json& j, const std::string& where) {
-  if (!j.is_number() || !std::isfinite(j.get<double>())) refuse(where + " must be a number");
+  if (!j.is_number() || !std::isfinite(j.get<double>())) refuse_study(where + " must be a number");
   return j.get<double>();
 }
 
@@ -41,14 +41,14 @@ int64_t integer(const json& j, const std::string& key, int64_t fallback, int64_t
   if (!j.contains(key)) return fallback;
   const json& v = j[key];
   if (!v.is_number_integer() || v.get<int64_t>() < lo || v.get<int64_t>() > hi)
-    refuse("'" + key + "' must be an integer in [" + std::to_string(lo) + ", " +
-           std::to_string(hi) + "]");
+    refuse_study("'" + key + "' must be an integer in [" + std::to_string(lo) + ", " +
+                 std::to_string(hi) + "]");
   return v.get<int64_t>();
 }
 
 std::string text(const json& j, const std::string& key, const std::string& fallback) {
   if (!j.contains(key) || j[key].is_null()) return fallback;
-  if (!j[key].is_string()) refuse("'" + key + "' must be a string");
+  if (!j[key].is_string()) refuse_study("'" + key + "' must be a string");
   return j[key].get<std::string>();
 }
 
@@ -67,7 +67,7 @@ std::string range_text(double lo, double hi) {
 
 TunedParam tuned_param(const std::string& name, const json& j, const ParamSpec& s,
                        const std::string& where) {
-  if (!j.is_object()) refuse(where + " must be an object ({} = its declared range)");
+  if (!j.is_object()) refuse_study(where + " must be an object ({} = its declared range)");
   TunedParam p;
   p.name = name;
   if (!s.choices.empty()) {
@@ -75,13 +75,13 @@ TunedParam tuned_param(const std::string& name, const json& j, const ParamSpec& 
     p.choices = s.choices;
     if (j.contains("choices")) {
       if (!j["choices"].is_array() || j["choices"].empty())
-        refuse(where + ".choices must be a non-empty array of strings");
+        refuse_study(where + ".choices must be a non-empty array of strings");
       p.choices.clear();
       for (const auto& c : j["choices"]) {
         if (!c.is_string() ||
             std::find(s.choices.begin(), s.choices.end(), c.get<std::string>()) == s.choices.end())
-          refuse(where + ".choices: unknown choice " + c.dump() + " (known: " + joined(s.choices) +
-                 ")");
+          refuse_study(where + ".choices: unknown choice " + c.dump() +
+                       " (known: " + joined(s.choices) + ")");
         p.choices.push_back(c.get<std::string>());
       }
     }
@@ -92,16 +92,16 @@ TunedParam tuned_param(const std::string& name, const json& j, const ParamSpec& 
   p.low = j.contains("low") ? number(j["low"], where + ".low") : s.min;
   p.high = j.contains("high") ? number(j["high"], where + ".high") : s.max;
   if (j.contains("log")) {
-    if (!j["log"].is_boolean()) refuse(where + ".log must be true or false");
+    if (!j["log"].is_boolean()) refuse_study(where + ".log must be true or false");
     p.log = j["log"].get<bool>();
   }
-  if (!(p.low < p.high)) refuse(where + ": low must be below high");
+  if (!(p.low < p.high)) refuse_study(where + ": low must be below high");
   if (p.low < s.min || p.high > s.max)
-    refuse(where + ": the range " + range_text(p.low, p.high) + " leaves the declared range " +
-           range_text(s.min, s.max));
-  if (p.log && p.low <= 0) refuse(where + ": a log range needs low > 0");
+    refuse_study(where + ": the range " + range_text(p.low, p.high) +
+                 " leaves the declared range " + range_text(s.min, s.max));
+  if (p.log && p.low <= 0) refuse_study(where + ": a log range needs low > 0");
   if (p.integer && std::ceil(p.low) > std::floor(p.high))
-    refuse(where + ": the range " + range_text(p.low, p.high) + " holds no integer");
+    refuse_study(where + ": the range " + range_text(p.low, p.high) + " holds no integer");
   return p;
 }
 
@@ -133,11 +133,11 @@ json implicit_start(const TunedParam& p, const ParamSpec& s, const json& spec_va
 ExperimentSpec admit(const json& spec, const std::string& where, const AdmissionLimits& limits,
                      const StudyLimits& study_limits) {
   auto parsed = parse_experiment_spec(spec, limits);
-  if (!parsed) refuse(where + ": " + parsed.error().message);
+  if (!parsed) refuse_study(where + ": " + parsed.error().message);
   if (parsed->trial_count() > study_limits.max_trials_per_set)
-    refuse(where + ": " + std::to_string(parsed->trial_count()) +
-           " trials per parameter set; a study may judge each on at most " +
-           std::to_string(study_limits.max_trials_per_set));
+    refuse_study(where + ": " + std::to_string(parsed->trial_count()) +
+                 " trials per parameter set; a study may judge each on at most " +
+                 std::to_string(study_limits.max_trials_per_set));
   return std::move(*parsed);
 }
 
@@ -145,40 +145,42 @@ ExperimentSpec admit(const json& spec, const std::string& where, const Admission
 
 StudyRequest parse_study_request(const json& body, const AdmissionLimits& limits,
                                  const StudyLimits& study_limits) {
-  if (!body.is_object()) refuse("the body must be a study (a JSON object)");
+  if (!body.is_object()) refuse_study("the body must be a study (a JSON object)");
   check_keys(body, "",
              {"name", "frontend", "backend", "params", "start", "spec", "held_out", "objective",
               "n_trials", "seed"});
   StudyRequest r;
   r.name = text(body, "name", r.name);
-  if (r.name.empty() || r.name.size() > 200) refuse("'name' must have 1 to 200 characters");
+  if (r.name.empty() || r.name.size() > 200) refuse_study("'name' must have 1 to 200 characters");
   r.frontend = text(body, "frontend", "");
-  if (r.frontend.empty()) refuse("'frontend' (the front-end to tune) is required");
+  if (r.frontend.empty()) refuse_study("'frontend' (the front-end to tune) is required");
   const auto frontends = known_frontend_names();
   if (std::find(frontends.begin(), frontends.end(), r.frontend) == frontends.end())
-    refuse("'frontend': unknown front-end '" + r.frontend + "' (known: " + joined(frontends) + ")");
+    refuse_study("'frontend': unknown front-end '" + r.frontend + "' (known: " + joined(frontends) +
+                 ")");
   r.backend = text(body, "backend", "");
   const auto backends = known_backend_names();
   if (!r.backend.empty() &&
       std::find(backends.begin(), backends.end(), r.backend) == backends.end())
-    refuse("'backend': unknown back-end '" + r.backend + "' (known: " + joined(backends) + ")");
+    refuse_study("'backend': unknown back-end '" + r.backend + "' (known: " + joined(backends) +
+                 ")");
 
   const auto frontend_specs = frontend_params(r.frontend);
-  if (!frontend_specs) refuse("'frontend': " + frontend_specs.error().message);
+  if (!frontend_specs) refuse_study("'frontend': " + frontend_specs.error().message);
   ParamSpecs backend_specs;
   if (!r.backend.empty()) {
     auto specs = backend_params(r.backend);
-    if (!specs) refuse("'backend': " + specs.error().message);
+    if (!specs) refuse_study("'backend': " + specs.error().message);
     backend_specs = std::move(*specs);
   }
   if (!body.contains("params") || !body["params"].is_object() || body["params"].empty())
-    refuse(
+    refuse_study(
         "'params' is required: an object naming the parameters to tune, e.g. "
         "{\"range\": {\"low\": 0.5, \"high\": 6, \"log\": true}} (a back-end's prefixed "
         "by its name: \"gcopter.rho\")");
   if (body["params"].size() > static_cast<size_t>(study_limits.max_params))
-    refuse("'params': " + std::to_string(body["params"].size()) +
-           " parameters; a study tunes at most " + std::to_string(study_limits.max_params));
+    refuse_study("'params': " + std::to_string(body["params"].size()) +
+                 " parameters; a study tunes at most " + std::to_string(study_limits.max_params));
   std::vector<const ParamSpec*> declared;
   for (const auto& [name, value] : body["params"].items()) {
     const std::string where = "params." + name;
@@ -188,22 +190,22 @@ StudyRequest parse_study_request(const json& body, const AdmissionLimits& limits
     const std::string param = dot == std::string::npos ? name : name.substr(dot + 1);
     const bool of_backend = planner != r.frontend;
     if (of_backend && (r.backend.empty() || planner != r.backend))
-      refuse(where + ": '" + planner + "' is not a planner of this study (frontend '" + r.frontend +
-             "'" + (r.backend.empty() ? "" : ", backend '" + r.backend + "'") +
-             "); tuning a back-end's parameters needs it as 'backend'");
+      refuse_study(where + ": '" + planner + "' is not a planner of this study (frontend '" +
+                   r.frontend + "'" + (r.backend.empty() ? "" : ", backend '" + r.backend + "'") +
+                   "); tuning a back-end's parameters needs it as 'backend'");
     const ParamSpecs& specs = of_backend ? backend_specs : *frontend_specs;
     const auto it = std::find_if(specs.begin(), specs.end(),
                                  [&](const ParamSpec& s) { return s.name == param; });
     if (it == specs.end()) {
       std::vector<std::string> known;
       for (const auto& s : specs) known.push_back(s.name);
-      refuse(where + ": " + planner + " has no parameter '" + param +
-             "' (known: " + (known.empty() ? std::string("none") : joined(known)) + ")");
+      refuse_study(where + ": " + planner + " has no parameter '" + param +
+                   "' (known: " + (known.empty() ? std::string("none") : joined(known)) + ")");
     }
     for (const auto& other : r.params)
       if (other.planner == planner && other.param == param)
-        refuse(where + ": " + planner + "'s '" + param + "' is already tuned as '" + other.name +
-               "'");
+        refuse_study(where + ": " + planner + "'s '" + param + "' is already tuned as '" +
+                     other.name + "'");
     TunedParam p = tuned_param(name, value, *it, where);
     p.planner = planner;
     p.param = param;
@@ -213,12 +215,13 @@ StudyRequest parse_study_request(const json& body, const AdmissionLimits& limits
   }
 
   if (!body.contains("spec") || !body["spec"].is_object())
-    refuse(
+    refuse_study(
         "'spec' is required: the experiment spec (map sets, problems, budget) each parameter "
         "set is judged on");
   r.spec = body["spec"];
   const json given_start = body.value("start", json::object());
-  if (!given_start.is_object()) refuse("'start' must be an object of tuned parameters' values");
+  if (!given_start.is_object())
+    refuse_study("'start' must be an object of tuned parameters' values");
   // The spec's own value of a tuned parameter (a malformed one is the spec parser's to name).
   auto spec_value = [&](const TunedParam& p) {
     const json group = r.spec.value(p.of_backend ? "backend_params" : "frontend_params", json());
@@ -229,14 +232,15 @@ StudyRequest parse_study_request(const json& body, const AdmissionLimits& limits
   for (const auto& [name, value] : given_start.items())
     if (std::none_of(r.params.begin(), r.params.end(),
                      [&](const TunedParam& p) { return p.name == name; }))
-      refuse("start: '" + name + "' is not a tuned parameter");
+      refuse_study("start: '" + name + "' is not a tuned parameter");
   for (size_t i = 0; i < r.params.size(); ++i) {
     const TunedParam& p = r.params[i];
     if (given_start.contains(p.name)) {
       if (!in_range(p, given_start[p.name]))
-        refuse("start." + p.name + ": " + given_start[p.name].dump() + " lies outside the tuned " +
-               (p.choices.empty() ? "range " + range_text(p.low, p.high)
-                                  : "choices (" + joined(p.choices) + ")"));
+        refuse_study("start." + p.name + ": " + given_start[p.name].dump() +
+                     " lies outside the tuned " +
+                     (p.choices.empty() ? "range " + range_text(p.low, p.high)
+                                        : "choices (" + joined(p.choices) + ")"));
       r.start[p.name] = given_start[p.name];
     } else {
       r.start[p.name] = implicit_start(p, *declared[i], spec_value(p));
@@ -245,11 +249,12 @@ StudyRequest parse_study_request(const json& body, const AdmissionLimits& limits
 
   if (body.contains("objective")) {
     const json& o = body["objective"];
-    if (!o.is_object()) refuse("'objective' must be an object, e.g. {\"cost\": \"compute_ms\"}");
+    if (!o.is_object())
+      refuse_study("'objective' must be an object, e.g. {\"cost\": \"compute_ms\"}");
     check_keys(o, "objective: ", {"cost"});
     r.cost = text(o, "cost", r.cost);
     if (r.cost != "compute_ms" && r.cost != "duration_s")
-      refuse(
+      refuse_study(
           "objective.cost must be 'compute_ms' or 'duration_s' (success rate always comes "
           "first)");
   }
@@ -261,13 +266,14 @@ StudyRequest parse_study_request(const json& body, const AdmissionLimits& limits
       admit(r.trial_spec(r.start, false, r.name), "spec", limits, study_limits);
   if (static_cast<uint64_t>(judged.trial_count()) * static_cast<uint64_t>(r.n_trials) >
       limits.max_trials)
-    refuse("n_trials x trials per set = " + std::to_string(judged.trial_count() * r.n_trials) +
-           " planning trials; the server's limit is " + std::to_string(limits.max_trials));
+    refuse_study(
+        "n_trials x trials per set = " + std::to_string(judged.trial_count() * r.n_trials) +
+        " planning trials; the server's limit is " + std::to_string(limits.max_trials));
   r.cost_ref =
       r.cost == "duration_s" ? 60.0 : (judged.budget.iterations ? 200.0 : judged.budget.time_ms);
   if (body.contains("held_out") && !body["held_out"].is_null()) {
     if (!body["held_out"].is_object())
-      refuse(
+      refuse_study(
           "'held_out' must be an object: spec keys (maps, seed, problems_per_map) that "
           "replace the judged spec's");
     json merged = r.spec;

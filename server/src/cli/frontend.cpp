@@ -20,7 +20,7 @@
 namespace mpb::cli {
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kFrontendUsage =
     "usage: mpbench frontend --map FILE.mpmap --planner NAME --start x,y,z --goal x,y,z\n"
     "         [--seed S] [--budget-ms B] [--budget-iters N] [--inflate R (default 0.3)]\n"
     "         [--goal-threshold M (default 1)] [--param key=value ...] [--json]\n"

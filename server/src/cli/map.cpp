@@ -24,7 +24,7 @@
 namespace mpb::cli {
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kMapUsage =
     "usage:\n"
     "  mpbench map gen --kind maze|obstacle --seed S [--param key=value ...] [--resolution R]"
     " --out FILE.mpmap\n"
@@ -290,7 +290,7 @@ int run_params(Args& args) {
 MPB_COMMAND(map, "maps: gen, import, crops, ecs, info, export, problems") {
   using namespace mpb::cli;
   const auto sub = args.positional();
-  if (!sub) throw UsageError(std::string("missing subcommand\n") + kUsage);
+  if (!sub) throw UsageError(std::string("missing subcommand\n") + kMapUsage);
   if (*sub == "gen") return run_gen(args);
   if (*sub == "import") return run_import(args);
   if (*sub == "crops") return run_crops(args);
@@ -299,5 +299,5 @@ MPB_COMMAND(map, "maps: gen, import, crops, ecs, info, export, problems") {
   if (*sub == "export") return run_export(args);
   if (*sub == "problems") return run_problems(args);
   if (*sub == "params") return run_params(args);
-  throw UsageError("unknown subcommand '" + *sub + "'\n" + kUsage);
+  throw UsageError("unknown subcommand '" + *sub + "'\n" + kMapUsage);
 }

@@ -20,7 +20,7 @@
 namespace mpb::cli {
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kPlanUsage =
     "usage: mpbench plan --map FILE.mpmap --frontend NAME --backend NAME --start x,y,z\n"
     "         --goal x,y,z [--seed S] [--budget-ms B] [--budget-iters N] [--inflate R (0.3)]\n"
     "         [--frontend-param key=value ...] [--backend-param key=value ...]\n"

@@ -10,6 +10,9 @@ namespace mpb {
 
 using AttitudeJacobian = Eigen::Matrix<double, 4, 3>;
 
+// The cross-product matrix: skew(a) b = a x b.
+Eigen::Matrix3d skew(const Eigen::Vector3d& a);
+
 Eigen::Vector4d quat_to_vector(const Eigen::Quaterniond& q);  // (w, x, y, z)
 Eigen::Quaterniond quat_from_vector(const Eigen::Vector4d& v);
 
