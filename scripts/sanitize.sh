@@ -49,24 +49,33 @@ tsan_run() {
   if [ "$bits" -gt 28 ]; then setarch "$(uname -m)" -R "$@"; else "$@"; fi
 }
 
+# Each step's start in the log (as in scripts/test.sh).
+step() { echo "== sanitize.sh: $1 at $(date -u +%H:%M:%S) UTC, ${SECONDS} s in"; }
+
 for scope in "$@"; do
   case "$scope" in
     parsers)
       echo "sanitize: ASan + UBSan, core suite and fuzz corpus replay (build-asan/)"
       asan_configure
+      step "parsers build"
       cmake --build build-asan -j"$jobs" --target mpbench_core_tests mpbench_fuzz_tests
+      step "parsers tests"
       ctest --test-dir build-asan --output-on-failure -j"$jobs" -R '^(core|fuzz)\.'
       ;;
     asan)
       echo "sanitize: ASan + UBSan, every GoogleTest suite (build-asan/)"
       asan_configure
+      step "asan build"
       cmake --build build-asan -j"$jobs"
+      step "asan tests"
       ctest --test-dir build-asan --output-on-failure -j"$jobs" "${timeout[@]}" -E '^(web|scripts)\.'
       ;;
     tsan)
       echo "sanitize: TSan, the concurrency tests (build-tsan/)"
       cmake -S . -B build-tsan "${common[@]}" -DMPBENCH_SANITIZE=thread >/dev/null
+      step "tsan build"
       tsan_run cmake --build build-tsan -j"$jobs" --target "${TSAN_TARGETS[@]}"  # test discovery runs them
+      step "tsan tests"
       tsan_run ctest --test-dir build-tsan --output-on-failure -j"$jobs" "${timeout[@]}" -R "$TSAN_PATTERN"
       ;;
     full) bash "$0" asan tsan ;;
