@@ -6,8 +6,9 @@
 #   (admission limits, the strict number grammar, parameters) and the fuzz corpus replay (every
 #   kept input of the PCD, PLY, XYZ, LAS, OctoMap, .mpmap and number targets, the issue's
 #   reproductions among them): the map area alone, no planner, so it is the cheap one.
-# asan: build-asan/ for every target and every GoogleTest suite (the CLI and server suites run
-#   the instrumented mpbench); the browser and script tests are not run.
+# asan: build-asan/ for every target, every GoogleTest suite (the CLI and server suites run the
+#   instrumented mpbench) and the browser end-to-end test against the instrumented server; not
+#   the JavaScript and Python unit tests (web.unit, scripts.*), which run none of our C++.
 # tsan: build-tsan/ with ThreadSanitizer over the concurrency tests (TSAN_PATTERN): the runner's
 #   thread pool, the job queue (the server's and the database's task leases) and its workers,
 #   the event hub, the response caches and the lattice cache, child processes killed from
@@ -68,7 +69,7 @@ for scope in "$@"; do
       step "asan build"
       cmake --build build-asan -j"$jobs"
       step "asan tests"
-      ctest --test-dir build-asan --output-on-failure -j"$jobs" "${timeout[@]}" -E '^(web|scripts)\.'
+      ctest --test-dir build-asan --output-on-failure -j"$jobs" "${timeout[@]}" -E '^(web\.unit|scripts)\.'
       ;;
     tsan)
       echo "sanitize: TSan, the concurrency tests (build-tsan/)"

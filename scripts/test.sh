@@ -3,7 +3,8 @@
 # the browser end-to-end tests) through ctest, then the sanitizer pass (scripts/sanitize.sh) of
 # the scopes in MPBENCH_SANITIZERS (space-separated; docs/benchmarks.md "Sanitizers in CI" says
 # what each costs and why this default):
-#   asan: every GoogleTest suite again, built with ASan + UBSan in build-asan/;
+#   asan: every GoogleTest suite and the browser end-to-end test again, built with ASan + UBSan
+#     in build-asan/;
 #   tsan: the concurrency tests under TSan in build-tsan/;
 #   the default is "asan tsan" (both unity builds from scratch: about 21 more minutes on two
 #   cores); parsers: only the core suite and the fuzz corpus replay under ASan + UBSan (minutes);
