@@ -69,7 +69,7 @@ for scope in "$@"; do
       step "asan build"
       cmake --build build-asan -j"$jobs"
       step "asan tests"
-      ctest --test-dir build-asan --output-on-failure -j"$jobs" "${timeout[@]}" -E '^(web\.unit|scripts)\.'
+      ctest --test-dir build-asan --output-on-failure -j"$jobs" "${timeout[@]}" -E '^(web\.unit|scripts\..*)$'
       ;;
     tsan)
       echo "sanitize: TSan, the concurrency tests (build-tsan/)"
