@@ -2,6 +2,7 @@
 // finishes with exactly the trials an uninterrupted run produces (apart from timing fields).
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <map>
 
 #include "db/temp_dir.hpp"
@@ -96,6 +97,54 @@ TEST(Crash, KillNineMidRunThenRestartFinishesWithTheUninterruptedTrialSet) {
       EXPECT_EQ(it->second, line) << std::get<0>(key) << " problem " << std::get<1>(key);
     }
   }
+}
+
+// The state of process `pid` from /proc: 'R', 'S', ..., 'Z' for a zombie, or 0 once it is gone.
+char crash_process_state(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  if (!std::getline(in, stat)) return 0;
+  const auto close = stat.rfind(')');  // the command name may hold spaces and parentheses
+  return close != std::string::npos && close + 2 < stat.size() ? stat[close + 2] : 0;
+}
+
+// A test process that dies without running its destructors, as one does when a sanitizer report
+// aborts it, takes its server with it: an orphaned server would hold ctest's output pipe open
+// and make ctest wait for its timeout before it reports the failure.
+TEST(Crash, ATestProcessThatDiesWithoutCleanupTakesItsServerWithIt) {
+  TempDir dir;
+  int report[2];
+  ASSERT_EQ(pipe(report), 0);
+  const pid_t test = fork();
+  ASSERT_GE(test, 0);
+  if (test == 0) {
+    close(report[0]);
+    pid_t server = -1;
+    try {
+      server = (new ServerProcess(dir.file("orphan.db")))->pid();  // never deleted: no cleanup
+    } catch (...) {
+    }
+    const ssize_t n = write(report[1], &server, sizeof server);
+    _exit(n == sizeof server ? 0 : 1);
+  }
+  close(report[1]);
+  pid_t server = -1;
+  const ssize_t n = read(report[0], &server, sizeof server);
+  close(report[0]);
+  int status = 0;
+  ASSERT_EQ(waitpid(test, &status, 0), test);
+  ASSERT_EQ(n, static_cast<ssize_t>(sizeof server));
+  ASSERT_GT(server, 0) << "the test process could not start its server";
+  // Wait for the state, not for a time: the bound only keeps a regression from hanging.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  char state = crash_process_state(server);
+  while (state != 0 && state != 'Z' && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    state = crash_process_state(server);
+  }
+  const bool ended = state == 0 || state == 'Z';
+  if (!ended) kill(server, SIGKILL);
+  EXPECT_TRUE(ended) << "the server outlived its test process (state " << state << ")";
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 // talks to it over 127.0.0.1, so tests cover the CLI, signals and the on-disk database.
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -55,10 +55,6 @@ class ServerProcess {
     args.insert(args.end(), extra.begin(), extra.end());
     int out[2];
     if (pipe(out) != 0) throw std::runtime_error("pipe failed");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, out[1], 1);
-    posix_spawn_file_actions_addclose(&actions, out[0]);
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -66,12 +62,33 @@ class ServerProcess {
     for (auto& e : env) envp.push_back(e.data());
     for (char** e = environ; *e; ++e) envp.push_back(*e);
     envp.push_back(nullptr);
-    if (posix_spawn(&pid_, MPBENCH_BINARY, &actions, nullptr, argv.data(), envp.data()) != 0)
-      throw std::runtime_error("cannot start " + std::string(MPBENCH_BINARY));
-    posix_spawn_file_actions_destroy(&actions);
+    // fork + exec rather than posix_spawn, for PR_SET_PDEATHSIG: a test process that dies
+    // without running this destructor (a sanitizer report aborts it) takes its server with it.
+    // An orphaned server would keep the test's stderr open, and ctest would wait for it until
+    // its timeout. The child calls only async-signal-safe functions before exec. The signal
+    // follows the thread that forked, so construct a ServerProcess on a thread that outlives it.
+    const pid_t parent = ::getpid();
+    pid_ = ::fork();
+    if (pid_ < 0) throw std::runtime_error("fork failed");
+    if (pid_ == 0) {
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) ::_exit(127);  // the test died before prctl took effect
+      ::dup2(out[1], 1);
+      ::close(out[0]);
+      ::close(out[1]);
+      ::execve(MPBENCH_BINARY, argv.data(), envp.data());
+      ::_exit(127);
+    }
     close(out[1]);
     out_ = out[0];
-    port_ = read_port();
+    try {
+      port_ = read_port();
+    } catch (...) {  // no destructor runs for a constructor that throws
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+      close(out_);
+      throw;
+    }
   }
   ~ServerProcess() {
     if (pid_ > 0) {
