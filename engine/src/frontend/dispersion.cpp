@@ -12,6 +12,7 @@
 #include "mpbench/core/stopwatch.hpp"
 #include "mpbench/frontend/goal_distance.hpp"
 #include "mpbench/frontend/lattice_cache.hpp"
+#include "mpbench/frontend/state_box.hpp"
 
 namespace mpb {
 namespace {
@@ -126,6 +127,7 @@ ParamSpecs DispersionFrontEnd::param_specs() {
        false,
        {}},
       {"max_expansions", 200000, 1, 1e8, "search cap; reaching it is expansion_limit", true, {}},
+      face_margin_param(),
   };
 }
 
@@ -133,7 +135,8 @@ DispersionFrontEnd::DispersionFrontEnd(const ParamValues& params)
     : heuristic_weight_(params.get("heuristic_weight")),
       distance_field_(params.get_choice("heuristic") == "distance_field"),
       heuristic_cell_(params.get("heuristic_cell")),
-      max_expansions_(params.get_int("max_expansions")) {
+      max_expansions_(params.get_int("max_expansions")),
+      face_margin_(params.get("face_margin")) {
   lattice_.vertices = params.get_int("vertices");
   lattice_.samples = params.get_int("samples");
   lattice_.half_extent = params.get("half_extent");
@@ -155,7 +158,11 @@ LatticeParams DispersionFrontEnd::lattice_params(const RobotLimits& limits) cons
 FrontEndResult DispersionFrontEnd::plan(const FrontEndRequest& request) {
   if (auto failed = check_request(request)) return *failed;
   try {
-    return search(request, *cached_lattice(lattice_params(request.limits)));  // offline stage
+    const auto lattice = cached_lattice(lattice_params(request.limits));  // offline stage
+    return search_inside_faces(request, face_margin_,
+                               [this, &lattice](const FrontEndRequest& r, const StateBox& box) {
+                                 return search(r, *lattice, box);
+                               });
   } catch (const std::exception& e) {  // out of memory, or a failed lattice build
     FrontEndResult result;
     result.status = FrontEndStatus::crash;
@@ -165,7 +172,7 @@ FrontEndResult DispersionFrontEnd::plan(const FrontEndRequest& request) {
 }
 
 FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
-                                          const Lattice& lattice_ref) const {
+                                          const Lattice& lattice_ref, const StateBox& box) const {
   const Lattice* lattice = &lattice_ref;
   const Stopwatch clock;
   const VoxelMap& map = *request.map;
@@ -173,6 +180,10 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
   const double period = 2 * lattice->params.half_extent;
   const double step = std::min(0.1, map.resolution() / request.limits.v_max * 2);
   const double rho = lattice->params.limits.rho;
+  // The whole primitive, translated by `offset`, inside the box (exact: it is a cubic).
+  auto inside_box = [&](const LatticePrimitive& m, const Eigen::Vector3d& offset) {
+    return box.contains_motion(offset + m.p0, m.v0, 2 * m.c2, 6 * m.c3, m.duration);
+  };
   FrontEndResult result;
 
   auto offset = [&](const Eigen::Vector3i& tile) -> Eigen::Vector3d {
@@ -235,6 +246,7 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
         const Eigen::Vector3d there =
             offset(current.tile) + edge.primitive.position(edge.primitive.duration);
         if (map.blocked(there) || (field && !field->reachable(there)) ||
+            !inside_box(edge.primitive, offset(current.tile)) ||
             !primitive_free(map, edge.primitive, offset(current.tile), step))
           continue;
         int id;

@@ -11,6 +11,7 @@
 #include "mpbench/core/stopwatch.hpp"
 #include "mpbench/frontend/goal_distance.hpp"
 #include "mpbench/frontend/motion_primitive.hpp"
+#include "mpbench/frontend/state_box.hpp"
 
 namespace mpb {
 namespace {
@@ -110,6 +111,7 @@ ParamSpecs MplFrontEnd::param_specs() {
        "expansion cap; reaching it is 'expansion_limit'",
        true,
        {}},
+      face_margin_param(),
   };
 }
 
@@ -123,11 +125,18 @@ MplFrontEnd::MplFrontEnd(const ParamValues& params)
       jerk_max_(params.get("jerk_max")),
       distance_field_(params.get_choice("heuristic") == "distance_field"),
       heuristic_cell_(params.get("heuristic_cell")),
-      max_expansions_(static_cast<int64_t>(params.get("max_expansions"))) {}
+      max_expansions_(static_cast<int64_t>(params.get("max_expansions"))),
+      face_margin_(params.get("face_margin")) {}
 
 FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
-  const Stopwatch clock;
   if (auto failed = check_request(request)) return *failed;
+  return search_inside_faces(
+      request, face_margin_,
+      [this](const FrontEndRequest& r, const StateBox& box) { return search(r, box); });
+}
+
+FrontEndResult MplFrontEnd::search(const FrontEndRequest& request, const StateBox& box) const {
+  const Stopwatch clock;
   const VoxelMap& map = *request.map;
   const Eigen::Vector3d start = request.problem.start, goal = request.problem.goal;
   const double a_max = request.limits.a_max, v_max = request.limits.v_max;
@@ -229,6 +238,7 @@ FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
       if ((a1.array().abs() > a_max + 1e-9).any()) continue;
       const Eigen::Vector3d p1 = prim.position(dt_), v1 = prim.velocity(dt_);
       if (!map.contains(p1) || (field && !field->reachable(p1))) continue;
+      if (!box.contains_motion(prim.p0, prim.v0, prim.a0, prim.j, dt_)) continue;
       const double g1 = from.g + prim.cost(rho_);
       const Key key = key_of(p1, v1, a1);
       auto it = index.find(key);

@@ -15,6 +15,7 @@
 
 #include "mpbench/core/rng.hpp"
 #include "mpbench/core/stopwatch.hpp"
+#include "mpbench/frontend/state_box.hpp"
 #include "ompl_support.hpp"
 
 namespace mpb {
@@ -99,9 +100,10 @@ class DoubleIntegratorSpace : public ob::RealVectorStateSpace {
 };
 
 // Exact double-integrator step (constant acceleration). The step's chord is checked with exact
-// voxel traversal; a blocked chord marks the result invalid (t = NaN), so propagateWhileValid
-// stops there. The parabola leaves its chord by at most a dt^2 / 8 (0.6 mm at 2 m/s^2 and
-// 0.05 s), far inside the 0.3 m inflation.
+// voxel traversal, and the parabola itself against the state box (StateBox: inside the side
+// faces and the ceiling by the face margin); either failing marks the result invalid (t = NaN),
+// so propagateWhileValid stops there. The parabola leaves its chord by at most a dt^2 / 8
+// (0.6 mm at 2 m/s^2 and 0.05 s), far inside the 0.3 m inflation.
 struct Dynamics {
   SstControl mode;
   double v_max, a_max;
@@ -110,8 +112,8 @@ struct Dynamics {
   }
 };
 
-void propagate(const VoxelMap& map, const Dynamics& dynamics, const ob::State* from,
-               const oc::Control* control, double dt, ob::State* to) {
+void propagate(const VoxelMap& map, const StateBox& box, const Dynamics& dynamics,
+               const ob::State* from, const oc::Control* control, double dt, ob::State* to) {
   const Eigen::Vector3d p = pos(from), v = vel(from);
   const Eigen::Vector3d a = dynamics.acceleration(from, control, dt);
   const Eigen::Vector3d p1 = p + v * dt + 0.5 * a * dt * dt;
@@ -121,8 +123,9 @@ void propagate(const VoxelMap& map, const Dynamics& dynamics, const ob::State* f
     out[k] = p1[k];
     out[k + 3] = v1[k];
   }
-  out[kT] =
-      map.segment_free(p, p1) ? values(from)[kT] + dt : std::numeric_limits<double>::quiet_NaN();
+  const bool valid =
+      box.contains_motion(p, v, a, Eigen::Vector3d::Zero(), dt) && map.segment_free(p, p1);
+  out[kT] = valid ? values(from)[kT] + dt : std::numeric_limits<double>::quiet_NaN();
 }
 
 class Validity : public ob::StateValidityChecker {
@@ -265,6 +268,7 @@ ParamSpecs SstFrontEnd::param_specs() {
        "sampled state at a random speed share, ||a|| <= a_max",
        true,
        {"acceleration", "steer"}},
+      face_margin_param(),
   };
 }
 
@@ -278,7 +282,8 @@ SstFrontEnd::SstFrontEnd(const ParamValues& params)
       max_steps_(params.get_int("max_steps")),
       steer_(params.get_choice("control") == "steer"),
       informed_share_(params.get("informed_share")),
-      informed_factor_(params.get("informed_factor")) {
+      informed_factor_(params.get("informed_factor")),
+      face_margin_(params.get("face_margin")) {
   ompl_support::silence_ompl();
 }
 
@@ -295,8 +300,10 @@ FrontEndResult SstFrontEnd::plan(const FrontEndRequest& request) {
   const RobotLimits& limits = request.limits;
   try {
     auto space = std::make_shared<DoubleIntegratorSpace>(velocity_weight_);
+    // Positions are sampled in the state box, the only place a state may be.
+    const StateBox box = kinodynamic_state_box(map, face_margin_, request.problem);
     ob::RealVectorBounds bounds(kDim);
-    ompl_support::set_map_bounds(bounds, map);
+    ompl_support::set_position_bounds(bounds, box.lo, box.hi);
     for (int k = 0; k < 3; ++k) {
       bounds.setLow(k + 3, -limits.v_max);
       bounds.setHigh(k + 3, limits.v_max);
@@ -337,9 +344,8 @@ FrontEndResult SstFrontEnd::plan(const FrontEndRequest& request) {
     auto si = std::make_shared<oc::SpaceInformation>(space, controls);
     si->setStateValidityChecker(std::make_shared<Validity>(si, map, limits.v_max));
     si->setStatePropagator(
-        [&map, dynamics](const ob::State* from, const oc::Control* c, double dt, ob::State* to) {
-          propagate(map, dynamics, from, c, dt, to);
-        });
+        [&map, box, dynamics](const ob::State* from, const oc::Control* c, double dt,
+                              ob::State* to) { propagate(map, box, dynamics, from, c, dt, to); });
     si->setPropagationStepSize(step_size_);
     si->setMinMaxControlDuration(min_steps_, max_steps_);
     si->setup();
@@ -388,7 +394,7 @@ FrontEndResult SstFrontEnd::plan(const FrontEndRequest& request) {
         for (int k = 0; k < steps; ++k) {
           const Eigen::Vector3d a = dynamics.acceleration(x, ctrl[i], step_size_);
           result.states.push_back({values(x)[kT], pos(x), vel(x), a});
-          propagate(map, dynamics, x, ctrl[i], step_size_, next);
+          propagate(map, box, dynamics, x, ctrl[i], step_size_, next);
           si->copyState(x, next);
         }
       }

@@ -3,11 +3,14 @@
 // front-end, section IV-B): offline, a lattice of double-integrator primitives whose vertices
 // minimise dispersion (frontend/lattice.hpp), cached on disk (frontend/lattice_cache.hpp);
 // online, A* over that lattice translated to the start, primitives collision-checked densely on
-// the inflated map, until a lattice state lies within goal_threshold of the goal. Plans in 3-D.
+// the inflated map and kept inside the map box shrunk by `face_margin` on the side faces and the
+// ceiling (StateBox; when no route is left inside it, the search runs again in the map box:
+// search_inside_faces), until a lattice state lies within goal_threshold of the goal. Plans in 3-D.
 // time_ms counts the search only: loading or building the lattice is the offline stage.
 #include "mpbench/core/params.hpp"
 #include "mpbench/frontend/frontend.hpp"
 #include "mpbench/frontend/lattice.hpp"
+#include "mpbench/frontend/state_box.hpp"
 
 namespace mpb {
 
@@ -22,13 +25,16 @@ class DispersionFrontEnd : public FrontEnd {
   LatticeParams lattice_params(const RobotLimits& limits) const;
 
  private:
-  FrontEndResult search(const FrontEndRequest& request, const Lattice& lattice) const;
+  // One weighted A* over the lattice whose primitives stay inside `box`.
+  FrontEndResult search(const FrontEndRequest& request, const Lattice& lattice,
+                        const StateBox& box) const;
 
   LatticeParams lattice_;  // v_max and a_max are filled in from each request
   double heuristic_weight_;
   bool distance_field_;    // heuristic: also the obstacle-aware goal distance (GoalDistance)
   double heuristic_cell_;  // m; cube size of that field
   int64_t max_expansions_;
+  double face_margin_;  // m; inside the side faces and the ceiling (frontend/state_box.hpp)
 };
 
 }  // namespace mpb

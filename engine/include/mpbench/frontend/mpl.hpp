@@ -10,11 +10,13 @@
 // (|u|^2 + rho) dt. Weighted A*: f = g + w rho T, T the larger of the admissible free-space
 // bound (per axis, the minimum time to come within the goal threshold along that axis under
 // v_max and a_max) and the obstacle-aware goal distance (GoalDistance) covered at v_max; a
-// successor whose cube cannot reach the goal is dropped. ||v|| <= v_max along every primitive
-// (the robot's bound is a norm). Primitives are checked densely: every chord between samples
-// spaced at most one map cell apart must pass segment_free. From a start at rest the reachable
-// states lie on a lattice (positions in steps of a_step dt^2 / 2, velocities in steps of
-// a_step dt), so duplicates are pruned exactly by their lattice key. Failure modes:
+// successor whose cube cannot reach the goal is dropped, and so is a primitive that leaves the
+// map box shrunk by `face_margin` on the side faces and the ceiling (StateBox; when no route is
+// left inside it, the search runs again in the map box: search_inside_faces). ||v|| <= v_max
+// along every primitive (the robot's bound is a norm). Primitives are checked densely: every chord
+// between samples spaced at most one map cell apart must pass segment_free. From a start at rest
+// the reachable states lie on a lattice (positions in steps of a_step dt^2 / 2, velocities in steps
+// of a_step dt), so duplicates are pruned exactly by their lattice key. Failure modes:
 // `expansion_limit` after `max_expansions`, `timeout` on the request's budget, `no_path` when the
 // open list empties. Defaults were tuned with Optuna (docs/frontends.md, MPL).
 #include <cstdint>
@@ -22,6 +24,7 @@
 #include "mpbench/core/params.hpp"
 #include "mpbench/frontend/frontend.hpp"
 #include "mpbench/frontend/motion_primitive.hpp"
+#include "mpbench/frontend/state_box.hpp"
 
 namespace mpb {
 
@@ -32,6 +35,9 @@ class MplFrontEnd : public FrontEnd {
   FrontEndResult plan(const FrontEndRequest& request) override;
 
  private:
+  // One weighted A* whose primitives stay inside `box`.
+  FrontEndResult search(const FrontEndRequest& request, const StateBox& box) const;
+
   double dt_;                // s; duration of every primitive
   int accel_levels_;         // acceleration values per axis, spread uniformly over [-a_max, a_max]
   double rho_;               // weight of time against control effort in the LQMT cost
@@ -41,6 +47,7 @@ class MplFrontEnd : public FrontEnd {
   bool distance_field_;      // heuristic: also the obstacle-aware goal distance (GoalDistance)
   double heuristic_cell_;    // m; cube size of that field
   int64_t max_expansions_;
+  double face_margin_;  // m; inside the side faces and the ceiling (frontend/state_box.hpp)
 };
 
 }  // namespace mpb

@@ -2,9 +2,11 @@
 // SST, Stable Sparse RRT (Li, Littlefield and Bekris 2016; the paper's input-space sampling
 // front-end, section IV-B), through OMPL's control::SST on a 3-D double integrator: the state is
 // position and velocity, the control a constant acceleration held for a duration OMPL samples.
-// Validity: position free on the inflated map, ||v|| <= v_max; ||a|| <= a_max by construction
-// of the control sampler. Objective: minimum time (see docs/frontends-sampling.md). Runs for its
-// whole budget and returns its best exact solution as states, waypoints and duration.
+// Validity: position free on the inflated map, every step inside the map box shrunk by
+// `face_margin` on the side faces and the ceiling (StateBox; positions are sampled there too),
+// ||v|| <= v_max; ||a|| <= a_max by construction of the control sampler. Objective: minimum time
+// (see docs/frontends-sampling.md). Runs for its whole budget and returns its best exact solution
+// as states, waypoints and duration.
 #include "mpbench/core/params.hpp"
 #include "mpbench/frontend/frontend.hpp"
 
@@ -28,6 +30,7 @@ class SstFrontEnd : public FrontEnd {
   bool steer_;              // controls steer towards the sampled state (else accelerations)
   double informed_share_;   // share of position samples from the geodesic informed set
   double informed_factor_;  // that set: paths up to this multiple of the shortest
+  double face_margin_;      // m; inside the side faces and the ceiling (frontend/state_box.hpp)
 };
 
 }  // namespace mpb

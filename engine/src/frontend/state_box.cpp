@@ -1,0 +1,82 @@
+#include "mpbench/frontend/state_box.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mpbench/core/stopwatch.hpp"
+
+namespace mpb {
+namespace {
+
+// Whether one axis of the motion stays in [lo, hi] over [0, T].
+bool axis_inside(double p0, double v0, double a0, double j, double T, double lo, double hi) {
+  auto inside = [&](double t) {
+    const double p = p0 + t * (v0 + t * (a0 / 2 + t * j / 6));
+    return p >= lo && p <= hi;
+  };
+  if (!inside(0) || !inside(T)) return false;
+  // Turning points: roots of v(t) = v0 + a0 t + j t^2 / 2 strictly inside (0, T).
+  auto turning_inside = [&](double t) { return !(t > 0 && t < T) || inside(t); };
+  if (j == 0) return a0 == 0 || turning_inside(-v0 / a0);
+  const double disc = a0 * a0 - 2 * j * v0;
+  if (disc < 0) return true;  // v keeps its sign: p is monotone
+  const double s = std::sqrt(disc);
+  // The numerically stable pair: q = -(a0 + sign(a0) s), roots q / j and 2 v0 / q.
+  const double q = -(a0 + std::copysign(s, a0));
+  if (!turning_inside(q / j)) return false;
+  return q == 0 || turning_inside(2 * v0 / q);
+}
+
+}  // namespace
+
+bool StateBox::contains_motion(const Eigen::Vector3d& p0, const Eigen::Vector3d& v0,
+                               const Eigen::Vector3d& a0, const Eigen::Vector3d& j,
+                               double T) const {
+  for (int i = 0; i < 3; ++i)
+    if (!axis_inside(p0[i], v0[i], a0[i], j[i], T, lo[i], hi[i])) return false;
+  return true;
+}
+
+StateBox kinodynamic_state_box(const VoxelMap& map, double face_margin, const Problem& problem) {
+  StateBox box{map.origin(), map.max_corner()};
+  box.lo.x() += face_margin;
+  box.lo.y() += face_margin;  // the floor (lo.z) keeps its own rule: no margin
+  box.hi.array() -= face_margin;
+  box.lo = box.lo.cwiseMin(problem.start).cwiseMin(problem.goal);
+  box.hi = box.hi.cwiseMax(problem.start).cwiseMax(problem.goal);
+  return box;
+}
+
+FrontEndResult search_inside_faces(const FrontEndRequest& request, double face_margin,
+                                   const BoxedSearch& search) {
+  const Stopwatch clock;
+  FrontEndResult inside =
+      search(request, kinodynamic_state_box(*request.map, face_margin, request.problem));
+  if (inside.status != FrontEndStatus::no_path || face_margin <= 0) return inside;
+  FrontEndRequest rest = request;
+  if (rest.budget.iterations) {
+    rest.budget.iterations = *rest.budget.iterations - inside.expansions;
+    if (*rest.budget.iterations <= 0) return inside;
+  } else {
+    rest.budget.time_ms = request.budget.time_ms - clock.elapsed_ms();
+    if (rest.budget.time_ms <= 0) return inside;
+  }
+  FrontEndResult whole = search(rest, kinodynamic_state_box(*request.map, 0.0, request.problem));
+  whole.expansions += inside.expansions;
+  whole.time_ms = clock.elapsed_ms();
+  return whole;
+}
+
+ParamSpec face_margin_param() {
+  return {"face_margin",
+          0.05,
+          0.0,
+          1.0,
+          "m; states keep this far inside the map's side faces and ceiling (room for the "
+          "tracking error; the floor has its own rule; yields to start and goal, and MPL and "
+          "Dispersion give it up when no route is left inside it)",
+          false,
+          {}};
+}
+
+}  // namespace mpb
