@@ -159,10 +159,11 @@ FrontEndResult DispersionFrontEnd::plan(const FrontEndRequest& request) {
   if (auto failed = check_request(request)) return *failed;
   try {
     const auto lattice = cached_lattice(lattice_params(request.limits));  // offline stage
-    return search_inside_faces(request, face_margin_,
-                               [this, &lattice](const FrontEndRequest& r, const StateBox& box) {
-                                 return search(r, *lattice, box);
-                               });
+    return search_inside_faces(
+        request, face_margin_,
+        [this, &lattice](const FrontEndRequest& r, const StateBox& box, bool& pruned) {
+          return search(r, *lattice, box, pruned);
+        });
   } catch (const std::exception& e) {  // out of memory, or a failed lattice build
     FrontEndResult result;
     result.status = FrontEndStatus::crash;
@@ -172,7 +173,8 @@ FrontEndResult DispersionFrontEnd::plan(const FrontEndRequest& request) {
 }
 
 FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
-                                          const Lattice& lattice_ref, const StateBox& box) const {
+                                          const Lattice& lattice_ref, const StateBox& box,
+                                          bool& box_pruned) const {
   const Lattice* lattice = &lattice_ref;
   const Stopwatch clock;
   const VoxelMap& map = *request.map;
@@ -245,10 +247,12 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
         if (it != index.end() && (nodes[it->second].closed || nodes[it->second].g <= g)) continue;
         const Eigen::Vector3d there =
             offset(current.tile) + edge.primitive.position(edge.primitive.duration);
-        if (map.blocked(there) || (field && !field->reachable(there)) ||
-            !inside_box(edge.primitive, offset(current.tile)) ||
-            !primitive_free(map, edge.primitive, offset(current.tile), step))
+        if (map.blocked(there) || (field && !field->reachable(there))) continue;
+        if (!inside_box(edge.primitive, offset(current.tile))) {
+          box_pruned = true;
           continue;
+        }
+        if (!primitive_free(map, edge.primitive, offset(current.tile), step)) continue;
         int id;
         if (it == index.end()) {
           id = static_cast<int>(nodes.size());

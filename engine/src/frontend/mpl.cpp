@@ -130,12 +130,14 @@ MplFrontEnd::MplFrontEnd(const ParamValues& params)
 
 FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
   if (auto failed = check_request(request)) return *failed;
-  return search_inside_faces(
-      request, face_margin_,
-      [this](const FrontEndRequest& r, const StateBox& box) { return search(r, box); });
+  return search_inside_faces(request, face_margin_,
+                             [this](const FrontEndRequest& r, const StateBox& box, bool& pruned) {
+                               return search(r, box, pruned);
+                             });
 }
 
-FrontEndResult MplFrontEnd::search(const FrontEndRequest& request, const StateBox& box) const {
+FrontEndResult MplFrontEnd::search(const FrontEndRequest& request, const StateBox& box,
+                                   bool& box_pruned) const {
   const Stopwatch clock;
   const VoxelMap& map = *request.map;
   const Eigen::Vector3d start = request.problem.start, goal = request.problem.goal;
@@ -238,7 +240,10 @@ FrontEndResult MplFrontEnd::search(const FrontEndRequest& request, const StateBo
       if ((a1.array().abs() > a_max + 1e-9).any()) continue;
       const Eigen::Vector3d p1 = prim.position(dt_), v1 = prim.velocity(dt_);
       if (!map.contains(p1) || (field && !field->reachable(p1))) continue;
-      if (!box.contains_motion(prim.p0, prim.v0, prim.a0, prim.j, dt_)) continue;
+      if (!box.contains_motion(prim.p0, prim.v0, prim.a0, prim.j, dt_)) {
+        box_pruned = true;
+        continue;
+      }
       const double g1 = from.g + prim.cost(rho_);
       const Key key = key_of(p1, v1, a1);
       auto it = index.find(key);

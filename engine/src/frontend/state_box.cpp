@@ -50,9 +50,10 @@ StateBox kinodynamic_state_box(const VoxelMap& map, double face_margin, const Pr
 FrontEndResult search_inside_faces(const FrontEndRequest& request, double face_margin,
                                    const BoxedSearch& search) {
   const Stopwatch clock;
+  bool pruned = false;
   FrontEndResult inside =
-      search(request, kinodynamic_state_box(*request.map, face_margin, request.problem));
-  if (inside.status != FrontEndStatus::no_path || face_margin <= 0) return inside;
+      search(request, kinodynamic_state_box(*request.map, face_margin, request.problem), pruned);
+  if (inside.status != FrontEndStatus::no_path || !pruned) return inside;
   FrontEndRequest rest = request;
   if (rest.budget.iterations) {
     rest.budget.iterations = *rest.budget.iterations - inside.expansions;
@@ -61,7 +62,8 @@ FrontEndResult search_inside_faces(const FrontEndRequest& request, double face_m
     rest.budget.time_ms = request.budget.time_ms - clock.elapsed_ms();
     if (rest.budget.time_ms <= 0) return inside;
   }
-  FrontEndResult whole = search(rest, kinodynamic_state_box(*request.map, 0.0, request.problem));
+  FrontEndResult whole =
+      search(rest, kinodynamic_state_box(*request.map, 0.0, request.problem), pruned);
   whole.expansions += inside.expansions;
   whole.time_ms = clock.elapsed_ms();
   return whole;

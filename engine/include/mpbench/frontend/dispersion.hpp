@@ -25,9 +25,10 @@ class DispersionFrontEnd : public FrontEnd {
   LatticeParams lattice_params(const RobotLimits& limits) const;
 
  private:
-  // One weighted A* over the lattice whose primitives stay inside `box`.
-  FrontEndResult search(const FrontEndRequest& request, const Lattice& lattice,
-                        const StateBox& box) const;
+  // One weighted A* over the lattice whose primitives stay inside `box` (sets box_pruned when
+  // it rejected one).
+  FrontEndResult search(const FrontEndRequest& request, const Lattice& lattice, const StateBox& box,
+                        bool& box_pruned) const;
 
   LatticeParams lattice_;  // v_max and a_max are filled in from each request
   double heuristic_weight_;

@@ -35,8 +35,9 @@ class MplFrontEnd : public FrontEnd {
   FrontEndResult plan(const FrontEndRequest& request) override;
 
  private:
-  // One weighted A* whose primitives stay inside `box`.
-  FrontEndResult search(const FrontEndRequest& request, const StateBox& box) const;
+  // One weighted A* whose primitives stay inside `box` (sets box_pruned when it rejected one).
+  FrontEndResult search(const FrontEndRequest& request, const StateBox& box,
+                        bool& box_pruned) const;
 
   double dt_;                // s; duration of every primitive
   int accel_levels_;         // acceleration values per axis, spread uniformly over [-a_max, a_max]

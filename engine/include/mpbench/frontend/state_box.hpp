@@ -42,13 +42,16 @@ struct StateBox {
 // face unmoved, then grown to hold `problem`'s start and goal.
 StateBox kinodynamic_state_box(const VoxelMap& map, double face_margin, const Problem& problem);
 
-// How the lattice searches (MPL, Dispersion) use the box: `search` runs inside the margin's box;
-// when that ends in no_path (the lattice has no route inside it: its rows of states are 0.3 m
-// apart, so a margin can close a passage along a face that a row just inside it used), it runs
-// once more in the map box alone (margin 0) with what is left of the budget (time, or
-// iterations less those spent), so the margin never costs a plan the map box allows. The result
-// counts both searches' expansions and time. A timeout or any other failure is returned as is.
-using BoxedSearch = std::function<FrontEndResult(const FrontEndRequest&, const StateBox&)>;
+// How the lattice searches (MPL, Dispersion) use the box: `search` runs inside the margin's box
+// and sets `box_pruned` when the box rejected any motion. When it ends in no_path and the box did
+// reject something (the lattice has no route inside it: its rows of states are 0.3 m apart, so a
+// margin can close a passage along a face that a row just inside it used), it runs once more in
+// the map box alone (margin 0) with what is left of the budget (time, or iterations less those
+// spent), so the margin never costs a plan the map box allows. A search the box never touched
+// would only repeat itself, so an enclosed goal is not searched twice. The result counts both
+// searches' expansions and time. A timeout or any other failure is returned as is.
+using BoxedSearch =
+    std::function<FrontEndResult(const FrontEndRequest&, const StateBox&, bool& box_pruned)>;
 FrontEndResult search_inside_faces(const FrontEndRequest& request, double face_margin,
                                    const BoxedSearch& search);
 
