@@ -183,7 +183,8 @@ INSTANTIATE_TEST_SUITE_P(Kinodynamic, MarginYields, testing::Values("mpl", "disp
 
 // An inflated 6 x 3 x 2 m map whose only way past x = 2.6-3.4 m is a slot 0.3 m wide along the
 // side face y = 0. The lattices' rows of states there lie 1-2 cm from the face, so no route is
-// left inside the margin: the search gives the margin up and plans as in the map box alone.
+// left inside the margin: the search takes up the motions it deferred and plans as in the map
+// box alone. With the slot closed (an infeasible problem), deferring costs no second search.
 struct SideSlotCase {
   std::string planner;
   Problem problem;
@@ -191,7 +192,7 @@ struct SideSlotCase {
 
 class SideSlot : public testing::TestWithParam<SideSlotCase> {};
 
-TEST_P(SideSlot, LatticeGivesTheMarginUpWhenNoRouteIsLeftInsideIt) {
+TEST_P(SideSlot, LatticeCrossesTheMarginOnlyWhenNoRouteIsLeftInsideIt) {
   const SideSlotCase& c = GetParam();
   VoxelMap map = VoxelMap::covering({0, 0, 0}, {6, 3, 2}, 0.1);
   test::fill_box(map, {26, 3, 0}, {33, 29, 19});
@@ -202,16 +203,27 @@ TEST_P(SideSlot, LatticeGivesTheMarginUpWhenNoRouteIsLeftInsideIt) {
   const FrontEndResult r = plan_with_margin(c.planner, map, c.problem, 0.5, margin, 3);
   ASSERT_TRUE(r.success()) << to_string(r.status) << ": " << r.reason;
   EXPECT_EQ(r.path, old.path);
-  EXPECT_GT(r.expansions, old.expansions);  // the search inside the margin came first
-  // With a budget of the old plan's expansions, nothing is left for the second search.
-  auto made = make_frontend(c.planner, {{"face_margin", margin}});
-  ASSERT_TRUE(made.ok());
-  FrontEndRequest req;
-  req.map = &map;
-  req.problem = c.problem;
-  req.goal_threshold = 0.5;
-  req.budget.iterations = r.expansions - old.expansions;
-  EXPECT_EQ((*made)->plan(req).status, FrontEndStatus::no_path);
+  EXPECT_GT(r.expansions, old.expansions);  // the box was exhausted first
+
+  test::fill_box(map, {26, 0, 0}, {33, 2, 19});  // no way through at all
+  nlohmann::json blind = {{"heuristic", "free_space"}, {"max_expansions", 1e6}};
+  auto count = [&](double face_margin) {
+    blind["face_margin"] = face_margin;
+    auto made = make_frontend(c.planner, blind);
+    EXPECT_TRUE(made.ok());
+    FrontEndRequest req;
+    req.map = &map;
+    req.problem = c.problem;
+    req.goal_threshold = 0.5;
+    const FrontEndResult f = (*made)->plan(req);
+    EXPECT_EQ(f.status, FrontEndStatus::no_path) << f.reason;
+    return f.expansions;
+  };
+  const int64_t whole = count(0.0), deferred = count(margin);
+  EXPECT_GT(whole, 100);  // the lattice was exhausted, not proved unreachable at once
+  // Every reachable state expanded about once either way (the order differs, so reopenings may
+  // too); a search repeated in the map box would need the box's states twice.
+  EXPECT_LT(deferred, whole * 1.2) << whole << " " << deferred;
 }
 
 INSTANTIATE_TEST_SUITE_P(

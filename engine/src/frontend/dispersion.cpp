@@ -7,6 +7,7 @@
 #include <queue>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "mpbench/core/stopwatch.hpp"
@@ -159,11 +160,8 @@ FrontEndResult DispersionFrontEnd::plan(const FrontEndRequest& request) {
   if (auto failed = check_request(request)) return *failed;
   try {
     const auto lattice = cached_lattice(lattice_params(request.limits));  // offline stage
-    return search_inside_faces(
-        request, face_margin_,
-        [this, &lattice](const FrontEndRequest& r, const StateBox& box, bool& pruned) {
-          return search(r, *lattice, box, pruned);
-        });
+    return search(request, *lattice,
+                  kinodynamic_state_box(*request.map, face_margin_, request.problem));
   } catch (const std::exception& e) {  // out of memory, or a failed lattice build
     FrontEndResult result;
     result.status = FrontEndStatus::crash;
@@ -173,8 +171,7 @@ FrontEndResult DispersionFrontEnd::plan(const FrontEndRequest& request) {
 }
 
 FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
-                                          const Lattice& lattice_ref, const StateBox& box,
-                                          bool& box_pruned) const {
+                                          const Lattice& lattice_ref, const StateBox& box) const {
   const Lattice* lattice = &lattice_ref;
   const Stopwatch clock;
   const VoxelMap& map = *request.map;
@@ -210,8 +207,59 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
   uint64_t order = 0;
   open.push({heuristic_weight_ * heuristic(start), order++, 0.0, 0});
 
+  // The successor of node `from` along edge e of its vertex's list (or of the start list); true
+  // when it was pushed. While `in_box`, one whose primitive leaves the state box waits in
+  // `deferred`: the search first exhausts the box, and only when that reaches no goal does it
+  // take them up and go on in the map box (closed nodes stay closed), so the margin costs no plan
+  // the map box allows and an infeasible problem is searched once.
+  struct Deferred {
+    int from;
+    size_t edge;
+    bool start_list;
+  };
+  bool in_box = true;
+  std::vector<Deferred> deferred;
+  auto successor = [&](int from, size_t e, bool start_list) {
+    const LatticeNode current = nodes[from];
+    const auto& edges = start_list ? lattice->start_edges : lattice->edges[current.vertex];
+    const LatticeEdge& edge = edges[e];
+    const Eigen::Vector3i tile = current.tile + edge.tile;
+    const double g = current.g + edge.primitive.cost;
+    const uint64_t key = node_key(edge.target, tile);
+    auto it = index.find(key);
+    if (it != index.end() && (nodes[it->second].closed || nodes[it->second].g <= g)) return false;
+    const Eigen::Vector3d there =
+        offset(current.tile) + edge.primitive.position(edge.primitive.duration);
+    if (map.blocked(there) || (field && !field->reachable(there))) return false;
+    if (in_box && !inside_box(edge.primitive, offset(current.tile))) {
+      deferred.push_back({from, e, start_list});
+      return false;
+    }
+    if (!primitive_free(map, edge.primitive, offset(current.tile), step)) return false;
+    int id;
+    if (it == index.end()) {
+      id = static_cast<int>(nodes.size());
+      nodes.push_back({edge.target, tile, g, from, static_cast<int>(e), false, start_list});
+      index.emplace(key, id);
+    } else {
+      id = it->second;
+      nodes[id].g = g;
+      nodes[id].parent = from;
+      nodes[id].edge = static_cast<int>(e);
+      nodes[id].start_list = start_list;
+    }
+    open.push({g + heuristic_weight_ * heuristic(there), order++, g, id});
+    return true;
+  };
+
   int found = -1;
-  while (!open.empty()) {
+  while (true) {
+    if (open.empty()) {
+      if (!in_box || deferred.empty()) break;
+      in_box = false;  // the box holds no route: on in the map box
+      for (const Deferred& d : std::exchange(deferred, {})) successor(d.from, d.edge, d.start_list);
+      continue;
+    }
     const OpenEntry top = open.top();
     open.pop();
     if (nodes[top.node].closed || top.g > nodes[top.node].g) continue;  // stale entry
@@ -236,45 +284,16 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
     }
     ++result.expansions;
     // Successors along one edge list; returns how many were pushed.
-    auto expand = [&](const std::vector<LatticeEdge>& edges, bool start_list) {
+    auto expand = [&](bool start_list) {
+      const auto& edges = start_list ? lattice->start_edges : lattice->edges[current.vertex];
       int pushed = 0;
-      for (size_t e = 0; e < edges.size(); ++e) {
-        const LatticeEdge& edge = edges[e];
-        const Eigen::Vector3i tile = current.tile + edge.tile;
-        const double g = current.g + edge.primitive.cost;
-        const uint64_t key = node_key(edge.target, tile);
-        auto it = index.find(key);
-        if (it != index.end() && (nodes[it->second].closed || nodes[it->second].g <= g)) continue;
-        const Eigen::Vector3d there =
-            offset(current.tile) + edge.primitive.position(edge.primitive.duration);
-        if (map.blocked(there) || (field && !field->reachable(there))) continue;
-        if (!inside_box(edge.primitive, offset(current.tile))) {
-          box_pruned = true;
-          continue;
-        }
-        if (!primitive_free(map, edge.primitive, offset(current.tile), step)) continue;
-        int id;
-        if (it == index.end()) {
-          id = static_cast<int>(nodes.size());
-          nodes.push_back({edge.target, tile, g, top.node, static_cast<int>(e), false, start_list});
-          index.emplace(key, id);
-        } else {
-          id = it->second;
-          nodes[id].g = g;
-          nodes[id].parent = top.node;
-          nodes[id].edge = static_cast<int>(e);
-          nodes[id].start_list = start_list;
-        }
-        open.push({g + heuristic_weight_ * heuristic(there), order++, g, id});
-        ++pushed;
-      }
+      for (size_t e = 0; e < edges.size(); ++e) pushed += successor(top.node, e, start_list);
       return pushed;
     };
     // A start next to an obstacle or the ceiling may find most of the capped edges of the
     // state at rest blocked; then it falls back on every feasible edge out of rest.
     constexpr int kFewStartEdges = 8;
-    if (expand(lattice->edges[current.vertex], false) < kFewStartEdges && top.node == 0)
-      expand(lattice->start_edges, true);
+    if (expand(false) < kFewStartEdges && top.node == 0) expand(true);
   }
   if (found < 0 && open.empty() && result.status == FrontEndStatus::crash) {
     result.status = FrontEndStatus::no_path;

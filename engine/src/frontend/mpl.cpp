@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "mpbench/core/stopwatch.hpp"
@@ -130,14 +131,10 @@ MplFrontEnd::MplFrontEnd(const ParamValues& params)
 
 FrontEndResult MplFrontEnd::plan(const FrontEndRequest& request) {
   if (auto failed = check_request(request)) return *failed;
-  return search_inside_faces(request, face_margin_,
-                             [this](const FrontEndRequest& r, const StateBox& box, bool& pruned) {
-                               return search(r, box, pruned);
-                             });
+  return search(request, kinodynamic_state_box(*request.map, face_margin_, request.problem));
 }
 
-FrontEndResult MplFrontEnd::search(const FrontEndRequest& request, const StateBox& box,
-                                   bool& box_pruned) const {
+FrontEndResult MplFrontEnd::search(const FrontEndRequest& request, const StateBox& box) const {
   const Stopwatch clock;
   const VoxelMap& map = *request.map;
   const Eigen::Vector3d start = request.problem.start, goal = request.problem.goal;
@@ -207,8 +204,51 @@ FrontEndResult MplFrontEnd::search(const FrontEndRequest& request, const StateBo
   FrontEndResult result;
   result.status = FrontEndStatus::no_path;
   const int64_t budget = request.budget.iterations ? *request.budget.iterations : -1;
+  // The successor of node `parent` under input u. While `in_box`, one whose primitive leaves the
+  // state box waits in `deferred`: the search first exhausts the box, and only when that reaches
+  // no goal does it take them up and go on in the map box (closed states stay closed), so the
+  // margin costs no plan the map box allows and an infeasible problem is searched once.
+  bool in_box = true;
+  std::vector<std::pair<int32_t, size_t>> deferred;
+  auto successor = [&](int32_t parent, size_t u) {
+    const Node from = nodes[parent];
+    const MotionPrimitive prim = primitive(from, inputs[u]);
+    // ||v|| <= v_max over the whole primitive (see peak_speed_bound); a is linear in t, so its
+    // ends bound it.
+    if (prim.peak_speed_bound() > v_max + 1e-9) return;
+    const Eigen::Vector3d a1 = jerk ? prim.acceleration(dt_) : zero;
+    if ((a1.array().abs() > a_max + 1e-9).any()) return;
+    const Eigen::Vector3d p1 = prim.position(dt_), v1 = prim.velocity(dt_);
+    if (!map.contains(p1) || (field && !field->reachable(p1))) return;
+    if (in_box && !box.contains_motion(prim.p0, prim.v0, prim.a0, prim.j, dt_)) {
+      deferred.emplace_back(parent, u);
+      return;
+    }
+    const double g1 = from.g + prim.cost(rho_);
+    const Key key = key_of(p1, v1, a1);
+    auto it = index.find(key);
+    if (it != index.end() && g1 >= nodes[it->second].g) return;  // no better: skip the check
+    if (!prim.collision_free(map, spacing)) return;
+    int32_t n;
+    if (it == index.end()) {
+      n = static_cast<int32_t>(nodes.size());
+      nodes.push_back({p1, v1, a1, g1, parent, static_cast<int32_t>(u), false});
+      index.emplace(key, n);
+    } else {
+      n = it->second;
+      nodes[n] = {p1, v1, a1, g1, parent, static_cast<int32_t>(u), false};  // reopened
+    }
+    push(n);
+  };
+
   int32_t reached = -1;
-  while (!open.empty()) {
+  while (true) {
+    if (open.empty()) {
+      if (!in_box || deferred.empty()) break;
+      in_box = false;  // the box holds no route: on in the map box
+      for (const auto& [parent, u] : std::exchange(deferred, {})) successor(parent, u);
+      continue;
+    }
     std::pop_heap(open.begin(), open.end(), after);
     const Open top = open.back();
     open.pop_back();
@@ -230,36 +270,7 @@ FrontEndResult MplFrontEnd::search(const FrontEndRequest& request, const StateBo
     }
     node.closed = true;
     ++result.expansions;
-    const Node from = node;
-    for (size_t u = 0; u < inputs.size(); ++u) {
-      const MotionPrimitive prim = primitive(from, inputs[u]);
-      // ||v|| <= v_max over the whole primitive (see peak_speed_bound); a is linear in t, so its
-      // ends bound it.
-      if (prim.peak_speed_bound() > v_max + 1e-9) continue;
-      const Eigen::Vector3d a1 = jerk ? prim.acceleration(dt_) : zero;
-      if ((a1.array().abs() > a_max + 1e-9).any()) continue;
-      const Eigen::Vector3d p1 = prim.position(dt_), v1 = prim.velocity(dt_);
-      if (!map.contains(p1) || (field && !field->reachable(p1))) continue;
-      if (!box.contains_motion(prim.p0, prim.v0, prim.a0, prim.j, dt_)) {
-        box_pruned = true;
-        continue;
-      }
-      const double g1 = from.g + prim.cost(rho_);
-      const Key key = key_of(p1, v1, a1);
-      auto it = index.find(key);
-      if (it != index.end() && g1 >= nodes[it->second].g) continue;  // no better: skip the check
-      if (!prim.collision_free(map, spacing)) continue;
-      int32_t n;
-      if (it == index.end()) {
-        n = static_cast<int32_t>(nodes.size());
-        nodes.push_back({p1, v1, a1, g1, top.node, static_cast<int32_t>(u), false});
-        index.emplace(key, n);
-      } else {
-        n = it->second;
-        nodes[n] = {p1, v1, a1, g1, top.node, static_cast<int32_t>(u), false};  // reopened
-      }
-      push(n);
-    }
+    for (size_t u = 0; u < inputs.size(); ++u) successor(top.node, u);
   }
 
   if (reached < 0) {

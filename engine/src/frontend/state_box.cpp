@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mpbench/core/stopwatch.hpp"
-
 namespace mpb {
 namespace {
 
@@ -47,36 +45,14 @@ StateBox kinodynamic_state_box(const VoxelMap& map, double face_margin, const Pr
   return box;
 }
 
-FrontEndResult search_inside_faces(const FrontEndRequest& request, double face_margin,
-                                   const BoxedSearch& search) {
-  const Stopwatch clock;
-  bool pruned = false;
-  FrontEndResult inside =
-      search(request, kinodynamic_state_box(*request.map, face_margin, request.problem), pruned);
-  if (inside.status != FrontEndStatus::no_path || !pruned) return inside;
-  FrontEndRequest rest = request;
-  if (rest.budget.iterations) {
-    rest.budget.iterations = *rest.budget.iterations - inside.expansions;
-    if (*rest.budget.iterations <= 0) return inside;
-  } else {
-    rest.budget.time_ms = request.budget.time_ms - clock.elapsed_ms();
-    if (rest.budget.time_ms <= 0) return inside;
-  }
-  FrontEndResult whole =
-      search(rest, kinodynamic_state_box(*request.map, 0.0, request.problem), pruned);
-  whole.expansions += inside.expansions;
-  whole.time_ms = clock.elapsed_ms();
-  return whole;
-}
-
 ParamSpec face_margin_param() {
   return {"face_margin",
           0.05,
           0.0,
           1.0,
           "m; states keep this far inside the map's side faces and ceiling (room for the "
-          "tracking error; the floor has its own rule; yields to start and goal, and MPL and "
-          "Dispersion give it up when no route is left inside it)",
+          "tracking error; the floor has its own rule; yields to start and goal; MPL and "
+          "Dispersion cross it only when no route is left inside it)",
           false,
           {}};
 }

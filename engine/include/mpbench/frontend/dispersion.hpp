@@ -4,8 +4,8 @@
 // minimise dispersion (frontend/lattice.hpp), cached on disk (frontend/lattice_cache.hpp);
 // online, A* over that lattice translated to the start, primitives collision-checked densely on
 // the inflated map and kept inside the map box shrunk by `face_margin` on the side faces and the
-// ceiling (StateBox; when no route is left inside it, the search runs again in the map box:
-// search_inside_faces), until a lattice state lies within goal_threshold of the goal. Plans in 3-D.
+// ceiling (StateBox; primitives that leave it are taken up only when the search has exhausted
+// it), until a lattice state lies within goal_threshold of the goal. Plans in 3-D.
 // time_ms counts the search only: loading or building the lattice is the offline stage.
 #include "mpbench/core/params.hpp"
 #include "mpbench/frontend/frontend.hpp"
@@ -25,10 +25,10 @@ class DispersionFrontEnd : public FrontEnd {
   LatticeParams lattice_params(const RobotLimits& limits) const;
 
  private:
-  // One weighted A* over the lattice whose primitives stay inside `box` (sets box_pruned when
-  // it rejected one).
-  FrontEndResult search(const FrontEndRequest& request, const Lattice& lattice, const StateBox& box,
-                        bool& box_pruned) const;
+  // Weighted A* over the lattice, inside `box` first, then in the map box when the box holds no
+  // route.
+  FrontEndResult search(const FrontEndRequest& request, const Lattice& lattice,
+                        const StateBox& box) const;
 
   LatticeParams lattice_;  // v_max and a_max are filled in from each request
   double heuristic_weight_;

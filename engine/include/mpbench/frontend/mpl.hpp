@@ -11,8 +11,8 @@
 // bound (per axis, the minimum time to come within the goal threshold along that axis under
 // v_max and a_max) and the obstacle-aware goal distance (GoalDistance) covered at v_max; a
 // successor whose cube cannot reach the goal is dropped, and so is a primitive that leaves the
-// map box shrunk by `face_margin` on the side faces and the ceiling (StateBox; when no route is
-// left inside it, the search runs again in the map box: search_inside_faces). ||v|| <= v_max
+// map box shrunk by `face_margin` on the side faces and the ceiling (StateBox) is deferred: only
+// when the search has exhausted that box does it take such primitives up. ||v|| <= v_max
 // along every primitive (the robot's bound is a norm). Primitives are checked densely: every chord
 // between samples spaced at most one map cell apart must pass segment_free. From a start at rest
 // the reachable states lie on a lattice (positions in steps of a_step dt^2 / 2, velocities in steps
@@ -35,9 +35,8 @@ class MplFrontEnd : public FrontEnd {
   FrontEndResult plan(const FrontEndRequest& request) override;
 
  private:
-  // One weighted A* whose primitives stay inside `box` (sets box_pruned when it rejected one).
-  FrontEndResult search(const FrontEndRequest& request, const StateBox& box,
-                        bool& box_pruned) const;
+  // Weighted A*, inside `box` first, then in the map box when the box holds no route.
+  FrontEndResult search(const FrontEndRequest& request, const StateBox& box) const;
 
   double dt_;                // s; duration of every primitive
   int accel_levels_;         // acceleration values per axis, spread uniformly over [-a_max, a_max]

@@ -14,12 +14,9 @@
 // The margin yields to the problem: the box grows, per face, just enough to hold the start and
 // the goal, so a start or goal closer to a face than the margin (a hand-made problem; the trials'
 // problems keep the robot radius from every face) still plans instead of failing.
-#include <functional>
-
 #include <Eigen/Core>
 
 #include "mpbench/core/params.hpp"
-#include "mpbench/frontend/frontend.hpp"
 #include "mpbench/map/problem.hpp"
 #include "mpbench/map/voxel_map.hpp"
 
@@ -41,19 +38,6 @@ struct StateBox {
 // The map box shrunk by `face_margin` (m, >= 0) on the side faces and the ceiling, the floor
 // face unmoved, then grown to hold `problem`'s start and goal.
 StateBox kinodynamic_state_box(const VoxelMap& map, double face_margin, const Problem& problem);
-
-// How the lattice searches (MPL, Dispersion) use the box: `search` runs inside the margin's box
-// and sets `box_pruned` when the box rejected any motion. When it ends in no_path and the box did
-// reject something (the lattice has no route inside it: its rows of states are 0.3 m apart, so a
-// margin can close a passage along a face that a row just inside it used), it runs once more in
-// the map box alone (margin 0) with what is left of the budget (time, or iterations less those
-// spent), so the margin never costs a plan the map box allows. A search the box never touched
-// would only repeat itself, so an enclosed goal is not searched twice. The result counts both
-// searches' expansions and time. A timeout or any other failure is returned as is.
-using BoxedSearch =
-    std::function<FrontEndResult(const FrontEndRequest&, const StateBox&, bool& box_pruned)>;
-FrontEndResult search_inside_faces(const FrontEndRequest& request, double face_margin,
-                                   const BoxedSearch& search);
 
 // The "face_margin" parameter that MPL, Dispersion and SST declare: one name, default and help.
 ParamSpec face_margin_param();
