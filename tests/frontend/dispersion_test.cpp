@@ -11,11 +11,13 @@
 #include <utility>
 
 #include "frontend/generated_case.hpp"
+#include "frontend/test_maps.hpp"
 #include "mpbench/core/rng.hpp"
 #include "mpbench/frontend/dispersion.hpp"
 #include "mpbench/frontend/lattice.hpp"
 #include "mpbench/frontend/lattice_cache.hpp"
 #include "mpbench/frontend/lattice_primitive.hpp"
+#include "mpbench/frontend/registry.hpp"
 
 namespace mpb {
 namespace {
@@ -332,6 +334,22 @@ TEST_F(DispersionPlanner, EnclosedGoalExhaustsTheLatticeOrTheBudget) {
   const auto early = make(blind)->plan(capped);
   EXPECT_EQ(early.status, FrontEndStatus::timeout);
   EXPECT_EQ(early.expansions, 5);
+}
+
+// A start in a tube 0.6 m wide, where most of the capped edges out of rest are blocked, so the
+// search takes the uncapped list out of rest. Nodes reached by that list were once born closed
+// (two flags swapped), so they were never expanded and this plan was no_path.
+TEST_F(DispersionPlanner, AStartInATubePlansThroughTheUncappedEdgesOutOfRest) {
+  VoxelMap map = VoxelMap::covering({0, 0, 0}, {6, 3, 2}, 0.1);
+  test::fill_box(map, {0, 0, 0}, {59, 29, 19});
+  test::fill_box(map, {5, 12, 7}, {54, 17, 12}, false);  // x 0.5-5.5, y 1.2-1.8, z 0.7-1.3 m
+  auto made = make_frontend("dispersion");
+  ASSERT_TRUE(made.ok());
+  FrontEndRequest req = dispersion_request(map, {1.0, 1.5, 1.0}, {5.0, 1.5, 1.0});
+  req.goal_threshold = 0.5;
+  const FrontEndResult r = (*made)->plan(req);
+  ASSERT_TRUE(r.success()) << to_string(r.status) << ": " << r.reason;
+  expect_feasible_plan(req, r);
 }
 
 // The obstacle-aware heuristic: on generated mazes the search reaches the goal with fewer

@@ -239,7 +239,15 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
     int id;
     if (it == index.end()) {
       id = static_cast<int>(nodes.size());
-      nodes.push_back({edge.target, tile, g, from, static_cast<int>(e), false, start_list});
+      // Named fields: the two flags were once swapped here, so every node reached by the start's
+      // uncapped list was born closed and never expanded.
+      nodes.push_back({.vertex = edge.target,
+                       .tile = tile,
+                       .g = g,
+                       .parent = from,
+                       .edge = static_cast<int>(e),
+                       .start_list = start_list,
+                       .closed = false});
       index.emplace(key, id);
     } else {
       id = it->second;
