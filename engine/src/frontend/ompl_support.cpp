@@ -41,16 +41,12 @@ Eigen::Vector3d position(const ob::State* s) {
   return {r->values[0], r->values[1], r->values[2]};
 }
 
-void set_position_bounds(ob::RealVectorBounds& bounds, const Eigen::Vector3d& lo,
-                         const Eigen::Vector3d& hi) {
+void set_map_bounds(ob::RealVectorBounds& bounds, const VoxelMap& map) {
+  const Eigen::Vector3d lo = map.origin(), hi = map.max_corner();
   for (int k = 0; k < 3; ++k) {
     bounds.setLow(k, lo[k]);
     bounds.setHigh(k, hi[k]);
   }
-}
-
-void set_map_bounds(ob::RealVectorBounds& bounds, const VoxelMap& map) {
-  set_position_bounds(bounds, map.origin(), map.max_corner());
 }
 
 std::shared_ptr<const GeodesicInformedSet> informed_set(const FrontEndRequest& request,

@@ -64,9 +64,6 @@ Eigen::Vector3d position(const ompl::base::State* s);
 
 // Sets the first three bounds to the map's box.
 void set_map_bounds(ompl::base::RealVectorBounds& bounds, const VoxelMap& map);
-// Sets the first three bounds to the box [lo, hi].
-void set_position_bounds(ompl::base::RealVectorBounds& bounds, const Eigen::Vector3d& lo,
-                         const Eigen::Vector3d& hi);
 
 // Uniform samples in the bounds of a RealVectorStateSpace, from a locally seeded RNG.
 class SeededRealVectorSampler : public ompl::base::RealVectorStateSampler {

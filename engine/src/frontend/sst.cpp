@@ -300,10 +300,13 @@ FrontEndResult SstFrontEnd::plan(const FrontEndRequest& request) {
   const RobotLimits& limits = request.limits;
   try {
     auto space = std::make_shared<DoubleIntegratorSpace>(velocity_weight_);
-    // Positions are sampled in the state box, the only place a state may be.
+    // Positions are sampled in the whole map box, states must stay in the state box: sampling
+    // only inside the box cost 2.3 % of SST's successes at a fixed iteration budget
+    // (docs/frontends.md, "The kinodynamic state box"), keeping the margin in propagation alone
+    // costs nothing measurable.
     const StateBox box = kinodynamic_state_box(map, face_margin_, request.problem);
     ob::RealVectorBounds bounds(kDim);
-    ompl_support::set_position_bounds(bounds, box.lo, box.hi);
+    ompl_support::set_map_bounds(bounds, map);
     for (int k = 0; k < 3; ++k) {
       bounds.setLow(k + 3, -limits.v_max);
       bounds.setHigh(k + 3, limits.v_max);

@@ -3,7 +3,7 @@
 // front-end, section IV-B), through OMPL's control::SST on a 3-D double integrator: the state is
 // position and velocity, the control a constant acceleration held for a duration OMPL samples.
 // Validity: position free on the inflated map, every step inside the map box shrunk by
-// `face_margin` on the side faces and the ceiling (StateBox; positions are sampled there too),
+// `face_margin` on the side faces and the ceiling (StateBox; samples come from the whole map box),
 // ||v|| <= v_max; ||a|| <= a_max by construction of the control sampler. Objective: minimum time
 // (see docs/frontends-sampling.md). Runs for its whole budget and returns its best exact solution
 // as states, waypoints and duration.
