@@ -1,5 +1,5 @@
-// `mpbench map problems` prints the problems the trials fly (issue 11): run as a user would, on
-// the runner's own maps saved as files, its output equals prepare_map's problems.
+// `mpbench map problems` prints the problems the trials fly, and `mpbench frontend` plans on the
+// map the trials plan on (issue 11): run as a user would, on maps saved as files.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -115,6 +115,38 @@ TEST_F(MapProblemsCli, SeedIsTheMapSeedOfTheTrials) {
                                 std::to_string(map_seed(spec, 0)));
   EXPECT_EQ(got, as_json(run->problems));
   EXPECT_NE(got, cli_problems(file + " --count 5 --min-distance 6"));
+}
+
+// `mpbench frontend` plans on the trials' map: the floor is an obstacle inflated like the others
+// (trial_inflated_map), so a start closer to it than the inflation is in collision, as in a trial;
+// with --inflate 0 the floor rule goes with the inflation. Before, the command inflated only the
+// occupied cells and planned from 0.2 m above the floor.
+TEST_F(MapProblemsCli, FrontendPlansOnTheTrialsMap) {
+  const VoxelMap empty(Eigen::Vector3d::Zero(), 0.1, Eigen::Vector3i(100, 60, 30));
+  const std::string file = path("empty.mpmap");
+  ASSERT_TRUE(save_mpmap(empty, file).ok());
+  const auto frontend = [&](const std::string& args, json* out) {
+    const std::string cmd = std::string(MPBENCH_BINARY) + " frontend --map " + file +
+                            " --planner jps --goal 8,4,1.5 --json " + args + " >" +
+                            path("out.txt") + " 2>" + path("err.txt");
+    const int raw = std::system(cmd.c_str());
+    std::ifstream f(path("out.txt"));
+    std::stringstream ss;
+    ss << f.rdbuf();
+    *out = json::parse(ss.str(), nullptr, /*allow_exceptions=*/false);
+    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  };
+  json low;
+  EXPECT_EQ(frontend("--start 1,1,0.2", &low), 1);
+  EXPECT_EQ(low.value("status", ""), "start_in_collision") << low.dump();
+  json uninflated;
+  EXPECT_EQ(frontend("--start 1,1,0.2 --inflate 0", &uninflated), 0);
+  EXPECT_EQ(uninflated.value("success", false), true) << uninflated.dump();
+  json high;
+  ASSERT_EQ(frontend("--start 1,1,0.5", &high), 0);
+  ASSERT_EQ(high.value("success", false), true) << high.dump();
+  ASSERT_FALSE(high["path"].empty());
+  for (const auto& p : high["path"]) EXPECT_GE(p[2].get<double>(), 0.3) << high["path"].dump();
 }
 
 }  // namespace

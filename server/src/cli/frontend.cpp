@@ -14,6 +14,7 @@
 #include "cli/planners_option.hpp"
 #include "cli/planning_args.hpp"
 #include "mpbench/backend/registry.hpp"
+#include "mpbench/experiment/map_instance.hpp"
 #include "mpbench/frontend/registry.hpp"
 #include "mpbench/map/mpmap_io.hpp"
 
@@ -22,7 +23,8 @@ namespace {
 
 constexpr const char* kFrontendUsage =
     "usage: mpbench frontend --map FILE.mpmap --planner NAME --start x,y,z --goal x,y,z\n"
-    "         [--seed S] [--budget-ms B] [--budget-iters N] [--inflate R (default 0.3)]\n"
+    "         [--seed S] [--budget-ms B] [--budget-iters N] [--inflate R (default 0.3;\n"
+    "         the floor is inflated alike, as in trials)]\n"
     "         [--goal-threshold M (default 1)] [--param key=value ...] [--json]\n"
     "       mpbench frontend --params NAME   (the planner's parameters as JSON; a back-end's too)";
 
@@ -103,7 +105,11 @@ MPB_COMMAND(frontend, "plan a path with one front-end on a stored map") {
     std::cerr << "mpbench frontend: error: " << map.error().message << "\n";
     return 1;
   }
-  const VoxelMap inflated = map->inflated(inflate);
+  // The map the trials' front-ends plan on (the floor an obstacle, inflated alike), so a plan
+  // made here is the plan a trial on this map makes.
+  ExperimentSpec spec;
+  spec.inflation = inflate;
+  const VoxelMap inflated = trial_inflated_map(spec, *map);
   req.map = &inflated;
   (*made)->prepare(req);  // sizing working memory is not planning time
   const FrontEndResult result = (*made)->plan(req);
