@@ -793,7 +793,7 @@ async function compareSummary(page, summary) {
   assertEq(Object.keys(cells).filter((k) => !k.endsWith('/method')).length, n, 'Table I cells');
 
   const perf = await keyedCells(page, '[data-testid=performance-table]');
-  const fmt = { total_ms: formatMs, duration_s: formatSeconds, jerk_integral: formatJerk, tracking_error_m: formatCm, rotor_cubed_integral: formatRpm3 };
+  const fmt = { total_ms: formatMs, duration_s: formatSeconds, jerk_integral: formatJerk, tracking_error_m: formatCm, rotor_cubed_integral: formatRpm3, rpm3_mean: formatRpm3 };
   let m = 0;
   for (const row of summary.performance) {
     const k = `perf/${row.frontend}`;

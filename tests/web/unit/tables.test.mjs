@@ -17,7 +17,7 @@ const summary = {
   performance: [
     { frontend: 'jps', frontend_ms: 77, backends: {
       gcopter: { runs: 9, total_ms: 815, duration_s: 8.6, jerk_integral: 4.55, tracking_error_m: 0.021, rotor_cubed_integral: 7.79e10 },
-      altro: { runs: 9, total_ms: 115, duration_s: 10.31, jerk_integral: 2.99, tracking_error_m: 0.013, rotor_cubed_integral: 11.13e10 } } },
+      altro: { runs: 9, total_ms: 115, duration_s: 10.31, jerk_integral: 2.99, tracking_error_m: 0.013, rotor_cubed_integral: 11.13e10, rpm3_mean: 1.08e10 } } },
     { frontend: 'rrtstar', frontend_ms: 109, backends: {
       gcopter: { runs: 9, total_ms: 479, duration_s: 8.45, jerk_integral: 4.47, tracking_error_m: 0.021, rotor_cubed_integral: 5.4e10 },
       altro: null } },
@@ -62,6 +62,9 @@ test('Table II: paper units, lowest per column best, missing back-ends as dashes
   assert.equal(cell(m, 'perf/jps/frontend_ms').best, true);
   assert.equal(cell(m, 'perf/jps/gcopter/tracking_error_m').text, '2.1');
   assert.equal(cell(m, 'perf/jps/altro/rotor_cubed_integral').text, '11.13');
+  assert.ok(headers.some((h) => h.startsWith('Energy per flight second')));
+  assert.equal(cell(m, 'perf/jps/altro/rpm3_mean').text, '1.08');
+  assert.equal(cell(m, 'perf/jps/gcopter/rpm3_mean').text, '–'); // not in that row's stats
   assert.equal(cell(m, 'perf/rrtstar/gcopter/total_ms').best, true);
   assert.equal(cell(m, 'perf/rrtstar/altro/total_ms').text, '–');
   assert.equal(cell(m, 'perf/jps/altro/total_ms').best, true); // the only number in its column

@@ -1,5 +1,6 @@
 // The paper's Table II as a model: per front-end its compute time, and per back-end the total
-// compute time, trajectory time, jerk, tracking error and RPM^3, over successful runs only.
+// compute time, trajectory time, jerk, tracking error and RPM^3 (and, beyond the paper, RPM^3 per
+// second), over successful runs only.
 // Lower is better everywhere, so the smallest of each column is highlighted. Pure.
 import { displayName, formatCm, formatJerk, formatMs, formatRpm3, formatSeconds } from '../format.js';
 import { markBest } from './success-table.js';
@@ -13,6 +14,9 @@ export const performanceMetrics = [
   ['jerk_integral', 'Avg. traj. jerk sq. ∫‖j‖²dt (m²/s⁵)', formatJerk],
   ['tracking_error_m', 'Avg. tracking error, time mean of ‖p − p_ref‖ (cm)', formatCm],
   ['rotor_cubed_integral', 'Avg. RPM³ ∫Σω³dt, ω in rad/s (×10¹⁰)', formatRpm3],
+  // Beyond the paper: the same per second of flight. With the planners' limits it stays within
+  // a few per cent of hover, so the integral above ranks pairs by flight time (docs/simulator.md).
+  ['rpm3_mean', 'Energy per flight second, time mean of Σω³ (×10¹⁰)', formatRpm3],
 ];
 
 export function performanceBackends(performance) {
