@@ -7,7 +7,6 @@
 #include <queue>
 #include <string>
 #include <unordered_map>
-#include <utility>
 #include <vector>
 
 #include "mpbench/core/stopwatch.hpp"
@@ -208,17 +207,14 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
   open.push({heuristic_weight_ * heuristic(start), order++, 0.0, 0});
 
   // The successor of node `from` along edge e of its vertex's list (or of the start list); true
-  // when it was pushed. While `in_box`, one whose primitive leaves the state box waits in
-  // `deferred`: the search first exhausts the box, and only when that reaches no goal does it
-  // take them up and go on in the map box (closed nodes stay closed), so the margin costs no plan
-  // the map box allows and an infeasible problem is searched once.
+  // when it was pushed. One whose primitive leaves the state box waits in `box_first` until the
+  // box is exhausted.
   struct Deferred {
     int from;
     size_t edge;
     bool start_list;
   };
-  bool in_box = true;
-  std::vector<Deferred> deferred;
+  BoxFirst<Deferred> box_first;
   auto successor = [&](int from, size_t e, bool start_list) {
     const LatticeNode current = nodes[from];
     const auto& edges = start_list ? lattice->start_edges : lattice->edges[current.vertex];
@@ -231,10 +227,9 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
     const Eigen::Vector3d there =
         offset(current.tile) + edge.primitive.position(edge.primitive.duration);
     if (map.blocked(there) || (field && !field->reachable(there))) return false;
-    if (in_box && !inside_box(edge.primitive, offset(current.tile))) {
-      deferred.push_back({from, e, start_list});
+    if (!box_first.admit({from, e, start_list},
+                         [&] { return inside_box(edge.primitive, offset(current.tile)); }))
       return false;
-    }
     if (!primitive_free(map, edge.primitive, offset(current.tile), step)) return false;
     int id;
     if (it == index.end()) {
@@ -263,10 +258,9 @@ FrontEndResult DispersionFrontEnd::search(const FrontEndRequest& request,
   int found = -1;
   while (true) {
     if (open.empty()) {
-      if (!in_box || deferred.empty()) break;
-      in_box = false;  // the box holds no route: on in the map box
-      for (const Deferred& d : std::exchange(deferred, {})) successor(d.from, d.edge, d.start_list);
-      continue;
+      const auto take = [&](const Deferred& d) { successor(d.from, d.edge, d.start_list); };
+      if (!box_first.leave_box(take)) break;
+      continue;  // the box holds no route: on in the map box
     }
     const OpenEntry top = open.top();
     open.pop();

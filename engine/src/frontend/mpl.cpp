@@ -204,12 +204,9 @@ FrontEndResult MplFrontEnd::search(const FrontEndRequest& request, const StateBo
   FrontEndResult result;
   result.status = FrontEndStatus::no_path;
   const int64_t budget = request.budget.iterations ? *request.budget.iterations : -1;
-  // The successor of node `parent` under input u. While `in_box`, one whose primitive leaves the
-  // state box waits in `deferred`: the search first exhausts the box, and only when that reaches
-  // no goal does it take them up and go on in the map box (closed states stay closed), so the
-  // margin costs no plan the map box allows and an infeasible problem is searched once.
-  bool in_box = true;
-  std::vector<std::pair<int32_t, size_t>> deferred;
+  // The successor of node `parent` under input u; one whose primitive leaves the state box waits
+  // in `box_first` until the box is exhausted.
+  BoxFirst<std::pair<int32_t, size_t>> box_first;
   auto successor = [&](int32_t parent, size_t u) {
     const Node from = nodes[parent];
     const MotionPrimitive prim = primitive(from, inputs[u]);
@@ -220,10 +217,10 @@ FrontEndResult MplFrontEnd::search(const FrontEndRequest& request, const StateBo
     if ((a1.array().abs() > a_max + 1e-9).any()) return;
     const Eigen::Vector3d p1 = prim.position(dt_), v1 = prim.velocity(dt_);
     if (!map.contains(p1) || (field && !field->reachable(p1))) return;
-    if (in_box && !box.contains_motion(prim.p0, prim.v0, prim.a0, prim.j, dt_)) {
-      deferred.emplace_back(parent, u);
+    if (!box_first.admit({parent, u}, [&] {
+          return box.contains_motion(prim.p0, prim.v0, prim.a0, prim.j, dt_);
+        }))
       return;
-    }
     const double g1 = from.g + prim.cost(rho_);
     const Key key = key_of(p1, v1, a1);
     auto it = index.find(key);
@@ -244,10 +241,9 @@ FrontEndResult MplFrontEnd::search(const FrontEndRequest& request, const StateBo
   int32_t reached = -1;
   while (true) {
     if (open.empty()) {
-      if (!in_box || deferred.empty()) break;
-      in_box = false;  // the box holds no route: on in the map box
-      for (const auto& [parent, u] : std::exchange(deferred, {})) successor(parent, u);
-      continue;
+      if (!box_first.leave_box([&](const auto& held) { successor(held.first, held.second); }))
+        break;
+      continue;  // the box holds no route: on in the map box
     }
     std::pop_heap(open.begin(), open.end(), after);
     const Open top = open.back();

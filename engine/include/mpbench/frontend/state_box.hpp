@@ -14,6 +14,9 @@
 // The margin yields to the problem: the box grows, per face, just enough to hold the start and
 // the goal, so a start or goal closer to a face than the margin (a hand-made problem; the trials'
 // problems keep the robot radius from every face) still plans instead of failing.
+#include <utility>
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "mpbench/core/params.hpp"
@@ -33,6 +36,37 @@ struct StateBox {
   // exact for the constant-acceleration and constant-jerk pieces every kinodynamic front-end flies.
   bool contains_motion(const Eigen::Vector3d& p0, const Eigen::Vector3d& v0,
                        const Eigen::Vector3d& a0, const Eigen::Vector3d& j, double T) const;
+};
+
+// How the lattice searches (MPL, Dispersion) use the box: a successor whose motion leaves it is
+// held back, not dropped. The search first exhausts the box; only when its open list empties
+// without a goal does it take the held successors up and go on in the map box (closed states stay
+// closed). So the margin costs no plan the map box allows, and an infeasible problem is searched
+// once.
+template <typename Successor>
+class BoxFirst {
+ public:
+  // Whether `s` may be generated now: the box was given up, or `inside()` (its motion stays in
+  // the box). Otherwise `s` is held back.
+  template <typename Inside>
+  bool admit(const Successor& s, Inside inside) {
+    if (!in_box_ || inside()) return true;
+    held_.push_back(s);
+    return false;
+  }
+  // For an empty open list: false when the search is over; otherwise the box is given up, every
+  // held successor has gone to `take` (which generates it), and the search goes on.
+  template <typename Take>
+  bool leave_box(Take take) {
+    if (!in_box_ || held_.empty()) return false;
+    in_box_ = false;
+    for (const Successor& s : std::exchange(held_, {})) take(s);
+    return true;
+  }
+
+ private:
+  bool in_box_ = true;
+  std::vector<Successor> held_;
 };
 
 // The map box shrunk by `face_margin` (m, >= 0) on the side faces and the ceiling, the floor
