@@ -2,7 +2,6 @@
 // finishes with exactly the trials an uninterrupted run produces (apart from timing fields).
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <map>
 
 #include "db/temp_dir.hpp"
@@ -13,6 +12,7 @@ namespace mpb {
 namespace {
 
 using nlohmann::json;
+using testing_support::process_ended;
 using testing_support::ServerProcess;
 using testing_support::TempDir;
 
@@ -99,15 +99,6 @@ TEST(Crash, KillNineMidRunThenRestartFinishesWithTheUninterruptedTrialSet) {
   }
 }
 
-// The state of process `pid` from /proc: 'R', 'S', ..., 'Z' for a zombie, or 0 once it is gone.
-char crash_process_state(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string stat;
-  if (!std::getline(in, stat)) return 0;
-  const auto close = stat.rfind(')');  // the command name may hold spaces and parentheses
-  return close != std::string::npos && close + 2 < stat.size() ? stat[close + 2] : 0;
-}
-
 // A test process that dies without running its destructors, as one does when a sanitizer report
 // aborts it, takes its server with it: an orphaned server would hold ctest's output pipe open
 // and make ctest wait for its timeout before it reports the failure.
@@ -135,16 +126,9 @@ TEST(Crash, ATestProcessThatDiesWithoutCleanupTakesItsServerWithIt) {
   ASSERT_EQ(waitpid(test, &status, 0), test);
   ASSERT_EQ(n, static_cast<ssize_t>(sizeof server));
   ASSERT_GT(server, 0) << "the test process could not start its server";
-  // Wait for the state, not for a time: the bound only keeps a regression from hanging.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  char state = crash_process_state(server);
-  while (state != 0 && state != 'Z' && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    state = crash_process_state(server);
-  }
-  const bool ended = state == 0 || state == 'Z';
+  const bool ended = process_ended(server, 120, /*zombie_ended=*/true);
   if (!ended) kill(server, SIGKILL);
-  EXPECT_TRUE(ended) << "the server outlived its test process (state " << state << ")";
+  EXPECT_TRUE(ended) << "the server outlived its test process";
 }
 
 }  // namespace

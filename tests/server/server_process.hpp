@@ -44,6 +44,25 @@ inline double process_rss_mb(pid_t pid) {
   return 0;
 }
 
+// Waits (up to `seconds`, generous: it only keeps a regression from hanging) until process `pid`
+// has ended; true if it did. With `zombie_ended` a zombie counts as ended too: an orphan's new
+// parent need not reap it.
+inline bool process_ended(pid_t pid, int seconds = 60, bool zombie_ended = false) {
+  const auto zombie = [pid] {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+    std::string stat;
+    if (!std::getline(in, stat)) return false;
+    const auto close = stat.rfind(')');  // the command name may hold spaces and parentheses
+    return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] == 'Z';
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (::kill(pid, 0) != 0 || (zombie_ended && zombie())) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the poll of a state wait
+  }
+  return false;
+}
+
 class ServerProcess {
  public:
   // extra: more CLI arguments (e.g. {"--token-file", f}); env: NAME=value pairs added to the

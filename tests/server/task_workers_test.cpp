@@ -13,6 +13,7 @@ namespace mpb {
 namespace {
 
 using nlohmann::json;
+using testing_support::process_ended;
 using testing_support::ServerProcess;
 using testing_support::TempDir;
 
@@ -56,15 +57,6 @@ int64_t running_task_attempts(const std::string& db_path) {
   return st.step() ? st.int64(0) : -1;
 }
 
-bool process_gone(pid_t pid, int seconds = 60) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (::kill(pid, 0) != 0) return true;  // reaped by the server
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
-}
-
 TEST(TaskWorkers, CancelStopsTheRunningTaskAndTheNextExperimentRuns) {
   TempDir dir;
   ServerProcess server(dir.file("c.db"), {"--task-stage-cpu-s", "0"}, 1);
@@ -79,7 +71,7 @@ TEST(TaskWorkers, CancelStopsTheRunningTaskAndTheNextExperimentRuns) {
                   "application/json");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200) << r->body;
-  EXPECT_TRUE(process_gone(worker)) << "the worker kept its cancelled task";
+  EXPECT_TRUE(process_ended(worker)) << "the worker kept its cancelled task";
   const int64_t next = submit_experiment(c, testing_support::small_spec("next", 1, 1));
   EXPECT_EQ(testing_support::wait_final(c, next)["status"], "done");
   EXPECT_EQ(testing_support::body_json(
@@ -130,7 +122,7 @@ TEST(TaskWorkers, ATaskThatKillsItsWorkerIsFailedAfterItsAttempts) {
     ASSERT_GT(worker, 0) << "attempt " << attempt;
     ASSERT_EQ(running_task_attempts(dir.file("a.db")), attempt);
     ::kill(worker, crash);
-    ASSERT_TRUE(process_gone(worker));
+    ASSERT_TRUE(process_ended(worker));
     last = worker;
   }
   const json e = testing_support::wait_final(c, id);
@@ -188,7 +180,7 @@ TEST(TaskWorkers, SigtermStopsAServerWithATaskAndARequestInFlight) {
   ASSERT_EQ(testing_support::body_json(c.Get("/api/health"))["status"], "ok");
   ::kill(server.pid(), SIGTERM);
   EXPECT_EQ(server.wait_exit(120), 0);
-  EXPECT_TRUE(process_gone(worker));
+  EXPECT_TRUE(process_ended(worker));
   // The task killed by the stop is queued again, its attempt not counted.
   db::Connection check(db);
   db::Statement st(check, "SELECT state, attempts FROM trial_tasks");
